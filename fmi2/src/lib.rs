@@ -1,0 +1,57 @@
+//! The FMI 2.0 co-simulation C ABI, written once for every model of the
+//! project. A model crate implements [`Model`] and names itself with
+//! [`export_model!`]; this crate supplies the 34 `fmi2*` functions, the
+//! state machine, logging, the NULL/panic boundary and the FMU state.
+//! It never knows what a crane is.
+
+pub mod ffi;
+pub mod instance;
+pub mod logger;
+pub mod model;
+pub mod package;
+pub mod snapshot;
+pub mod state_machine;
+pub mod types;
+pub mod values;
+
+pub use instance::{Component, Instance};
+pub use logger::{LOG_CATEGORIES, Logger};
+pub use model::{Experiment, Model, StepFailure};
+pub use snapshot::{StateReader, StateWriter};
+pub use values::Values;
+
+/// How the FMI functions reach the one model of a shared library.
+pub struct ModelType {
+    pub instantiate: fn(Logger) -> Box<dyn Component>,
+}
+
+impl ModelType {
+    pub const fn of<M: Model>() -> Self {
+        ModelType {
+            instantiate: Instance::<M>::boxed,
+        }
+    }
+}
+
+unsafe extern "Rust" {
+    /// Defined once per library by [`export_model!`] in the model crate.
+    safe fn crane_fmi2_model_type() -> &'static ModelType;
+}
+
+fn export_hook() -> &'static ModelType {
+    crane_fmi2_model_type()
+}
+
+/// Make `$model` the model behind this library's `fmi2*` functions.
+/// Use once, in the model crate's `lib.rs`.
+#[macro_export]
+macro_rules! export_model {
+    ($model:ty) => {
+        #[doc(hidden)]
+        #[unsafe(no_mangle)]
+        pub fn crane_fmi2_model_type() -> &'static $crate::ModelType {
+            static MODEL_TYPE: $crate::ModelType = $crate::ModelType::of::<$model>();
+            &MODEL_TYPE
+        }
+    };
+}

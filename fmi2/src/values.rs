@@ -1,0 +1,142 @@
+//! The values of one instance's variables, indexed by value reference, and
+//! the rules of who may set what when (FMI 2.0 §3.2.3, §4.2.4).
+
+use modeldesc::{Causality, Kind, ModelDescription, Variability, Variable};
+
+use crate::state_machine::State;
+
+/// The variable table with a value-reference index, shared by the
+/// instance's checks.
+pub struct Table {
+    pub variables: Vec<Variable>,
+    /// Position in `variables` of each value reference.
+    index: Vec<Option<usize>>,
+}
+
+impl Table {
+    pub fn new(md: &ModelDescription) -> Self {
+        let n = md
+            .variables
+            .iter()
+            .map(|v| v.value_reference as usize + 1)
+            .max()
+            .unwrap_or(0);
+        let mut index = vec![None; n];
+        for (i, v) in md.variables.iter().enumerate() {
+            index[v.value_reference as usize] = Some(i);
+        }
+        Table {
+            variables: md.variables.clone(),
+            index,
+        }
+    }
+
+    pub fn get(&self, vr: u32) -> Option<&Variable> {
+        let i = (*self.index.get(vr as usize)?)?;
+        Some(&self.variables[i])
+    }
+
+    /// The start values, indexed by value reference (outputs start at 0).
+    pub fn start_values(&self) -> Values {
+        let mut data = vec![0.0; self.index.len()];
+        for v in &self.variables {
+            data[v.value_reference as usize] = v.start.unwrap_or(0.0);
+        }
+        Values { data }
+    }
+}
+
+/// The scalar type as the get/set functions name it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ScalarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+}
+
+impl ScalarType {
+    /// Whether a variable of `kind` is read and written through this type's functions.
+    pub fn matches(self, kind: &Kind) -> bool {
+        matches!(
+            (self, kind),
+            (ScalarType::Real, Kind::Real { .. })
+                | (
+                    ScalarType::Integer,
+                    Kind::Integer | Kind::Enumeration { .. }
+                )
+                | (ScalarType::Boolean, Kind::Boolean)
+        )
+    }
+}
+
+/// What a set does to a variable besides storing it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Effect {
+    /// An input, or a parameter before initialization ends.
+    Store,
+    /// A tunable parameter changed during the run: the model must retune.
+    Retune,
+}
+
+/// Whether `v` may be set in `state` (FMI 2.0 §4.2.4, "fmi2SetXXX").
+pub fn settable(v: &Variable, state: State) -> Result<Effect, String> {
+    let what = match (v.causality, v.variability) {
+        (Causality::Input, _) => return Ok(Effect::Store),
+        (Causality::Parameter, Variability::Tunable) if state == State::StepComplete => {
+            return Ok(Effect::Retune);
+        }
+        (Causality::Parameter, _)
+            if matches!(state, State::Instantiated | State::InitializationMode) =>
+        {
+            return Ok(Effect::Store);
+        }
+        (Causality::Parameter, _) => {
+            "a fixed parameter can only be set before fmi2ExitInitializationMode"
+        }
+        (Causality::Output, _) => "it is an output",
+        (Causality::CalculatedParameter, _) => "it is a calculated parameter",
+        (Causality::Local, _) => "it is a local variable",
+    };
+    Err(format!(
+        "{} (value reference {}) cannot be set: {what}",
+        v.name, v.value_reference
+    ))
+}
+
+/// The instance's values, one f64 per value reference (integers, booleans
+/// and enumerations are stored exactly as f64).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Values {
+    data: Vec<f64>,
+}
+
+impl Values {
+    /// A Real by value reference.
+    pub fn real(&self, vr: u32) -> f64 {
+        self.data[vr as usize]
+    }
+
+    pub fn integer(&self, vr: u32) -> i32 {
+        self.data[vr as usize] as i32
+    }
+
+    pub fn boolean(&self, vr: u32) -> bool {
+        self.data[vr as usize] != 0.0
+    }
+
+    pub fn set(&mut self, vr: u32, value: f64) {
+        self.data[vr as usize] = value;
+    }
+
+    pub fn as_slice(&self) -> &[f64] {
+        &self.data
+    }
+
+    /// The same table's values from a saved slice; `None` if the length differs.
+    pub fn from_slice(&self, data: &[f64]) -> Option<Values> {
+        (data.len() == self.data.len()).then(|| Values {
+            data: data.to_vec(),
+        })
+    }
+}

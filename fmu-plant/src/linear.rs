@@ -1,0 +1,171 @@
+//! The linear 8-state model of report §2.2, eqs. (12)–(21), stepped by the
+//! exact zero-order-hold discretization (exact for any step, even with the
+//! stiff ~1000 rad/s mode).
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::parameters::Parameters;
+
+pub type State = SVector<f64, 8>;
+
+/// ẋ = A x + B u + Bf f,  y = C x + Df f  (12)(19).
+/// State x = (xP, ẋP, xL, ẋL, p1, p2, xV, ẋV).
+#[derive(Clone, Debug, PartialEq)]
+pub struct StateSpace {
+    pub a: SMatrix<f64, 8, 8>,
+    /// Input matrix of u (14) and of f (15), side by side.
+    pub b: SMatrix<f64, 8, 2>,
+    pub c: SMatrix<f64, 3, 8>,
+    pub df: SVector<f64, 3>,
+}
+
+impl StateSpace {
+    pub fn new(p: &Parameters) -> Self {
+        let (c1, c2) = p.capacitances();
+        let (m1, m2, k, b) = (p.m1, p.m2, p.k, p.b);
+        #[rustfmt::skip]
+        let a = SMatrix::<f64, 8, 8>::from_row_slice(&[
+            0.0,     1.0,            0.0,     0.0,     0.0,         0.0,         0.0,             0.0,
+            -k / m1, -(b + p.bp) / m1, k / m1, b / m1, p.a1 / m1,   -p.a2 / m1,  0.0,             0.0,
+            0.0,     0.0,            0.0,     1.0,     0.0,         0.0,         0.0,             0.0,
+            k / m2,  b / m2,         -k / m2, -b / m2, 0.0,         0.0,         0.0,             0.0,
+            0.0,     -p.a1 / c1,     0.0,     0.0,     -p.kc / c1,  0.0,         p.kq / c1,       0.0,
+            0.0,     p.a2 / c2,      0.0,     0.0,     0.0,         -p.kc / c2,  -p.kq / c2,      0.0,
+            0.0,     0.0,            0.0,     0.0,     0.0,         0.0,         0.0,             1.0,
+            0.0,     0.0,            0.0,     0.0,     0.0,         0.0,         -p.wv * p.wv,    -2.0 * p.zv * p.wv,
+        ]);
+        let mut bm = SMatrix::<f64, 8, 2>::zeros();
+        bm[(7, 0)] = p.wv * p.wv; // (14)
+        bm[(3, 1)] = -1.0 / m2; // (15)
+        #[rustfmt::skip]
+        let c = SMatrix::<f64, 3, 8>::from_row_slice(&[
+            1.0,    0.0,    0.0,     0.0,     0.0, 0.0,           0.0, 0.0, // (16)
+            0.0,    0.0,    0.0,     0.0,     1.0, -p.a2 / p.a1,  0.0, 0.0, // (17)
+            k / m2, b / m2, -k / m2, -b / m2, 0.0, 0.0,           0.0, 0.0, // (18)
+        ]);
+        StateSpace {
+            a,
+            b: bm,
+            c,
+            df: SVector::<f64, 3>::new(0.0, 0.0, -1.0 / m2),
+        } // (21)
+    }
+}
+
+/// x[k+1] = Ad x[k] + Bd (u, f)[k] for inputs held over a step of length h.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Zoh {
+    pub h: f64,
+    pub ad: SMatrix<f64, 8, 8>,
+    pub bd: SMatrix<f64, 8, 2>,
+}
+
+impl Zoh {
+    /// exp([[A, B], [0, 0]] h) = [[Ad, Bd], [0, I]].
+    pub fn new(ss: &StateSpace, h: f64) -> Self {
+        let mut m = SMatrix::<f64, 10, 10>::zeros();
+        m.fixed_view_mut::<8, 8>(0, 0).copy_from(&(ss.a * h));
+        m.fixed_view_mut::<8, 2>(0, 8).copy_from(&(ss.b * h));
+        let e = m.exp();
+        Zoh {
+            h,
+            ad: e.fixed_view::<8, 8>(0, 0).into(),
+            bd: e.fixed_view::<8, 2>(0, 8).into(),
+        }
+    }
+}
+
+/// The linear plant: its model, the discretization cached for the last step
+/// size, and the state.
+#[derive(Clone, Debug)]
+pub struct LinearPlant {
+    pub ss: StateSpace,
+    zoh: Option<Zoh>,
+    pub x: State,
+}
+
+impl LinearPlant {
+    /// At rest at xp0 with the spring relaxed (xL = xP) and pressures at the operating point.
+    pub fn new(p: &Parameters) -> Self {
+        let mut x = State::zeros();
+        x[0] = p.xp0;
+        x[2] = p.xp0;
+        LinearPlant {
+            ss: StateSpace::new(p),
+            zoh: None,
+            x,
+        }
+    }
+
+    /// New parameters, same state; the discretization is recomputed at the next step.
+    pub fn retune(&mut self, p: &Parameters) {
+        self.ss = StateSpace::new(p);
+        self.zoh = None;
+    }
+
+    pub fn step(&mut self, u: f64, f: f64, h: f64) {
+        if self.zoh.as_ref().is_none_or(|z| z.h != h) {
+            self.zoh = Some(Zoh::new(&self.ss, h));
+        }
+        let z = self.zoh.as_ref().expect("just computed");
+        self.x = z.ad * self.x + z.bd * SVector::<f64, 2>::new(u, f);
+    }
+
+    /// y = C x + Df f: (xP, pLe, aL) (19).
+    pub fn measurements(&self, f: f64) -> SVector<f64, 3> {
+        self.ss.c * self.x + self.ss.df * f
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_support::default_parameters;
+
+    #[test]
+    fn eigenvalues_match_model_md() {
+        // MODEL.md §1.4: ω0 ≈ 20.55 rad/s, ζ0 ≈ 0.069, a real pole at −5.18.
+        let ss = StateSpace::new(&default_parameters());
+        let ev = ss.a.complex_eigenvalues();
+        let has = |w: f64, z: f64| {
+            ev.iter().any(|e| {
+                (e.norm() - w).abs() < 0.01 * w
+                    && (-e.re / e.norm() - z).abs() < 0.005
+                    && e.im > 0.0
+            })
+        };
+        assert!(has(20.55, 0.069), "{ev}");
+        assert!(has(100.0, 0.7), "{ev}");
+        assert!(
+            ev.iter()
+                .any(|e| (e.re + 5.18).abs() < 0.01 && e.im.abs() < 1e-9),
+            "{ev}"
+        );
+    }
+
+    #[test]
+    fn zoh_of_one_step_equals_two_half_steps() {
+        let ss = StateSpace::new(&default_parameters());
+        let (one, half) = (Zoh::new(&ss, 2e-3), Zoh::new(&ss, 1e-3));
+        let ad2 = half.ad * half.ad;
+        let bd2 = half.ad * half.bd + half.bd;
+        assert!((one.ad - ad2).norm() <= 1e-12 * one.ad.norm());
+        assert!((one.bd - bd2).norm() <= 1e-12 * one.bd.norm());
+    }
+
+    #[test]
+    fn steady_velocity_is_kx() {
+        // MODEL.md §1.4: Kx = Kq (A1 + A2) / (A1² + A2² + Kc Bp); reach it after 5 s of u = 1.
+        let p = default_parameters();
+        let kx = p.kq * (p.a1 + p.a2) / (p.a1 * p.a1 + p.a2 * p.a2 + p.kc * p.bp);
+        let mut plant = LinearPlant::new(&p);
+        for _ in 0..5000 {
+            plant.step(1.0, 0.0, 1e-3);
+        }
+        assert!(
+            (plant.x[1] - kx).abs() < 1e-6 * kx,
+            "{} vs {kx}",
+            plant.x[1]
+        );
+    }
+}

@@ -1,0 +1,60 @@
+//! Value references of CranePlant, one constant per variable, named as the
+//! variable is. The variable table (`variables.rs`) uses these through
+//! `vr!`, and the C header shows them as `CranePlant_vr_<name>`.
+#![allow(non_upper_case_globals)]
+
+// Inputs
+/// Valve command, normalized (1); |u| <= 1 is the valve's range.
+pub const u: u32 = 0;
+/// External force on the load (N); positive pushes the load toward -x, as in (2).
+pub const f: u32 = 1;
+
+// Outputs
+/// Piston position (m), measurement y1 (16).
+pub const xp: u32 = 10;
+/// Effective load pressure p1 - (A2/A1) p2 (Pa), measurement y2 (17).
+pub const pLe: u32 = 11;
+/// Load acceleration (m/s2), measurement y3 (18).
+pub const aL: u32 = 12;
+/// Load position referred to the cylinder (m).
+pub const xL: u32 = 13;
+/// Piston velocity (m/s).
+pub const vp: u32 = 14;
+/// Load velocity (m/s).
+pub const vL: u32 = 15;
+/// Pressure in chamber 1 (Pa).
+pub const p1: u32 = 16;
+/// Pressure in chamber 2 (Pa).
+pub const p2: u32 = 17;
+/// Valve spool position, normalized (1).
+pub const xv: u32 = 18;
+
+// Parameters (MODEL.md §1.4)
+/// Piston area, chamber 1 (m2).
+pub const A1: u32 = 50;
+/// Annulus area, chamber 2 (m2).
+pub const A2: u32 = 51;
+/// Chamber length and stroke (m).
+pub const l: u32 = 52;
+/// Bulk modulus of the oil (Pa).
+pub const beta: u32 = 53;
+/// Piston mass (kg).
+pub const M1: u32 = 54;
+/// Load mass referred to the cylinder (kg); tunable.
+pub const M2: u32 = 55;
+/// Structural stiffness referred to the cylinder (N/m).
+pub const K: u32 = 56;
+/// Structural damping (N.s/m).
+pub const B: u32 = 57;
+/// Piston friction (N.s/m).
+pub const Bp: u32 = 58;
+/// Valve flow gain (m3/s per unit u).
+pub const Kq: u32 = 59;
+/// Valve flow-pressure coefficient (m3/(s.Pa)).
+pub const Kc: u32 = 60;
+/// Valve bandwidth (rad/s).
+pub const wv: u32 = 61;
+/// Valve damping (1).
+pub const zv: u32 = 62;
+/// Initial piston position (m).
+pub const xp0: u32 = 63;

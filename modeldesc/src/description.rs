@@ -1,0 +1,132 @@
+//! The typed model description: what an FMU says about itself.
+
+use crate::variable::{Causality, Initial, Kind, Variable};
+use crate::{guid, units, xml};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct DefaultExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub tolerance: f64,
+    pub step_size: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelDescription {
+    /// Model name and model identifier (the binary's file name), e.g. `CranePlant`.
+    pub model_identifier: &'static str,
+    pub description: &'static str,
+    pub version: &'static str,
+    pub variables: Vec<Variable>,
+    /// (name, description) of each log category.
+    pub log_categories: &'static [(&'static str, &'static str)],
+    pub default_experiment: DefaultExperiment,
+    /// HTML fragment for `documentation/index.html`: what the model is and
+    /// the equations it implements. The variable table is added from `variables`.
+    pub documentation: &'static str,
+}
+
+impl ModelDescription {
+    /// The variable with this value reference.
+    pub fn variable(&self, value_reference: u32) -> Option<&Variable> {
+        self.variables
+            .iter()
+            .find(|v| v.value_reference == value_reference)
+    }
+
+    /// The variable with this name.
+    pub fn by_name(&self, name: &str) -> Option<&Variable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// 1-based indices of the outputs (ModelStructure/Outputs).
+    pub fn outputs(&self) -> Vec<usize> {
+        self.indices(|v| v.causality == Causality::Output)
+    }
+
+    /// 1-based indices of the initial unknowns of a co-simulation FMU:
+    /// outputs with initial approx/calculated and calculated parameters
+    /// (FMI 2.0 §2.2.8; no states or derivatives in co-simulation).
+    pub fn initial_unknowns(&self) -> Vec<usize> {
+        self.indices(|v| match v.causality {
+            Causality::Output => v.initial() != Initial::Exact,
+            Causality::CalculatedParameter => true,
+            _ => false,
+        })
+    }
+
+    fn indices(&self, keep: impl Fn(&Variable) -> bool) -> Vec<usize> {
+        (self.variables.iter().enumerate())
+            .filter(|(_, v)| keep(v))
+            .map(|(i, _)| i + 1)
+            .collect()
+    }
+
+    /// The units the variables name, in the order of `units::UNITS`.
+    pub fn units(&self) -> Vec<&'static units::Unit> {
+        units::UNITS
+            .iter()
+            .filter(|u| self.variables.iter().any(|v| v.unit() == Some(u.name)))
+            .collect()
+    }
+
+    /// Problems that would make the description invalid; empty when it is sound.
+    pub fn problems(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for (i, v) in self.variables.iter().enumerate() {
+            for w in &self.variables[..i] {
+                if w.name == v.name {
+                    out.push(format!("duplicate variable name {}", v.name));
+                }
+                if w.value_reference == v.value_reference {
+                    out.push(format!(
+                        "{} and {} share value reference {}",
+                        w.name, v.name, v.value_reference
+                    ));
+                }
+            }
+            if let Kind::Real { unit, display_unit } = v.kind {
+                match unit.map(|u| (u, units::unit(u))) {
+                    Some((u, None)) => out.push(format!("{}: unit {u} is not defined", v.name)),
+                    Some((_, Some(def))) => {
+                        if let Some(d) =
+                            display_unit.filter(|d| !def.display.iter().any(|x| x.name == *d))
+                        {
+                            out.push(format!(
+                                "{}: display unit {d} is not defined for {}",
+                                v.name, def.name
+                            ));
+                        }
+                    }
+                    None if display_unit.is_some() => {
+                        out.push(format!("{}: display unit without unit", v.name))
+                    }
+                    None => {}
+                }
+            }
+            let needs_start = matches!(v.causality, Causality::Parameter | Causality::Input);
+            if needs_start != v.start.is_some() && v.causality != Causality::Local {
+                out.push(format!(
+                    "{}: start value must be given exactly for parameters and inputs",
+                    v.name
+                ));
+            }
+            if let Some(s) = v.start
+                && let Err(e) = v.check(s)
+            {
+                out.push(format!("start value: {e}"));
+            }
+        }
+        out
+    }
+
+    /// The GUID: a hash of the description's content (the XML without the GUID).
+    pub fn guid(&self) -> String {
+        guid::from_content(xml::to_xml(self, "").as_bytes())
+    }
+
+    /// `modelDescription.xml` with the GUID filled in.
+    pub fn to_xml(&self) -> String {
+        xml::to_xml(self, &self.guid())
+    }
+}

@@ -1,0 +1,14 @@
+//! What an FMU says about itself: the typed FMI 2.0 model description
+//! (variables, units, capabilities, model structure), its XML, its GUID and
+//! the `.fmu` packager. Knows nothing of cranes or of the C ABI.
+
+pub mod description;
+pub mod guid;
+pub mod html;
+pub mod package;
+pub mod units;
+pub mod variable;
+pub mod xml;
+
+pub use description::{DefaultExperiment, ModelDescription};
+pub use variable::{Bound, Causality, Initial, Kind, Variability, Variable};

@@ -1,0 +1,494 @@
+//! `modelDescription.xml` (FMI 2.0 schema `fmiModelDescription`), written
+//! with serde + quick-xml. The structs below mirror the schema's elements
+//! in its order; absent options write no attribute at all.
+
+use serde::Serialize;
+
+use crate::description::ModelDescription;
+use crate::variable::{Causality, Initial, Kind, Variability, Variable};
+
+/// An xs:double that reads back bit-exact: Rust's shortest round-trip form,
+/// plain for magnitudes in [1e-3, 1e7), with exponent otherwise; INF, -INF
+/// and NaN as xs:double spells them.
+pub fn xs_double(x: f64) -> String {
+    if x.is_nan() {
+        return "NaN".into();
+    }
+    if x.is_infinite() {
+        return if x > 0.0 { "INF".into() } else { "-INF".into() };
+    }
+    if x == 0.0 || (1e-3..1e7).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+fn opt_double(x: Option<f64>) -> Option<String> {
+    x.map(xs_double)
+}
+
+fn boolean(b: bool) -> &'static str {
+    if b { "true" } else { "false" }
+}
+
+#[derive(Serialize)]
+#[serde(rename = "fmiModelDescription")]
+struct Root<'a> {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: &'static str,
+    #[serde(rename = "@modelName")]
+    model_name: &'a str,
+    #[serde(rename = "@guid")]
+    guid: &'a str,
+    #[serde(rename = "@description")]
+    description: &'a str,
+    #[serde(rename = "@version")]
+    version: &'a str,
+    #[serde(rename = "@generationTool")]
+    generation_tool: &'static str,
+    #[serde(rename = "@variableNamingConvention")]
+    naming: &'static str,
+    #[serde(rename = "@numberOfEventIndicators")]
+    event_indicators: u32,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: CoSimulation<'a>,
+    #[serde(
+        rename = "UnitDefinitions",
+        skip_serializing_if = "UnitDefinitions::is_empty"
+    )]
+    unit_definitions: UnitDefinitions,
+    #[serde(
+        rename = "TypeDefinitions",
+        skip_serializing_if = "TypeDefinitions::is_empty"
+    )]
+    type_definitions: TypeDefinitions,
+    #[serde(rename = "LogCategories")]
+    log_categories: LogCategories<'a>,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: DefaultExperiment,
+    #[serde(rename = "ModelVariables")]
+    model_variables: ModelVariables,
+    #[serde(rename = "ModelStructure")]
+    model_structure: ModelStructure,
+}
+
+#[derive(Serialize)]
+struct CoSimulation<'a> {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'a str,
+    #[serde(rename = "@needsExecutionTool")]
+    needs_execution_tool: &'static str,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+    variable_step: &'static str,
+    #[serde(rename = "@canInterpolateInputs")]
+    interpolate_inputs: &'static str,
+    #[serde(rename = "@maxOutputDerivativeOrder")]
+    max_output_derivative_order: u32,
+    #[serde(rename = "@canRunAsynchronuously")]
+    asynchronous: &'static str,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    once_per_process: &'static str,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    no_memory_management: &'static str,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    get_set_state: &'static str,
+    #[serde(rename = "@canSerializeFMUstate")]
+    serialize_state: &'static str,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    directional_derivative: &'static str,
+}
+
+#[derive(Serialize)]
+struct UnitDefinitions {
+    #[serde(rename = "Unit")]
+    units: Vec<UnitXml>,
+}
+
+impl UnitDefinitions {
+    fn is_empty(&self) -> bool {
+        self.units.is_empty()
+    }
+}
+
+#[derive(Serialize)]
+struct UnitXml {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "BaseUnit")]
+    base: BaseUnitXml,
+    #[serde(rename = "DisplayUnit")]
+    display: Vec<DisplayUnitXml>,
+}
+
+fn skip_zero(x: &i32) -> bool {
+    *x == 0
+}
+
+#[derive(Serialize)]
+struct BaseUnitXml {
+    #[serde(rename = "@kg", skip_serializing_if = "skip_zero")]
+    kg: i32,
+    #[serde(rename = "@m", skip_serializing_if = "skip_zero")]
+    m: i32,
+    #[serde(rename = "@s", skip_serializing_if = "skip_zero")]
+    s: i32,
+    #[serde(rename = "@rad", skip_serializing_if = "skip_zero")]
+    rad: i32,
+}
+
+#[derive(Serialize)]
+struct DisplayUnitXml {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@factor")]
+    factor: String,
+}
+
+#[derive(Serialize)]
+struct TypeDefinitions {
+    #[serde(rename = "SimpleType")]
+    types: Vec<SimpleType>,
+}
+
+impl TypeDefinitions {
+    fn is_empty(&self) -> bool {
+        self.types.is_empty()
+    }
+}
+
+#[derive(Serialize)]
+struct SimpleType {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "Enumeration")]
+    enumeration: EnumerationType,
+}
+
+#[derive(Serialize)]
+struct EnumerationType {
+    #[serde(rename = "Item")]
+    items: Vec<Item>,
+}
+
+#[derive(Serialize)]
+struct Item {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@value")]
+    value: usize,
+    #[serde(rename = "@description")]
+    description: &'static str,
+}
+
+#[derive(Serialize)]
+struct LogCategories<'a> {
+    #[serde(rename = "Category")]
+    categories: Vec<Category<'a>>,
+}
+
+#[derive(Serialize)]
+struct Category<'a> {
+    #[serde(rename = "@name")]
+    name: &'a str,
+    #[serde(rename = "@description")]
+    description: &'a str,
+}
+
+#[derive(Serialize)]
+struct DefaultExperiment {
+    #[serde(rename = "@startTime")]
+    start_time: String,
+    #[serde(rename = "@stopTime")]
+    stop_time: String,
+    #[serde(rename = "@tolerance")]
+    tolerance: String,
+    #[serde(rename = "@stepSize")]
+    step_size: String,
+}
+
+#[derive(Serialize)]
+struct ModelVariables {
+    #[serde(rename = "ScalarVariable")]
+    variables: Vec<ScalarVariable>,
+}
+
+#[derive(Serialize)]
+struct ScalarVariable {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@description", skip_serializing_if = "str::is_empty")]
+    description: &'static str,
+    #[serde(rename = "@causality")]
+    causality: &'static str,
+    #[serde(rename = "@variability")]
+    variability: &'static str,
+    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+    initial: Option<&'static str>,
+    #[serde(rename = "Real", skip_serializing_if = "Option::is_none")]
+    real: Option<RealXml>,
+    #[serde(rename = "Integer", skip_serializing_if = "Option::is_none")]
+    integer: Option<TypedXml>,
+    #[serde(rename = "Boolean", skip_serializing_if = "Option::is_none")]
+    boolean: Option<TypedXml>,
+    #[serde(rename = "Enumeration", skip_serializing_if = "Option::is_none")]
+    enumeration: Option<TypedXml>,
+}
+
+#[derive(Serialize)]
+struct RealXml {
+    #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
+    unit: Option<&'static str>,
+    #[serde(rename = "@displayUnit", skip_serializing_if = "Option::is_none")]
+    display_unit: Option<&'static str>,
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<String>,
+    #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+    min: Option<String>,
+    #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+    max: Option<String>,
+}
+
+/// Integer, Boolean and Enumeration: start (and declaredType, min, max).
+#[derive(Serialize)]
+struct TypedXml {
+    #[serde(rename = "@declaredType", skip_serializing_if = "Option::is_none")]
+    declared_type: Option<&'static str>,
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<String>,
+    #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+    min: Option<String>,
+    #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+    max: Option<String>,
+}
+
+#[derive(Serialize)]
+struct ModelStructure {
+    #[serde(rename = "Outputs", skip_serializing_if = "Unknowns::is_empty")]
+    outputs: Unknowns,
+    #[serde(rename = "InitialUnknowns", skip_serializing_if = "Unknowns::is_empty")]
+    initial_unknowns: Unknowns,
+}
+
+#[derive(Serialize)]
+struct Unknowns {
+    #[serde(rename = "Unknown")]
+    unknowns: Vec<Unknown>,
+}
+
+impl Unknowns {
+    fn is_empty(&self) -> bool {
+        self.unknowns.is_empty()
+    }
+    fn of(indices: Vec<usize>) -> Self {
+        Unknowns {
+            unknowns: indices.into_iter().map(|index| Unknown { index }).collect(),
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct Unknown {
+    #[serde(rename = "@index")]
+    index: usize,
+}
+
+fn causality(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+    }
+}
+
+fn variability(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn scalar_variable(v: &Variable) -> ScalarVariable {
+    // `initial` is written only where the standard allows a choice.
+    let initial = match (v.causality, v.initial()) {
+        (Causality::Output | Causality::Local, Initial::Exact) => Some("exact"),
+        (Causality::CalculatedParameter, Initial::Approx) => Some("approx"),
+        _ => None,
+    };
+    let int = |x: f64| format!("{}", x as i64);
+    let typed = |declared_type| TypedXml {
+        declared_type,
+        start: v.start.map(int),
+        min: v.min.map(|b| int(b.value)),
+        max: v.max.map(|b| int(b.value)),
+    };
+    let mut sv = ScalarVariable {
+        name: v.name,
+        value_reference: v.value_reference,
+        description: v.description,
+        causality: causality(v.causality),
+        variability: variability(v.variability),
+        initial,
+        real: None,
+        integer: None,
+        boolean: None,
+        enumeration: None,
+    };
+    match v.kind {
+        Kind::Real { unit, display_unit } => {
+            sv.real = Some(RealXml {
+                unit,
+                display_unit,
+                start: opt_double(v.start),
+                min: opt_double(v.min.map(|b| b.value)),
+                max: opt_double(v.max.map(|b| b.value)),
+            })
+        }
+        Kind::Integer => sv.integer = Some(typed(None)),
+        Kind::Enumeration { type_name, .. } => sv.enumeration = Some(typed(Some(type_name))),
+        Kind::Boolean => {
+            sv.boolean = Some(TypedXml {
+                declared_type: None,
+                start: v.start.map(|s| boolean(s != 0.0).to_string()),
+                min: None,
+                max: None,
+            })
+        }
+    }
+    sv
+}
+
+fn type_definitions(md: &ModelDescription) -> TypeDefinitions {
+    let mut types: Vec<SimpleType> = Vec::new();
+    for v in &md.variables {
+        if let Kind::Enumeration { type_name, items } = v.kind
+            && !types.iter().any(|t| t.name == type_name)
+        {
+            let items = (items.iter().enumerate())
+                .map(|(i, &(name, description))| Item {
+                    name,
+                    value: i + 1,
+                    description,
+                })
+                .collect();
+            types.push(SimpleType {
+                name: type_name,
+                enumeration: EnumerationType { items },
+            });
+        }
+    }
+    TypeDefinitions { types }
+}
+
+/// Serialize `md` with the given GUID (empty for the hash input).
+pub fn to_xml(md: &ModelDescription, guid: &str) -> String {
+    let units = md
+        .units()
+        .into_iter()
+        .map(|u| UnitXml {
+            name: u.name,
+            base: BaseUnitXml {
+                kg: u.base.kg,
+                m: u.base.m,
+                s: u.base.s,
+                rad: u.base.rad,
+            },
+            display: (u.display.iter())
+                .map(|d| DisplayUnitXml {
+                    name: d.name,
+                    factor: xs_double(d.factor),
+                })
+                .collect(),
+        })
+        .collect();
+    let e = &md.default_experiment;
+    let root = Root {
+        fmi_version: "2.0",
+        model_name: md.model_identifier,
+        guid,
+        description: md.description,
+        version: md.version,
+        generation_tool: concat!("crane-fmu ", env!("CARGO_PKG_VERSION")),
+        naming: "flat",
+        event_indicators: 0,
+        co_simulation: CoSimulation {
+            model_identifier: md.model_identifier,
+            needs_execution_tool: "false",
+            variable_step: "true",
+            interpolate_inputs: "false",
+            max_output_derivative_order: 0,
+            asynchronous: "false",
+            once_per_process: "false",
+            no_memory_management: "true",
+            get_set_state: "true",
+            serialize_state: "true",
+            directional_derivative: "false",
+        },
+        unit_definitions: UnitDefinitions { units },
+        type_definitions: type_definitions(md),
+        log_categories: LogCategories {
+            categories: (md.log_categories.iter())
+                .map(|&(name, description)| Category { name, description })
+                .collect(),
+        },
+        default_experiment: DefaultExperiment {
+            start_time: xs_double(e.start_time),
+            stop_time: xs_double(e.stop_time),
+            tolerance: xs_double(e.tolerance),
+            step_size: xs_double(e.step_size),
+        },
+        model_variables: ModelVariables {
+            variables: md.variables.iter().map(scalar_variable).collect(),
+        },
+        model_structure: ModelStructure {
+            outputs: Unknowns::of(md.outputs()),
+            initial_unknowns: Unknowns::of(md.initial_unknowns()),
+        },
+    };
+    let mut body = String::new();
+    let mut ser = quick_xml::se::Serializer::new(&mut body);
+    ser.indent(' ', 2);
+    root.serialize(ser)
+        .expect("the model description is always serializable");
+    format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::xs_double;
+
+    #[test]
+    fn doubles_read_back_bit_exact() {
+        for x in [
+            1.2272e-2,
+            8.4234e-3,
+            6.0e4,
+            2.0e-11,
+            1.0e9,
+            0.1,
+            1.0 / 3.0,
+            -0.0,
+            5e-324,
+            f64::MAX,
+        ] {
+            let s = xs_double(x);
+            assert_eq!(
+                s.parse::<f64>().unwrap().to_bits(),
+                x.to_bits(),
+                "{x} -> {s}"
+            );
+        }
+        assert_eq!(xs_double(2.0e-11), "2e-11");
+        assert_eq!(xs_double(60000.0), "60000");
+        assert_eq!(xs_double(f64::INFINITY), "INF");
+        assert_eq!(xs_double(f64::NEG_INFINITY), "-INF");
+        assert_eq!(xs_double(f64::NAN), "NaN");
+    }
+}
