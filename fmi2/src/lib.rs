@@ -55,3 +55,6 @@ macro_rules! export_model {
         }
     };
 }
+
+#[cfg(test)]
+mod tests;

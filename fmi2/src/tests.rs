@@ -1,0 +1,457 @@
+//! The framework's semantics, checked on a first-order lag `T y' = u - y`
+//! (exact solution known), through the safe `Component` face and through
+//! the exported C functions.
+#![allow(non_upper_case_globals)]
+
+use modeldesc::{Causality, DefaultExperiment, ModelDescription, Variable as V};
+
+use crate::instance::{Component, Instance};
+use crate::logger::Logger;
+use crate::model::{Experiment, Model, StepFailure};
+use crate::snapshot::{StateReader, StateWriter};
+use crate::state_machine::State;
+use crate::types::Status;
+use crate::values::{ScalarType, Values};
+
+mod vr {
+    pub const u: u32 = 0;
+    pub const y: u32 = 1;
+    pub const T: u32 = 2;
+    pub const y0: u32 = 3;
+    pub const on: u32 = 4;
+}
+
+struct Lag {
+    t: f64,
+    y: f64,
+}
+
+impl Model for Lag {
+    fn description() -> ModelDescription {
+        ModelDescription {
+            model_identifier: "Lag",
+            description: "first-order lag",
+            version: "1",
+            variables: vec![
+                V::input((vr::u, "u"), 0.0, "1", "input"),
+                V::output((vr::y, "y"), "1", "output"),
+                V::parameter((vr::T, "T"), 0.5, "s", "time constant")
+                    .positive()
+                    .tunable(),
+                V::parameter((vr::y0, "y0"), 0.0, "1", "initial output").range(-10.0, 10.0),
+                V::boolean((vr::on, "on"), Causality::Input, Some(true), "input on"),
+            ],
+            log_categories: crate::LOG_CATEGORIES,
+            default_experiment: DefaultExperiment {
+                start_time: 0.0,
+                stop_time: 1.0,
+                tolerance: 1e-6,
+                step_size: 0.1,
+            },
+            documentation: "",
+        }
+    }
+
+    fn new(values: &Values, _: &Experiment) -> Result<Self, String> {
+        let y = values.real(vr::y0);
+        if y > 5.0 {
+            return Err(format!("y0 = {y} must be <= 5 (cross-check)"));
+        }
+        Ok(Lag {
+            t: values.real(vr::T),
+            y,
+        })
+    }
+
+    fn retune(&mut self, values: &Values) -> Result<(), String> {
+        let t = values.real(vr::T);
+        if t > 100.0 {
+            return Err(format!("T = {t} must be <= 100 (cross-check)"));
+        }
+        self.t = t;
+        Ok(())
+    }
+
+    fn do_step(&mut self, values: &Values, _t: f64, h: f64) -> Result<(), StepFailure> {
+        let u = if values.boolean(vr::on) {
+            values.real(vr::u)
+        } else {
+            0.0
+        };
+        if u > 1e6 {
+            panic!("input too large for the test model");
+        }
+        self.y = u + (self.y - u) * (-h / self.t).exp();
+        Ok(())
+    }
+
+    fn outputs(&mut self, values: &mut Values) {
+        values.set(vr::y, self.y);
+    }
+
+    fn save(&self, w: &mut StateWriter) {
+        w.f64(self.y);
+    }
+
+    fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
+        self.y = r.f64()?;
+        Ok(())
+    }
+}
+
+crate::export_model!(Lag);
+
+fn instance() -> Instance<Lag> {
+    Instance::new(Logger::new(None, std::ptr::null_mut(), "lag", false))
+}
+
+fn running() -> Instance<Lag> {
+    let mut i = instance();
+    i.setup_experiment(None, 0.0, Some(1.0)).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    i
+}
+
+fn get(i: &mut Instance<Lag>, vr: u32) -> f64 {
+    let mut out = f64::NAN;
+    i.get(ScalarType::Real, &[vr], &mut |_, x| out = x).unwrap();
+    out
+}
+
+fn set(i: &mut Instance<Lag>, vr: u32, x: f64) -> Result<Status, String> {
+    i.set(ScalarType::Real, &[vr], &|_| x)
+        .map_err(|f| f.message)
+}
+
+#[test]
+fn steps_follow_the_exact_solution() {
+    let mut i = running();
+    set(&mut i, vr::u, 1.0).unwrap();
+    let mut t = 0.0;
+    for _ in 0..10 {
+        i.do_step(t, 0.1).unwrap();
+        t += 0.1;
+    }
+    let exact = 1.0 - (-1.0f64 / 0.5).exp();
+    assert!((get(&mut i, vr::y) - exact).abs() < 1e-12);
+}
+
+#[test]
+fn values_are_checked_and_refusals_change_nothing() {
+    let mut i = instance();
+    assert!(
+        set(&mut i, vr::T, 0.0)
+            .unwrap_err()
+            .contains("T = 0 is out of range: must be > 0")
+    );
+    assert!(
+        set(&mut i, vr::u, f64::NAN)
+            .unwrap_err()
+            .contains("not a finite number")
+    );
+    assert!(
+        set(&mut i, vr::y0, 11.0)
+            .unwrap_err()
+            .contains("must be in [-10, 10]")
+    );
+    assert!(
+        set(&mut i, vr::y, 1.0)
+            .unwrap_err()
+            .contains("it is an output")
+    );
+    assert!(
+        set(&mut i, 99, 1.0)
+            .unwrap_err()
+            .contains("unknown value reference 99")
+    );
+    let err = i.set(ScalarType::Integer, &[vr::u], &|_| 1.0).unwrap_err();
+    assert!(
+        err.message.contains("not a Integer variable"),
+        "{}",
+        err.message
+    );
+    // Atomic: one bad value in a batch stores none of them.
+    assert!(
+        i.set(ScalarType::Real, &[vr::u, vr::T], &|k| [0.3, -1.0][k])
+            .is_err()
+    );
+    i.enter_initialization_mode().unwrap();
+    assert_eq!(get(&mut i, vr::y), 0.0);
+    i.exit_initialization_mode().unwrap();
+    i.do_step(0.0, 0.5).unwrap();
+    assert_eq!(get(&mut i, vr::y), 0.0, "u stayed 0");
+}
+
+#[test]
+fn fixed_parameters_only_before_initialization_ends_tunable_ones_retune() {
+    let mut i = running();
+    assert!(
+        set(&mut i, vr::y0, 1.0)
+            .unwrap_err()
+            .contains("fixed parameter")
+    );
+    set(&mut i, vr::T, 0.25).unwrap();
+    assert!(
+        set(&mut i, vr::T, 200.0)
+            .unwrap_err()
+            .contains("cross-check")
+    );
+    set(&mut i, vr::u, 1.0).unwrap();
+    i.do_step(0.0, 0.25).unwrap();
+    let exact = 1.0 - (-1.0f64).exp(); // T = 0.25 kept after the refused retune
+    assert!((get(&mut i, vr::y) - exact).abs() < 1e-12);
+}
+
+#[test]
+fn inconsistent_parameters_are_refused_at_exit_and_can_be_fixed() {
+    let mut i = instance();
+    set(&mut i, vr::y0, 6.0).unwrap();
+    i.enter_initialization_mode().unwrap();
+    let e = i.exit_initialization_mode().unwrap_err();
+    assert!(e.message.contains("y0 = 6 must be <= 5"), "{}", e.message);
+    assert_eq!(i.state(), State::InitializationMode);
+    set(&mut i, vr::y0, 2.0).unwrap();
+    i.exit_initialization_mode().unwrap();
+    assert_eq!(get(&mut i, vr::y), 2.0);
+}
+
+#[test]
+fn step_arguments_are_checked() {
+    let mut i = running();
+    for h in [0.0, -0.1, f64::NAN, f64::INFINITY] {
+        assert!(
+            i.do_step(0.0, h)
+                .unwrap_err()
+                .message
+                .contains("communicationStepSize")
+        );
+    }
+    assert!(
+        i.do_step(0.1, 0.1)
+            .unwrap_err()
+            .message
+            .contains("does not match the FMU's time 0")
+    );
+    i.do_step(1e-12, 0.5).unwrap(); // rounding is tolerated
+    assert!(
+        i.do_step(0.5, 0.6)
+            .unwrap_err()
+            .message
+            .contains("pass stopTime")
+    );
+    i.do_step(0.5, 0.5).unwrap();
+    assert_eq!(i.state(), State::StepComplete);
+}
+
+#[test]
+fn reset_restores_start_values_and_time() {
+    let mut i = running();
+    set(&mut i, vr::u, 1.0).unwrap();
+    i.do_step(0.0, 0.5).unwrap();
+    i.reset().unwrap();
+    assert_eq!(i.state(), State::Instantiated);
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    assert_eq!(get(&mut i, vr::y), 0.0);
+    assert_eq!(i.time(), 0.0);
+}
+
+#[test]
+fn fmu_state_restores_everything_and_refuses_foreign_bytes() {
+    let mut i = running();
+    set(&mut i, vr::u, 1.0).unwrap();
+    i.do_step(0.0, 0.2).unwrap();
+    let saved = i.save_state().unwrap();
+    i.do_step(0.2, 0.3).unwrap();
+    let y_then = get(&mut i, vr::y);
+    set(&mut i, vr::u, -3.0).unwrap();
+    i.restore_state(&saved).unwrap();
+    assert_eq!(i.time(), 0.2);
+    i.do_step(0.2, 0.3).unwrap();
+    assert_eq!(get(&mut i, vr::y).to_bits(), y_then.to_bits());
+    let mut bad = saved.clone();
+    bad[20] ^= 4;
+    assert!(i.restore_state(&bad).is_err());
+    assert!(i.restore_state(&saved[..10]).is_err());
+    assert_eq!(
+        get(&mut i, vr::y).to_bits(),
+        y_then.to_bits(),
+        "refused restore changed nothing"
+    );
+}
+
+/// The C boundary: NULL arguments, illegal call sequence and panics.
+mod c_abi {
+    use std::ffi::CString;
+    use std::ptr;
+
+    use crate::ffi::*;
+    use crate::types::*;
+
+    use super::{Lag, vr};
+    use crate::Model;
+
+    fn instantiate() -> fmi2Component {
+        let guid = CString::new(Lag::description().guid()).unwrap();
+        let functions = fmi2CallbackFunctions {
+            logger: None,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: ptr::null_mut(),
+        };
+        unsafe {
+            fmi2Instantiate(
+                c"lag".as_ptr(),
+                FMI2_CO_SIMULATION,
+                guid.as_ptr(),
+                ptr::null(),
+                &functions,
+                0,
+                0,
+            )
+        }
+    }
+
+    #[test]
+    fn wrong_guid_or_type_gives_null() {
+        let functions = fmi2CallbackFunctions {
+            logger: None,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: ptr::null_mut(),
+        };
+        let c = unsafe {
+            fmi2Instantiate(
+                c"x".as_ptr(),
+                FMI2_CO_SIMULATION,
+                c"{0}".as_ptr(),
+                ptr::null(),
+                &functions,
+                0,
+                0,
+            )
+        };
+        assert!(c.is_null());
+        let guid = CString::new(Lag::description().guid()).unwrap();
+        let c = unsafe {
+            fmi2Instantiate(
+                c"x".as_ptr(),
+                FMI2_MODEL_EXCHANGE,
+                guid.as_ptr(),
+                ptr::null(),
+                &functions,
+                0,
+                0,
+            )
+        };
+        assert!(c.is_null());
+        let c = unsafe {
+            fmi2Instantiate(
+                c"x".as_ptr(),
+                FMI2_CO_SIMULATION,
+                guid.as_ptr(),
+                ptr::null(),
+                ptr::null(),
+                0,
+                0,
+            )
+        };
+        assert!(c.is_null());
+    }
+
+    #[test]
+    fn null_pointers_and_wrong_state_are_errors_not_crashes() {
+        unsafe {
+            assert_eq!(fmi2DoStep(ptr::null_mut(), 0.0, 0.1, 0), 3);
+            let c = instantiate();
+            assert!(!c.is_null());
+            assert_eq!(
+                fmi2DoStep(c, 0.0, 0.1, 0),
+                3,
+                "doStep before initialization"
+            );
+            assert_eq!(fmi2ExitInitializationMode(c), 3, "exit before enter");
+            assert_eq!(fmi2SetReal(c, ptr::null(), 1, ptr::null()), 3);
+            assert_eq!(
+                fmi2SetReal(c, ptr::null(), 0, ptr::null()),
+                0,
+                "n = 0 with NULL is fine"
+            );
+            assert_eq!(fmi2EnterInitializationMode(c), 0);
+            assert_eq!(fmi2ExitInitializationMode(c), 0);
+            let mut y = 0.0;
+            assert_eq!(fmi2GetReal(c, &vr::y, 1, ptr::null_mut()), 3);
+            assert_eq!(fmi2GetReal(c, &vr::y, 1, &mut y), 0);
+            assert_eq!(fmi2GetFMUstate(c, ptr::null_mut()), 3);
+            assert_eq!(fmi2SetFMUstate(c, ptr::null_mut()), 3);
+            assert_eq!(fmi2CancelStep(c), 3);
+            assert_eq!(
+                fmi2GetDirectionalDerivative(
+                    c,
+                    ptr::null(),
+                    0,
+                    ptr::null(),
+                    0,
+                    ptr::null(),
+                    ptr::null_mut()
+                ),
+                3
+            );
+            assert_eq!(fmi2DoStep(c, 0.0, 0.1, 0), 0, "still usable");
+            fmi2FreeInstance(c);
+            fmi2FreeInstance(ptr::null_mut());
+        }
+    }
+
+    #[test]
+    fn a_panic_in_the_model_becomes_fatal_and_the_instance_can_be_freed() {
+        unsafe {
+            let c = instantiate();
+            fmi2EnterInitializationMode(c);
+            fmi2ExitInitializationMode(c);
+            assert_eq!(fmi2SetReal(c, &vr::u, 1, &1e7), 0);
+            assert_eq!(fmi2DoStep(c, 0.0, 0.1, 0), 4);
+            assert_eq!(fmi2DoStep(c, 0.0, 0.1, 0), 4, "fatal stays fatal");
+            fmi2FreeInstance(c);
+        }
+    }
+
+    #[test]
+    fn fmu_state_through_the_c_functions() {
+        unsafe {
+            let c = instantiate();
+            fmi2EnterInitializationMode(c);
+            fmi2ExitInitializationMode(c);
+            fmi2SetReal(c, &vr::u, 1, &1.0);
+            let mut s: fmi2FMUstate = ptr::null_mut();
+            assert_eq!(fmi2GetFMUstate(c, &mut s), 0);
+            let mut n = 0usize;
+            assert_eq!(fmi2SerializedFMUstateSize(c, s, &mut n), 0);
+            let mut buf = vec![0 as fmi2Byte; n];
+            assert_eq!(
+                fmi2SerializeFMUstate(c, s, buf.as_mut_ptr(), n - 1),
+                3,
+                "buffer too small"
+            );
+            assert_eq!(fmi2SerializeFMUstate(c, s, buf.as_mut_ptr(), n), 0);
+            let mut s2: fmi2FMUstate = ptr::null_mut();
+            assert_eq!(fmi2DeSerializeFMUstate(c, buf.as_ptr(), n, &mut s2), 0);
+            buf[n / 2] ^= 1;
+            let mut s3: fmi2FMUstate = ptr::null_mut();
+            assert_eq!(fmi2DeSerializeFMUstate(c, buf.as_ptr(), n, &mut s3), 3);
+            assert!(s3.is_null());
+            assert_eq!(fmi2DoStep(c, 0.0, 0.1, 0), 0);
+            assert_eq!(fmi2SetFMUstate(c, s2), 0);
+            let mut t = -1.0;
+            assert_eq!(fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, &mut t), 0);
+            assert_eq!(t, 0.0);
+            assert_eq!(fmi2FreeFMUstate(c, &mut s), 0);
+            assert!(s.is_null());
+            assert_eq!(fmi2FreeFMUstate(c, &mut s2), 0);
+            fmi2FreeInstance(c);
+        }
+    }
+}
