@@ -88,7 +88,14 @@ unsafe fn boundary(
         return Status::Error.code();
     }
     match catch_unwind(AssertUnwindSafe(|| f(&mut *inner))) {
-        Ok(Ok(status)) => status.code(),
+        Ok(Ok(status)) => {
+            if inner.logger().wants(Status::Ok) {
+                inner
+                    .logger()
+                    .log(Status::Ok, &format!("{function}: {status:?}"));
+            }
+            status.code()
+        }
         Ok(Err(Failure { status, message })) => {
             inner
                 .logger()

@@ -78,13 +78,16 @@ impl Logger {
         Ok(())
     }
 
-    fn wants(&self, status: Status) -> bool {
+    /// Whether a message of this status would reach the callback.
+    pub fn wants(&self, status: Status) -> bool {
         let category = status.category();
         let enabled = |name: &str| {
             (LOG_CATEGORIES.iter().zip(self.enabled)).any(|((n, _), on)| *n == name && on)
         };
         // Problems are always reported; the rest only when debug logging asks for it.
-        status >= Status::Warning || (self.logging_on && (enabled(category) || enabled("logAll")))
+        self.callback.is_some()
+            && (status >= Status::Warning
+                || (self.logging_on && (enabled(category) || enabled("logAll"))))
     }
 
     pub fn log(&self, status: Status, message: &str) {

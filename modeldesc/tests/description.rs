@@ -1,0 +1,87 @@
+//! The model description's XML, structure, GUID and package, on a small
+//! description with every kind of variable.
+
+use modeldesc::package::fmu_bytes;
+use modeldesc::{Causality, DefaultExperiment, ModelDescription, Variable as V};
+
+const MODES: &[(&str, &str)] = &[("slow", "the slow one"), ("fast", "the fast one")];
+
+fn description() -> ModelDescription {
+    ModelDescription {
+        model_identifier: "Probe",
+        description: "a probe <with> & \"specials\"",
+        version: "1.0",
+        variables: vec![
+            V::input((0, "u"), 0.0, "1", "input"),
+            V::output((1, "p"), "Pa", "pressure").display("MPa"),
+            V::parameter((2, "k"), 1.2272e-2, "m2", "area").positive(),
+            V::parameter((3, "m"), 6.0e4, "kg", "mass").positive().tunable(),
+            V::enumeration((4, "mode"), "Mode", MODES, 2, "mode"),
+            V::boolean((5, "hit"), Causality::Output, None, "hit"),
+            V::integer((6, "n"), Causality::Output, None, "count"),
+        ],
+        log_categories: &[("logAll", "everything")],
+        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 10.0, tolerance: 1e-6, step_size: 1e-3 },
+        documentation: "<p>doc</p>",
+    }
+}
+
+#[test]
+fn structure_is_derived_from_the_variables() {
+    let md = description();
+    assert!(md.problems().is_empty(), "{:?}", md.problems());
+    assert_eq!(md.outputs(), vec![2, 6, 7]);
+    assert_eq!(md.initial_unknowns(), vec![2, 6, 7]);
+    let units: Vec<_> = md.units().iter().map(|u| u.name).collect();
+    assert_eq!(units, ["m2", "Pa", "kg"]);
+}
+
+#[test]
+fn xml_has_the_schema_order_and_no_empty_attributes() {
+    let xml = description().to_xml();
+    assert!(xml.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription fmiVersion=\"2.0\""));
+    let order = ["<CoSimulation", "<UnitDefinitions", "<TypeDefinitions", "<LogCategories", "<DefaultExperiment", "<ModelVariables", "<ModelStructure"];
+    let at: Vec<_> = order.iter().map(|e| xml.find(e).unwrap_or_else(|| panic!("{e} missing"))).collect();
+    assert!(at.windows(2).all(|w| w[0] < w[1]), "{at:?}");
+    assert!(!xml.contains("=\"\""), "an empty attribute was written");
+    assert!(xml.contains("description=\"a probe &lt;with&gt; &amp; &quot;specials&quot;\""));
+    assert!(xml.contains("<Real unit=\"m2\" start=\"0.012272\" min=\"0\"/>"));
+    assert!(xml.contains("<Enumeration declaredType=\"Mode\" start=\"2\" min=\"1\" max=\"2\"/>"));
+    assert!(xml.contains("<Item name=\"fast\" value=\"2\" description=\"the fast one\"/>"));
+    assert!(xml.contains("variability=\"tunable\""));
+    assert!(xml.contains("<DisplayUnit name=\"MPa\" factor=\"1e-6\"/>"));
+    assert!(xml.contains("<Outputs>\n      <Unknown index=\"2\"/>"));
+}
+
+#[test]
+fn guid_is_a_hash_of_the_content() {
+    let a = description();
+    let mut b = description();
+    assert_eq!(a.guid(), b.guid());
+    assert!(a.to_xml().contains(&format!("guid=\"{}\"", a.guid())));
+    b.variables[2].start = Some(1.0);
+    assert_ne!(a.guid(), b.guid());
+}
+
+#[test]
+fn problems_are_found() {
+    let mut md = description();
+    md.variables.push(V::output((1, "p"), "furlong", "bad"));
+    let p = md.problems().join("\n");
+    assert!(p.contains("duplicate variable name p"), "{p}");
+    assert!(p.contains("share value reference 1"), "{p}");
+    assert!(p.contains("unit furlong is not defined"), "{p}");
+}
+
+#[test]
+fn the_package_is_reproducible_and_complete() {
+    let md = description();
+    let a = fmu_bytes(&md, b"\x7fELF binary").unwrap();
+    let b = fmu_bytes(&md, b"\x7fELF binary").unwrap();
+    assert_eq!(a, b, "same input, same bytes");
+    let text = String::from_utf8_lossy(&a);
+    for name in ["modelDescription.xml", "binaries/linux64/Probe.so", "documentation/index.html"] {
+        assert!(text.contains(name), "{name} missing");
+    }
+    assert_ne!(a, fmu_bytes(&md, b"\x7fELF other").unwrap());
+}
