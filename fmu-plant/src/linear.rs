@@ -61,12 +61,25 @@ pub struct Zoh {
 }
 
 impl Zoh {
-    /// exp([[A, B], [0, 0]] h) = [[Ad, Bd], [0, I]].
+    /// exp([[A, B], [0, 0]] h) = [[Ad, Bd], [0, I]], computed with the
+    /// pressures in MPa (the similarity S⁻¹ M S, S = diag(1, 1, 1, 1, 1e6,
+    /// 1e6, 1, …)): in SI units M spans ~1e-2…1e10 and the Padé
+    /// approximation of `exp` loses about six digits (1e-6 relative error
+    /// in the outputs at h = 10 ms); scaled, it is exact to ~1e-12.
     pub fn new(ss: &StateSpace, h: f64) -> Self {
+        const PRESSURE_SCALE: f64 = 1e6;
+        let s = |i: usize| {
+            if i == 4 || i == 5 {
+                PRESSURE_SCALE
+            } else {
+                1.0
+            }
+        };
         let mut m = SMatrix::<f64, 10, 10>::zeros();
         m.fixed_view_mut::<8, 8>(0, 0).copy_from(&(ss.a * h));
         m.fixed_view_mut::<8, 2>(0, 8).copy_from(&(ss.b * h));
-        let e = m.exp();
+        let scaled = SMatrix::<f64, 10, 10>::from_fn(|i, j| m[(i, j)] * s(j) / s(i)).exp();
+        let e = SMatrix::<f64, 10, 10>::from_fn(|i, j| scaled[(i, j)] * s(i) / s(j));
         Zoh {
             h,
             ad: e.fixed_view::<8, 8>(0, 0).into(),
