@@ -134,6 +134,116 @@
  */
 #define CranePlant_vr_xp0 63
 
+/**
+ * Contact force of the obstacle on the load (N), >= 0.
+ */
+#define CranePlant_vr_f_contact 19
+
+/**
+ * End-stop force on the piston (N), +x positive.
+ */
+#define CranePlant_vr_f_stop 20
+
+/**
+ * Integer: internal integrator steps of the last doStep.
+ */
+#define CranePlant_vr_n_steps 21
+
+/**
+ * Enumeration: 1 = linear, 2 = nonlinear.
+ */
+#define CranePlant_vr_model 100
+
+/**
+ * Supply pressure (Pa, absolute).
+ */
+#define CranePlant_vr_ps 101
+
+/**
+ * Tank pressure (Pa, absolute).
+ */
+#define CranePlant_vr_pt 102
+
+/**
+ * Dead volume of chamber 1 (m3).
+ */
+#define CranePlant_vr_V01 103
+
+/**
+ * Dead volume of chamber 2 (m3).
+ */
+#define CranePlant_vr_V02 104
+
+/**
+ * Static load force on the load mass, gravity of boom and load (N).
+ */
+#define CranePlant_vr_F0 105
+
+/**
+ * Spool overlap (dead band), fraction of the spool's range (1).
+ */
+#define CranePlant_vr_overlap 106
+
+/**
+ * Regularization pressure of the orifice law near dp = 0 (Pa).
+ */
+#define CranePlant_vr_dp_reg 107
+
+/**
+ * Largest pump flow (m3/s).
+ */
+#define CranePlant_vr_q_pump 108
+
+/**
+ * End-stop stiffness (N/m).
+ */
+#define CranePlant_vr_k_stop 109
+
+/**
+ * End-stop damping (N.s/m).
+ */
+#define CranePlant_vr_d_stop 110
+
+/**
+ * Boolean: obstacle under the load present.
+ */
+#define CranePlant_vr_obstacle 111
+
+/**
+ * Load position at which the obstacle is touched (m).
+ */
+#define CranePlant_vr_x_obstacle 112
+
+/**
+ * Obstacle stiffness (N/m).
+ */
+#define CranePlant_vr_k_obstacle 113
+
+/**
+ * Obstacle damping (N.s/m).
+ */
+#define CranePlant_vr_d_obstacle 114
+
+/**
+ * Standard deviation of the noise on xp (m).
+ */
+#define CranePlant_vr_sigma_xp 115
+
+/**
+ * Standard deviation of the noise on pLe (Pa).
+ */
+#define CranePlant_vr_sigma_pLe 116
+
+/**
+ * Standard deviation of the noise on aL (m/s2).
+ */
+#define CranePlant_vr_sigma_aL 117
+
+/**
+ * Integer: seed of the sensor noise.
+ */
+#define CranePlant_vr_seed 118
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus

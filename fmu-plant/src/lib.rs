@@ -2,7 +2,9 @@
 //! (Gunnarsson & Krus, report §2), as an FMI 2.0 co-simulation model.
 //! The physics knows no FFI; `fmi2` supplies the C ABI.
 
+pub mod integrator;
 pub mod linear;
+pub mod nonlinear;
 pub mod parameters;
 mod variables;
 pub mod vr;
@@ -10,12 +12,22 @@ pub mod vr;
 use fmi2::{Experiment, Model, StateReader, StateWriter, StepFailure, Values};
 use modeldesc::{DefaultExperiment, ModelDescription};
 
+use crate::integrator::IntegrationError;
 use crate::linear::LinearPlant;
+use crate::nonlinear::NonlinearPlant;
+use crate::nonlinear::parameters::NonlinearParameters;
 use crate::parameters::Parameters;
 
-pub struct CranePlant {
-    plant: LinearPlant,
+/// The variant the `model` parameter selects (one per instance, so the
+/// variants' size difference does not matter).
+#[allow(clippy::large_enum_variant)]
+pub enum CranePlant {
+    Linear(LinearPlant),
+    Nonlinear(NonlinearPlant),
 }
+
+/// Value of the `model` enumeration for the nonlinear variant.
+const NONLINEAR: i32 = 2;
 
 impl Model for CranePlant {
     fn description() -> ModelDescription {
@@ -36,55 +48,111 @@ impl Model for CranePlant {
         }
     }
 
-    fn new(values: &Values, _: &Experiment) -> Result<Self, String> {
-        Ok(CranePlant {
-            plant: LinearPlant::new(&Parameters::from_values(values)?),
-        })
+    fn new(values: &Values, experiment: &Experiment) -> Result<Self, String> {
+        if values.integer(vr::model) == NONLINEAR {
+            Ok(CranePlant::Nonlinear(NonlinearPlant::new(
+                &NonlinearParameters::from_values(values)?,
+                values.real(vr::f),
+                experiment.tolerance,
+            )))
+        } else {
+            Ok(CranePlant::Linear(LinearPlant::new(
+                &Parameters::from_values(values)?,
+            )))
+        }
     }
 
     fn retune(&mut self, values: &Values) -> Result<(), String> {
-        self.plant.retune(&Parameters::from_values(values)?);
+        match self {
+            CranePlant::Linear(p) => p.retune(&Parameters::from_values(values)?),
+            CranePlant::Nonlinear(p) => p.retune(&NonlinearParameters::from_values(values)?),
+        }
         Ok(())
     }
 
-    fn do_step(&mut self, values: &Values, _t: f64, h: f64) -> Result<(), StepFailure> {
-        self.plant.step(values.real(vr::u), values.real(vr::f), h);
+    fn do_step(&mut self, values: &Values, t: f64, h: f64) -> Result<(), StepFailure> {
+        let (u, f) = (values.real(vr::u), values.real(vr::f));
+        match self {
+            CranePlant::Linear(p) => p.step(u, f, h),
+            CranePlant::Nonlinear(p) => p.step(u, f, t, h).map_err(|e| match e {
+                IntegrationError::NotFinite { .. } => StepFailure::Error(e.to_string()),
+                _ => StepFailure::Discard(e.to_string()),
+            })?,
+        }
         Ok(())
     }
 
     fn outputs(&mut self, values: &mut Values) {
-        let x = self.plant.x;
-        let y = self.plant.measurements(values.real(vr::f));
-        for (r, value) in [
-            (vr::xp, y[0]),
-            (vr::pLe, y[1]),
-            (vr::aL, y[2]),
-            (vr::xL, x[2]),
-            (vr::vp, x[1]),
-            (vr::vL, x[3]),
-            (vr::p1, x[4]),
-            (vr::p2, x[5]),
-            (vr::xv, x[6]),
-        ] {
+        let f = values.real(vr::f);
+        let out = match self {
+            CranePlant::Linear(p) => {
+                let (x, y) = (p.x, p.measurements(f));
+                [
+                    y[0], y[1], y[2], x[2], x[1], x[3], x[4], x[5], x[6], 0.0, 0.0, 0.0,
+                ]
+            }
+            CranePlant::Nonlinear(p) => {
+                use nonlinear::ix;
+                let (y, fc) = p.measurements(f);
+                let s = &p.s;
+                [
+                    y[0],
+                    y[1],
+                    y[2],
+                    s[ix::XP] + s[ix::DL],
+                    s[ix::VP],
+                    s[ix::VL],
+                    s[ix::P1],
+                    s[ix::P2],
+                    nonlinear::valve::Valve::saturated(s[ix::XV]),
+                    fc.contact,
+                    fc.stop,
+                    p.n_steps as f64,
+                ]
+            }
+        };
+        let refs = [
+            vr::xp,
+            vr::pLe,
+            vr::aL,
+            vr::xL,
+            vr::vp,
+            vr::vL,
+            vr::p1,
+            vr::p2,
+            vr::xv,
+            vr::f_contact,
+            vr::f_stop,
+            vr::n_steps,
+        ];
+        for (r, value) in refs.into_iter().zip(out) {
             values.set(r, value);
         }
     }
 
     fn save(&self, w: &mut StateWriter) {
-        w.f64s(self.plant.x.as_slice());
+        match self {
+            CranePlant::Linear(p) => w.f64s(p.x.as_slice()),
+            CranePlant::Nonlinear(p) => w.f64s(&p.save()),
+        }
     }
 
     fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
         let x = r.f64s()?;
-        if x.len() != self.plant.x.len() {
-            return Err(format!(
-                "CranePlant state has {} entries, expected {}",
-                x.len(),
-                self.plant.x.len()
-            ));
+        match self {
+            CranePlant::Linear(p) => {
+                if x.len() != p.x.len() {
+                    return Err(format!(
+                        "CranePlant state has {} entries, expected {}",
+                        x.len(),
+                        p.x.len()
+                    ));
+                }
+                p.x.copy_from_slice(&x);
+                Ok(())
+            }
+            CranePlant::Nonlinear(p) => p.load(&x),
         }
-        self.plant.x.copy_from_slice(&x);
-        Ok(())
     }
 }
 
@@ -111,7 +179,7 @@ mod tests {
     fn description_is_sound() {
         let md = CranePlant::description();
         assert_eq!(md.problems(), Vec::<String>::new());
-        assert_eq!(md.outputs().len(), 9);
+        assert_eq!(md.outputs().len(), 12);
         assert_eq!(md.initial_unknowns(), md.outputs());
     }
 }

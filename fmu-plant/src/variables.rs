@@ -1,7 +1,7 @@
 //! The variable table of CranePlant: the one place each variable is
 //! described. The XML, the run-time checks and the header derive from it.
 
-use modeldesc::{Variable as V, vr};
+use modeldesc::{Causality, Variable as V, vr};
 
 use crate::vr;
 
@@ -33,16 +33,38 @@ pub fn variables() -> Vec<V> {
         V::output(
             vr!(p1),
             "Pa",
-            "Chamber 1 pressure (linear model: deviation from the operating point)",
+            "Chamber 1 pressure (linear model: deviation from the operating point; nonlinear: absolute)",
         )
         .display("MPa"),
         V::output(
             vr!(p2),
             "Pa",
-            "Chamber 2 pressure (linear model: deviation from the operating point)",
+            "Chamber 2 pressure (linear model: deviation from the operating point; nonlinear: absolute)",
         )
         .display("MPa"),
-        V::output(vr!(xv), "1", "Valve spool position, normalized"),
+        V::output(
+            vr!(xv),
+            "1",
+            "Valve spool position, normalized (nonlinear: saturated, |xv| <= 1)",
+        ),
+        V::output(
+            vr!(f_contact),
+            "N",
+            "Nonlinear: contact force of the obstacle on the load (>= 0; 0 in the linear model)",
+        )
+        .display("kN"),
+        V::output(
+            vr!(f_stop),
+            "N",
+            "Nonlinear: end-stop force on the piston, +x positive (0 in the linear model)",
+        )
+        .display("kN"),
+        V::integer(
+            vr!(n_steps),
+            Causality::Output,
+            None,
+            "Nonlinear: accepted integrator steps in the last doStep (0 in the linear model)",
+        ),
         V::parameter(
             vr!(A1),
             1.2272e-2,
@@ -99,5 +121,125 @@ pub fn variables() -> Vec<V> {
         V::parameter(vr!(xp0), 0.4, "m", "Initial piston position, 0 <= xp0 <= l")
             .non_negative()
             .display("mm"),
+        V::enumeration(
+            vr!(model),
+            "CranePlant.Variant",
+            &[
+                ("linear", "Linear 8-state model of report 2.2, exact ZOH (12)-(21)"),
+                (
+                    "nonlinear",
+                    "Nonlinear plant of MODEL.md 1.5: orifice valve, dead band, end stops, obstacle",
+                ),
+            ],
+            1,
+            "Which plant: linear (deviation pressures) or nonlinear (absolute pressures)",
+        ),
+        V::parameter(vr!(ps), 25e6, "Pa", "Nonlinear: supply pressure, absolute")
+            .positive()
+            .display("MPa"),
+        V::parameter(vr!(pt), 0.0, "Pa", "Nonlinear: tank pressure, absolute; pt < ps")
+            .non_negative()
+            .display("MPa"),
+        V::parameter(
+            vr!(V01),
+            1e-4,
+            "m3",
+            "Nonlinear: dead volume of chamber 1, V1 = V01 + A1 xP",
+        )
+        .positive()
+        .display("l"),
+        V::parameter(
+            vr!(V02),
+            1e-4,
+            "m3",
+            "Nonlinear: dead volume of chamber 2, V2 = V02 + A2 (l - xP)",
+        )
+        .positive()
+        .display("l"),
+        V::parameter(
+            vr!(F0),
+            48107.5,
+            "N",
+            "Nonlinear: static load on the load mass (gravity of boom and load), toward -x; \
+             default (A1 - A2)(ps + pt)/2, the valve's leakage equilibrium",
+        )
+        .display("kN"),
+        V::parameter(
+            vr!(overlap),
+            0.05,
+            "1",
+            "Nonlinear: spool overlap (dead band), fraction of the spool's range",
+        )
+        .range(0.0, 0.9),
+        V::parameter(
+            vr!(dp_reg),
+            1e5,
+            "Pa",
+            "Nonlinear: regularization pressure of the orifice law (7) near dp = 0",
+        )
+        .positive()
+        .display("MPa"),
+        V::parameter(
+            vr!(q_pump),
+            2.0e-3,
+            "m3/s",
+            "Nonlinear: largest pump flow; supply flow demanded beyond it is not delivered",
+        )
+        .positive()
+        .display("l/min"),
+        V::parameter(vr!(k_stop), 1e9, "N/m", "Nonlinear: end-stop stiffness at xP = 0 and xP = l")
+            .positive(),
+        V::parameter(vr!(d_stop), 1e6, "N.s/m", "Nonlinear: end-stop damping").non_negative(),
+        V::boolean(
+            vr!(obstacle),
+            Causality::Parameter,
+            Some(false),
+            "Nonlinear: an obstacle under the load at xL = x_obstacle",
+        ),
+        V::parameter(
+            vr!(x_obstacle),
+            0.3,
+            "m",
+            "Nonlinear: load position xL below which the obstacle is in contact",
+        )
+        .display("mm"),
+        V::parameter(
+            vr!(k_obstacle),
+            4.81075e6,
+            "N/m",
+            "Nonlinear: obstacle stiffness; default F0/1 cm (the default load deforms it 1 cm)",
+        )
+        .positive(),
+        V::parameter(vr!(d_obstacle), 3.2e5, "N.s/m", "Nonlinear: obstacle damping")
+            .non_negative(),
+        V::parameter(
+            vr!(sigma_xp),
+            0.0,
+            "m",
+            "Nonlinear: standard deviation of white noise on xp (0: none)",
+        )
+        .non_negative()
+        .display("mm"),
+        V::parameter(
+            vr!(sigma_pLe),
+            0.0,
+            "Pa",
+            "Nonlinear: standard deviation of white noise on pLe (0: none)",
+        )
+        .non_negative()
+        .display("MPa"),
+        V::parameter(
+            vr!(sigma_aL),
+            0.0,
+            "m/s2",
+            "Nonlinear: standard deviation of white noise on aL (0: none)",
+        )
+        .non_negative(),
+        V::integer(
+            vr!(seed),
+            Causality::Parameter,
+            Some(1),
+            "Nonlinear: seed of the sensor noise; the same seed gives the same sequence",
+        ),
     ]
 }

@@ -58,3 +58,51 @@ pub const wv: u32 = 61;
 pub const zv: u32 = 62;
 /// Initial piston position (m).
 pub const xp0: u32 = 63;
+
+// Outputs of the nonlinear variant (0 in the linear one)
+/// Contact force of the obstacle on the load (N), >= 0.
+pub const f_contact: u32 = 19;
+/// End-stop force on the piston (N), +x positive.
+pub const f_stop: u32 = 20;
+/// Integer: internal integrator steps of the last doStep.
+pub const n_steps: u32 = 21;
+
+// Variant and the nonlinear variant's parameters (MODEL.md §1.5)
+/// Enumeration: 1 = linear, 2 = nonlinear.
+pub const model: u32 = 100;
+/// Supply pressure (Pa, absolute).
+pub const ps: u32 = 101;
+/// Tank pressure (Pa, absolute).
+pub const pt: u32 = 102;
+/// Dead volume of chamber 1 (m3).
+pub const V01: u32 = 103;
+/// Dead volume of chamber 2 (m3).
+pub const V02: u32 = 104;
+/// Static load force on the load mass, gravity of boom and load (N).
+pub const F0: u32 = 105;
+/// Spool overlap (dead band), fraction of the spool's range (1).
+pub const overlap: u32 = 106;
+/// Regularization pressure of the orifice law near dp = 0 (Pa).
+pub const dp_reg: u32 = 107;
+/// Largest pump flow (m3/s).
+pub const q_pump: u32 = 108;
+/// End-stop stiffness (N/m).
+pub const k_stop: u32 = 109;
+/// End-stop damping (N.s/m).
+pub const d_stop: u32 = 110;
+/// Boolean: obstacle under the load present.
+pub const obstacle: u32 = 111;
+/// Load position at which the obstacle is touched (m).
+pub const x_obstacle: u32 = 112;
+/// Obstacle stiffness (N/m).
+pub const k_obstacle: u32 = 113;
+/// Obstacle damping (N.s/m).
+pub const d_obstacle: u32 = 114;
+/// Standard deviation of the noise on xp (m).
+pub const sigma_xp: u32 = 115;
+/// Standard deviation of the noise on pLe (Pa).
+pub const sigma_pLe: u32 = 116;
+/// Standard deviation of the noise on aL (m/s2).
+pub const sigma_aL: u32 = 117;
+/// Integer: seed of the sensor noise.
+pub const seed: u32 = 118;

@@ -76,6 +76,14 @@ pub const UNITS: &[Unit] = &[
         }],
     },
     Unit {
+        name: "m3",
+        base: b(0, 3, 0, 0),
+        display: &[DisplayUnit {
+            name: "l",
+            factor: 1e3,
+        }],
+    },
+    Unit {
         name: "m3/s",
         base: b(0, 3, -1, 0),
         display: LPM,

@@ -1,0 +1,365 @@
+//! The nonlinear plant (MODEL.md §1.5): the boom cylinder of report §2.1
+//! with absolute pressures, the four-edge orifice valve (7) with overlap,
+//! saturation, leakage and pump saturation, chamber volumes that change with
+//! the piston, end stops, a static load, an obstacle under the load and
+//! optional sensor noise. Integrated by Dormand–Prince 5(4) with error control.
+
+pub mod contact;
+pub mod noise;
+pub mod parameters;
+pub mod valve;
+
+use crate::integrator::{DormandPrince, IntegrationError, System};
+use contact::{Contact, end_stop_force};
+use noise::Noise;
+use parameters::NonlinearParameters;
+use valve::Valve;
+
+/// Number of states.
+pub const N: usize = 8;
+
+/// Internal state s = (xP, ẋP, xL − xP, ẋL, p1, p2, xV, ẋV). The spring
+/// deflection xL − xP is a state instead of xL so the error control sees it
+/// at its own (millimetre) scale: the load acceleration (18) depends on it.
+pub type State = [f64; N];
+
+/// Index of each state.
+pub mod ix {
+    pub const XP: usize = 0;
+    pub const VP: usize = 1;
+    pub const DL: usize = 2;
+    pub const VL: usize = 3;
+    pub const P1: usize = 4;
+    pub const P2: usize = 5;
+    pub const XV: usize = 6;
+    pub const VV: usize = 7;
+}
+
+/// The constants of the right-hand side, derived from the parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dynamics {
+    pub a1: f64,
+    pub a2: f64,
+    pub l: f64,
+    pub beta: f64,
+    pub m1: f64,
+    pub m2: f64,
+    pub k: f64,
+    pub b: f64,
+    pub bp: f64,
+    pub wv: f64,
+    pub zv: f64,
+    pub v01: f64,
+    pub v02: f64,
+    pub f0: f64,
+    pub valve: Valve,
+    pub stop: Contact,
+    pub obstacle: Option<(f64, Contact)>,
+}
+
+/// Everything the right-hand side computes besides the derivative.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Forces {
+    /// End-stop force on the piston (N, +x positive).
+    pub stop: f64,
+    /// Obstacle contact force on the load (N, >= 0, pushes toward +x).
+    pub contact: f64,
+}
+
+impl Dynamics {
+    pub fn new(p: &NonlinearParameters) -> Self {
+        let b = &p.base;
+        Dynamics {
+            a1: b.a1,
+            a2: b.a2,
+            l: b.l,
+            beta: b.beta,
+            m1: b.m1,
+            m2: b.m2,
+            k: b.k,
+            b: b.b,
+            bp: b.bp,
+            wv: b.wv,
+            zv: b.zv,
+            v01: p.v01,
+            v02: p.v02,
+            f0: p.f0,
+            valve: Valve::new(p.ps, p.pt, b.kq, b.kc, p.overlap, p.dp_reg, p.q_pump),
+            stop: Contact {
+                k: p.k_stop,
+                d: p.d_stop,
+            },
+            obstacle: p.obstacle.then_some((
+                p.x_obstacle,
+                Contact {
+                    k: p.k_obstacle,
+                    d: p.d_obstacle,
+                },
+            )),
+        }
+    }
+
+    /// The contact forces at state `s`.
+    pub fn forces(&self, s: &State) -> Forces {
+        let xl = s[ix::XP] + s[ix::DL];
+        Forces {
+            stop: end_stop_force(&self.stop, self.l, s[ix::XP], s[ix::VP]),
+            contact: self
+                .obstacle
+                .map_or(0.0, |(x0, c)| c.force(x0 - xl, -s[ix::VL])),
+        }
+    }
+
+    /// Load acceleration ẍL from (2) with the static load and the contact.
+    pub fn load_acceleration(&self, s: &State, f: f64, fc: &Forces) -> f64 {
+        let spring = self.k * s[ix::DL] + self.b * (s[ix::VL] - s[ix::VP]);
+        (-spring - f - self.f0 + fc.contact) / self.m2
+    }
+
+    /// ṡ for command `u` and external force `f`, written into `ds`.
+    pub fn rhs(&self, s: &State, u: f64, f: f64, ds: &mut State) {
+        let (xp, vp, dl, vl) = (s[ix::XP], s[ix::VP], s[ix::DL], s[ix::VL]);
+        let (p1, p2, xv, vv) = (s[ix::P1], s[ix::P2], s[ix::XV], s[ix::VV]);
+        let fc = self.forces(s);
+        let spring = self.k * dl + self.b * (vl - vp); // K (xL − xP) + B (ẋL − ẋP)
+        // (1) with the end stops.
+        ds[ix::XP] = vp;
+        ds[ix::VP] = (self.a1 * p1 - self.a2 * p2 - self.bp * vp + spring + fc.stop) / self.m1;
+        // (2) with the static load F0 and the obstacle.
+        ds[ix::DL] = vl - vp;
+        ds[ix::VL] = (-spring - f - self.f0 + fc.contact) / self.m2;
+        // (4)(5) with volumes that change with the piston (MODEL.md §1.5);
+        // the stroke is clamped so a stop's penetration cannot empty a chamber.
+        let x = xp.clamp(0.0, self.l);
+        let v1 = self.v01 + self.a1 * x;
+        let v2 = self.v02 + self.a2 * (self.l - x);
+        let q = self.valve.flows(xv, p1, p2);
+        ds[ix::P1] = self.beta / v1 * (q.q1 - self.a1 * vp);
+        ds[ix::P2] = self.beta / v2 * (self.a2 * vp - q.q2);
+        // (10), the command limited to the valve's range |u| <= 1.
+        ds[ix::XV] = vv;
+        ds[ix::VV] = self.wv * self.wv * (u.clamp(-1.0, 1.0) - xv) - 2.0 * self.zv * self.wv * vv;
+    }
+
+    /// The state at rest at xP = xp0 carrying F0 + f: the spring deflected by
+    /// (F0 + f)/K, and p1 + p2 = ps + pt with A1 p1 − A2 p2 = F0 + f (with
+    /// the default F0 the rest point is also the leakage equilibrium).
+    pub fn rest(&self, xp0: f64, f: f64) -> State {
+        let load = self.f0 + f;
+        let sum = self.valve.ps + self.valve.pt;
+        let p1 = (load + self.a2 * sum) / (self.a1 + self.a2);
+        let mut s = [0.0; N];
+        s[ix::XP] = xp0;
+        s[ix::DL] = -load / self.k;
+        s[ix::P1] = p1;
+        s[ix::P2] = sum - p1;
+        s
+    }
+}
+
+/// The system the integrator sees: the dynamics with the inputs held.
+struct Held<'a> {
+    dynamics: &'a Dynamics,
+    u: f64,
+    f: f64,
+}
+
+impl System<N> for Held<'_> {
+    fn rhs(&self, s: &State, ds: &mut State) {
+        self.dynamics.rhs(s, self.u, self.f, ds);
+    }
+}
+
+/// The default relative tolerance when fmi2SetupExperiment defines none.
+pub const DEFAULT_TOLERANCE: f64 = 1e-6;
+
+/// The nonlinear plant: dynamics, state, integrator, noise.
+#[derive(Clone, Debug)]
+pub struct NonlinearPlant {
+    pub dynamics: Dynamics,
+    pub s: State,
+    pub integrator: DormandPrince<N>,
+    /// Accepted internal steps of the last step.
+    pub n_steps: usize,
+    /// Standard deviations of the noise on (xp, pLe, aL).
+    sigma: [f64; 3],
+    pub noise: Noise,
+    /// The noise sample (standard normal) of the current communication point.
+    pub sample: [f64; 3],
+}
+
+impl NonlinearPlant {
+    pub fn new(p: &NonlinearParameters, f: f64, tolerance: Option<f64>) -> Self {
+        let dynamics = Dynamics::new(p);
+        let s = dynamics.rest(p.base.xp0, f);
+        let rtol = tolerance.unwrap_or(DEFAULT_TOLERANCE);
+        // Absolute tolerances: rtol times a small fraction of each state's scale.
+        let atol = [
+            1e-3, // xP (m)
+            1e-3, // ẋP (m/s)
+            1e-5, // xL − xP (m)
+            1e-3, // ẋL (m/s)
+            1e3,  // p1 (Pa)
+            1e3,  // p2 (Pa)
+            1e-3, // xV
+            1e-1, // ẋV (1/s)
+        ]
+        .map(|a| a * rtol);
+        let mut plant = NonlinearPlant {
+            dynamics,
+            s,
+            integrator: DormandPrince::new(rtol, atol),
+            n_steps: 0,
+            sigma: p.sigma,
+            noise: Noise::new(p.seed),
+            sample: [0.0; 3],
+        };
+        plant.draw_noise();
+        plant
+    }
+
+    /// New parameters (a tunable one changed), same state.
+    pub fn retune(&mut self, p: &NonlinearParameters) {
+        self.dynamics = Dynamics::new(p);
+        self.sigma = p.sigma;
+    }
+
+    fn draw_noise(&mut self) {
+        if self.sigma.iter().any(|&s| s > 0.0) {
+            for z in &mut self.sample {
+                *z = self.noise.normal();
+            }
+        }
+    }
+
+    /// Advance over `h` with u and f held. On failure the state is that of
+    /// the start of the step.
+    pub fn step(&mut self, u: f64, f: f64, t: f64, h: f64) -> Result<(), IntegrationError> {
+        let start = self.s;
+        let memory = self.integrator.memory();
+        let held = Held {
+            dynamics: &self.dynamics,
+            u,
+            f,
+        };
+        let r = self.integrator.step(&held, &mut self.s, t, h);
+        self.n_steps = self.integrator.accepted;
+        if r.is_err() {
+            self.s = start;
+            self.integrator.set_memory(memory);
+            return r;
+        }
+        self.draw_noise();
+        Ok(())
+    }
+
+    /// (xP, pLe, aL) (16)–(18) with the sensor noise, and the contact forces.
+    pub fn measurements(&self, f: f64) -> ([f64; 3], Forces) {
+        let d = &self.dynamics;
+        let s = &self.s;
+        let fc = d.forces(s);
+        let y = [
+            s[ix::XP],
+            s[ix::P1] - d.a2 / d.a1 * s[ix::P2],
+            d.load_acceleration(s, f, &fc),
+        ];
+        let mut out = [0.0; 3];
+        for i in 0..3 {
+            out[i] = y[i] + self.sigma[i] * self.sample[i];
+        }
+        (out, fc)
+    }
+
+    /// Everything dynamic, as plain numbers (FMU state).
+    pub fn save(&self) -> Vec<f64> {
+        let m = self.integrator.memory();
+        let mut v = Vec::with_capacity(N + 12);
+        v.extend_from_slice(&self.s);
+        v.extend_from_slice(&[m[0], m[1], self.n_steps as f64]);
+        v.extend_from_slice(&self.sample);
+        v.extend_from_slice(&self.noise.to_f64s());
+        v
+    }
+
+    pub fn load(&mut self, v: &[f64]) -> Result<(), String> {
+        if v.len() != N + 12 {
+            return Err(format!(
+                "nonlinear CranePlant state has {} entries, expected {}",
+                v.len(),
+                N + 12
+            ));
+        }
+        let noise =
+            Noise::from_f64s(&v[N + 6..]).ok_or("FMU state holds an invalid noise state")?;
+        let n_steps = v[N + 2];
+        if !(n_steps >= 0.0 && n_steps.fract() == 0.0) || v[..N + 6].iter().any(|x| !x.is_finite())
+        {
+            return Err("FMU state holds invalid numbers".into());
+        }
+        self.s.copy_from_slice(&v[..N]);
+        self.integrator.set_memory([v[N], v[N + 1]]);
+        self.n_steps = n_steps as usize;
+        self.sample.copy_from_slice(&v[N + 3..N + 6]);
+        self.noise = noise;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_support::default_values;
+    use crate::vr;
+
+    fn parameters(set: &[(u32, f64)]) -> NonlinearParameters {
+        let mut v = default_values();
+        for &(r, x) in set {
+            v.set(r, x);
+        }
+        NonlinearParameters::from_values(&v).unwrap()
+    }
+
+    #[test]
+    fn rest_is_an_equilibrium() {
+        let p = parameters(&[]);
+        let d = Dynamics::new(&p);
+        let s = d.rest(p.base.xp0, 0.0);
+        let mut ds = [0.0; N];
+        d.rhs(&s, 0.0, 0.0, &mut ds);
+        let scale = [1.0, 1.0, 1.0, 1.0, 1e7, 1e7, 1.0, 1.0];
+        for i in 0..N {
+            assert!(ds[i].abs() < 1e-9 * scale[i], "{i}: {ds:?}");
+        }
+        // The default load is the leakage equilibrium: p1 = p2 = (ps + pt)/2.
+        assert!((s[ix::P1] - 12.5e6).abs() < 1e-3 && (s[ix::P2] - 12.5e6).abs() < 1e-3);
+    }
+
+    #[test]
+    fn full_opening_into_the_end_stop_stays_bounded() {
+        let p = parameters(&[(vr::xp0, 0.7)]);
+        let mut plant = NonlinearPlant::new(&p, 0.0, None);
+        let mut t = 0.0;
+        for _ in 0..3000 {
+            plant.step(1.0, 0.0, t, 1e-3).unwrap();
+            t += 1e-3;
+            assert!(plant.s[ix::XP] < 0.8 + 2e-3, "{:?}", plant.s);
+            assert!(plant.s[ix::P1].abs() < 1e8 && plant.s[ix::P2].abs() < 1e8);
+        }
+        assert!((plant.s[ix::XP] - 0.8).abs() < 2e-3);
+    }
+
+    #[test]
+    fn save_and_load_are_bit_identical() {
+        let p = parameters(&[(vr::sigma_xp, 1e-4)]);
+        let mut a = NonlinearPlant::new(&p, 0.0, None);
+        a.step(0.5, 0.0, 0.0, 1e-3).unwrap();
+        let mut b = NonlinearPlant::new(&p, 0.0, None);
+        b.load(&a.save()).unwrap();
+        for i in 0..10 {
+            let t = 1e-3 * (i + 1) as f64;
+            a.step(0.5, 0.0, t, 1e-3).unwrap();
+            b.step(0.5, 0.0, t, 1e-3).unwrap();
+        }
+        assert_eq!(a.save(), b.save());
+    }
+}

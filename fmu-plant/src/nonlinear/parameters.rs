@@ -1,0 +1,112 @@
+//! The nonlinear variant's parameters (MODEL.md §1.5) on top of the shared
+//! ones (§1.4), read from the values and checked together.
+
+use fmi2::Values;
+
+use crate::parameters::Parameters;
+use crate::vr;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct NonlinearParameters {
+    pub base: Parameters,
+    pub ps: f64,
+    pub pt: f64,
+    pub v01: f64,
+    pub v02: f64,
+    pub f0: f64,
+    pub overlap: f64,
+    pub dp_reg: f64,
+    pub q_pump: f64,
+    pub k_stop: f64,
+    pub d_stop: f64,
+    pub obstacle: bool,
+    pub x_obstacle: f64,
+    pub k_obstacle: f64,
+    pub d_obstacle: f64,
+    pub sigma: [f64; 3],
+    pub seed: i32,
+}
+
+fn positive(name: &str, x: f64) -> Result<(), String> {
+    if x.is_finite() && x > 0.0 {
+        Ok(())
+    } else {
+        Err(format!("{name} = {x} is out of range: must be > 0"))
+    }
+}
+
+fn non_negative(name: &str, x: f64) -> Result<(), String> {
+    if x.is_finite() && x >= 0.0 {
+        Ok(())
+    } else {
+        Err(format!("{name} = {x} is out of range: must be >= 0"))
+    }
+}
+
+impl NonlinearParameters {
+    pub fn from_values(v: &Values) -> Result<Self, String> {
+        let p = NonlinearParameters {
+            base: Parameters::from_values(v)?,
+            ps: v.real(vr::ps),
+            pt: v.real(vr::pt),
+            v01: v.real(vr::V01),
+            v02: v.real(vr::V02),
+            f0: v.real(vr::F0),
+            overlap: v.real(vr::overlap),
+            dp_reg: v.real(vr::dp_reg),
+            q_pump: v.real(vr::q_pump),
+            k_stop: v.real(vr::k_stop),
+            d_stop: v.real(vr::d_stop),
+            obstacle: v.boolean(vr::obstacle),
+            x_obstacle: v.real(vr::x_obstacle),
+            k_obstacle: v.real(vr::k_obstacle),
+            d_obstacle: v.real(vr::d_obstacle),
+            sigma: [
+                v.real(vr::sigma_xp),
+                v.real(vr::sigma_pLe),
+                v.real(vr::sigma_aL),
+            ],
+            seed: v.integer(vr::seed),
+        };
+        // Each value was checked against its own range when it was set; the
+        // checks are repeated here so the model never runs on bad numbers.
+        positive("V01", p.v01)?;
+        positive("V02", p.v02)?;
+        positive("dp_reg", p.dp_reg)?;
+        positive("q_pump", p.q_pump)?;
+        positive("k_stop", p.k_stop)?;
+        non_negative("d_stop", p.d_stop)?;
+        positive("k_obstacle", p.k_obstacle)?;
+        non_negative("d_obstacle", p.d_obstacle)?;
+        non_negative("pt", p.pt)?;
+        for (name, s) in ["sigma_xp", "sigma_pLe", "sigma_aL"].iter().zip(p.sigma) {
+            non_negative(name, s)?;
+        }
+        if !(p.ps.is_finite() && p.ps > p.pt) {
+            return Err(format!(
+                "ps = {} is out of range: must be > pt = {}",
+                p.ps, p.pt
+            ));
+        }
+        if !(0.0..1.0).contains(&p.overlap) {
+            return Err(format!(
+                "overlap = {} is out of range: must be in [0, 1)",
+                p.overlap
+            ));
+        }
+        if !p.x_obstacle.is_finite() || !p.f0.is_finite() {
+            return Err("x_obstacle and F0 must be finite numbers".into());
+        }
+        // The cylinder must be able to hold the static load at rest (p1, p2 in [pt, ps]).
+        let (a1, a2) = (p.base.a1, p.base.a2);
+        let (lo, hi) = (a1 * p.pt - a2 * p.ps, a1 * p.ps - a2 * p.pt);
+        if !(lo..=hi).contains(&p.f0) {
+            return Err(format!(
+                "F0 = {} is out of range: the cylinder holds a static load in \
+                 [A1 pt - A2 ps, A1 ps - A2 pt] = [{lo}, {hi}] N",
+                p.f0
+            ));
+        }
+        Ok(p)
+    }
+}
