@@ -136,6 +136,30 @@ pub const UNITS: &[Unit] = &[
         base: b(0, 0, -1, 0),
         display: &[],
     },
+    // Controller gains and identified model parameters (CraneController).
+    Unit {
+        name: "Pa.s",
+        base: b(1, -1, -1, 0),
+        display: &[DisplayUnit {
+            name: "MPa.s",
+            factor: 1e-6,
+        }],
+    },
+    Unit {
+        name: "1/m",
+        base: b(0, -1, 0, 0),
+        display: &[],
+    },
+    Unit {
+        name: "m/Pa",
+        base: b(-1, 2, 2, 0),
+        display: &[],
+    },
+    Unit {
+        name: "s2",
+        base: b(0, 0, 2, 0),
+        display: &[],
+    },
 ];
 
 /// The definition of a unit by name.

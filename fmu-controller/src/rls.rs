@@ -1,0 +1,220 @@
+//! Recursive least squares with the adjustable forgetting factor of the
+//! report (§4.1–4.4, eqs. (76)–(90)); fixed size, no allocation per step.
+
+use nalgebra::{SMatrix, SVector};
+
+/// The RLS manager's two settings (report Fig. 13): the shortest
+/// identification time constant τid0 and a small signal amplitude x_min.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RlsSettings {
+    /// Identification sampling interval T (s).
+    pub sampling_interval: f64,
+    /// Lower limit τid0 of the identification time constant (s).
+    pub tau_id0: f64,
+    /// Typical small signal amplitude x_min, the same for every regressor.
+    pub x_min: f64,
+}
+
+impl RlsSettings {
+    /// λ0 = 1 − T/τid0 (90).
+    pub fn lambda0(&self) -> f64 {
+        1.0 - self.sampling_interval / self.tau_id0
+    }
+
+    /// Γmax = (1 − λ0) Σ_i 1/x²_min,i over `n` regressors (89).
+    pub fn gamma_max(&self, n: usize) -> f64 {
+        (1.0 - self.lambda0()) * n as f64 / (self.x_min * self.x_min)
+    }
+}
+
+/// RLS with adjustable forgetting factor λ_t (85) and dead-zone factor a_t (86).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rls<const N: usize> {
+    pub theta: SVector<f64, N>,
+    pub p: SMatrix<f64, N, N>,
+    lambda0: f64,
+    gamma_max: f64,
+    /// The forgetting factor of the last update (85).
+    pub forgetting_factor: f64,
+    /// The dead-zone factor of the last update (86), 0 when frozen.
+    pub dead_zone_factor: f64,
+}
+
+impl<const N: usize> Rls<N> {
+    /// Starts at `theta0` with P diagonal of trace Γmax (report §4.4).
+    /// `settings` must give 0 < T < τid0 and x_min > 0 (checked by the caller).
+    pub fn new(settings: &RlsSettings, theta0: SVector<f64, N>) -> Self {
+        let gamma_max = settings.gamma_max(N);
+        Rls {
+            theta: theta0,
+            p: SMatrix::identity() * (gamma_max / N as f64),
+            lambda0: settings.lambda0(),
+            gamma_max,
+            forgetting_factor: 1.0,
+            dead_zone_factor: 0.0,
+        }
+    }
+
+    pub fn lambda0(&self) -> f64 {
+        self.lambda0
+    }
+
+    pub fn gamma_max(&self) -> f64 {
+        self.gamma_max
+    }
+
+    /// Γ_t = trace P_t.
+    pub fn trace(&self) -> f64 {
+        self.p.trace()
+    }
+
+    /// The identification bandwidth (1 − λ_t)/T, the inverse of the time
+    /// constant τ ≈ T/(1 − λ) of the parameter adaptation (80).
+    pub fn bandwidth(&self, sampling_interval: f64) -> f64 {
+        (1.0 - self.forgetting_factor) / sampling_interval
+    }
+
+    /// One update with regressor φ_t and output y_t; `frozen` forces a_t = 0
+    /// (end strokes, a limited command, an external request). Returns the
+    /// prediction error ε_t = y_t − φ_tᵀ θ_{t−1}.
+    pub fn update(&mut self, phi: &SVector<f64, N>, y: f64, frozen: bool) -> f64 {
+        let gamma = self.trace();
+        let ratio = (gamma / self.gamma_max).clamp(0.0, 1.0);
+        // (85): drives trace P toward Γmax; λ_t in [λ0, 1].
+        let lambda = 1.0 - (1.0 - self.lambda0) * (1.0 - ratio);
+        // (86): a_t = 1 − λ0 Γ_t/Γmax, never zero unless frozen from outside.
+        let a = if frozen {
+            0.0
+        } else {
+            1.0 - self.lambda0 * ratio
+        };
+        let eps = y - phi.dot(&self.theta);
+        let p_phi = self.p * phi;
+        let denom = lambda + phi.dot(&p_phi);
+        // (84): P_t = (P − a Pφφᵀ P/(λ + φᵀPφ))/λ.
+        let mut p = (self.p - p_phi * p_phi.transpose() * (a / denom)) / lambda;
+        p = (p + p.transpose()) * 0.5;
+        // In exact arithmetic trace P_t ≤ Γmax whenever trace P_{t−1} ≤ Γmax;
+        // guard against rounding.
+        let tr = p.trace();
+        if tr > self.gamma_max {
+            p *= self.gamma_max / tr;
+        }
+        self.p = p;
+        // (83) with the gain K_t = P_{t−1} φ_t/(λ_t + φ_tᵀ P_{t−1} φ_t), which is
+        // P_t φ_t exactly when a_t = 1. Taken literally with the P_t of (84),
+        // (83) overshoots for a_t < 1 and φᵀPφ ≫ λ (P_t φ ≈ (1 − a) Pφ/λ is not
+        // shrunk), and the estimates diverge; with K_t the prediction error
+        // shrinks by the factor 1 − a_t φᵀPφ/(λ + φᵀPφ) ∈ (0, 1].
+        if a > 0.0 {
+            self.theta += p_phi * (a * eps / denom);
+        }
+        self.forgetting_factor = lambda;
+        self.dead_zone_factor = a;
+        eps
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// A small seeded generator (xorshift64*), uniform in [-1, 1).
+    pub struct Seeded(u64);
+
+    impl Seeded {
+        pub fn new(seed: u64) -> Self {
+            Seeded(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
+        }
+        pub fn next(&mut self) -> f64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            let r = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
+            (r >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+    }
+
+    fn settings() -> RlsSettings {
+        RlsSettings {
+            sampling_interval: 0.02,
+            tau_id0: 1.0,
+            x_min: 0.03,
+        }
+    }
+
+    #[test]
+    fn lambda0_and_gamma_max_follow_89_90() {
+        let s = settings();
+        assert!((s.lambda0() - 0.98).abs() < 1e-15);
+        assert!((s.gamma_max(4) - 0.02 * 4.0 / 0.0009).abs() < 1e-9);
+        let r = Rls::<4>::new(&s, SVector::zeros());
+        assert!((r.trace() - r.gamma_max()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn converges_to_true_parameters_with_excitation() {
+        let theta = SVector::<f64, 3>::new(1.5, -0.7, 0.2);
+        let mut r = Rls::<3>::new(&settings(), SVector::zeros());
+        let mut g = Seeded::new(7);
+        for _ in 0..2000 {
+            let phi = SVector::<f64, 3>::new(g.next(), g.next(), g.next());
+            r.update(&phi, phi.dot(&theta), false);
+        }
+        assert!((r.theta - theta).norm() < 1e-6, "{}", r.theta);
+    }
+
+    /// Randomized runs: trace P ≤ Γmax at every step and λ in [λ0, 1],
+    /// whatever the signal level (including bursts, silence and freezes).
+    #[test]
+    fn trace_bounded_and_lambda_in_range_on_random_runs() {
+        for seed in 1..40u64 {
+            let mut g = Seeded::new(seed);
+            let mut r = Rls::<4>::new(&settings(), SVector::zeros());
+            let theta = SVector::<f64, 4>::new(g.next(), g.next(), g.next(), g.next()) * 100.0;
+            for k in 0..3000 {
+                let level = [0.0, 1e-3, 0.03, 1.0, 50.0][(k / 300 + seed as usize) % 5];
+                let phi = SVector::<f64, 4>::from_fn(|_, _| g.next() * level);
+                let y = phi.dot(&theta) + 1e-3 * g.next();
+                r.update(&phi, y, g.next() > 0.8);
+                assert!(
+                    r.trace() <= r.gamma_max() * (1.0 + 1e-12),
+                    "seed {seed} step {k}"
+                );
+                let l = r.forgetting_factor;
+                assert!((r.lambda0()..=1.0).contains(&l), "λ = {l}");
+                assert!(r.p.symmetric_eigenvalues().min() > -1e-9 * r.gamma_max());
+            }
+        }
+    }
+
+    #[test]
+    fn no_excitation_no_drift_and_p_bounded() {
+        let mut g = Seeded::new(3);
+        let theta = SVector::<f64, 2>::new(2.0, 5.0);
+        let mut r = Rls::<2>::new(&settings(), SVector::zeros());
+        for _ in 0..1000 {
+            let phi = SVector::<f64, 2>::new(g.next(), g.next());
+            r.update(&phi, phi.dot(&theta), false);
+        }
+        let before = r.theta;
+        // 30 s at T = 0.02 with a regressor at the noise floor.
+        for _ in 0..1500 {
+            let phi = SVector::<f64, 2>::new(g.next(), g.next()) * 1e-6;
+            r.update(&phi, phi.dot(&theta) + 1e-6 * g.next(), false);
+            assert!(r.trace() <= r.gamma_max() * (1.0 + 1e-12));
+        }
+        for i in 0..2 {
+            assert!(((r.theta[i] - before[i]) / before[i]).abs() < 0.01);
+        }
+        assert!((r.trace() - r.gamma_max()).abs() < 1e-3 * r.gamma_max());
+    }
+
+    #[test]
+    fn frozen_keeps_theta() {
+        let mut r = Rls::<2>::new(&settings(), SVector::<f64, 2>::new(1.0, 2.0));
+        r.update(&SVector::<f64, 2>::new(1.0, 1.0), 10.0, true);
+        assert_eq!(r.theta, SVector::<f64, 2>::new(1.0, 2.0));
+        assert_eq!(r.dead_zone_factor, 0.0);
+    }
+}

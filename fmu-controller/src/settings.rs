@@ -1,0 +1,116 @@
+//! The controller's parameters, read from the values and checked together.
+
+use fmi2::Values;
+
+use crate::identification::{CraneModel, FilterCorners};
+use crate::pid_type::{Design, Feedback};
+use crate::rls::RlsSettings;
+use crate::vr;
+
+/// The enumeration parameter `mode`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    Proportional = 1,
+    Fixed = 2,
+    Adaptive = 3,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    pub mode: Mode,
+    pub t_adapt: f64,
+    pub kp: f64,
+    pub design: Design,
+    pub u_max: f64,
+    pub u_db: f64,
+    pub stroke: f64,
+    pub end_margin: f64,
+    pub identify: bool,
+    pub rls: RlsSettings,
+    pub corners: FilterCorners,
+    /// The given model: used in fixed mode, the identification's start.
+    pub model: CraneModel,
+}
+
+impl Settings {
+    pub fn from_values(v: &Values) -> Result<Self, String> {
+        let mode = match v.integer(vr::mode) {
+            1 => Mode::Proportional,
+            2 => Mode::Fixed,
+            _ => Mode::Adaptive,
+        };
+        let feedback = match v.integer(vr::feedback) {
+            2 => Feedback::Acceleration,
+            _ => Feedback::Pressure,
+        };
+        let s = Settings {
+            mode,
+            t_adapt: v.real(vr::t_adapt),
+            kp: v.real(vr::KP),
+            design: Design {
+                wa: v.real(vr::wa),
+                za: v.real(vr::za),
+                z0e: v.real(vr::z0e),
+                spread: v.real(vr::spread),
+                feedback,
+            },
+            u_max: v.real(vr::u_max),
+            u_db: v.real(vr::u_db),
+            stroke: v.real(vr::stroke),
+            end_margin: v.real(vr::end_margin),
+            identify: v.boolean(vr::identify),
+            rls: RlsSettings {
+                sampling_interval: v.real(vr::T),
+                tau_id0: v.real(vr::tau_id0),
+                x_min: v.real(vr::x_min),
+            },
+            corners: FilterCorners {
+                w_hp: v.real(vr::w_hp),
+                w_lp: v.real(vr::w_lp),
+                w_hx: v.real(vr::w_hx),
+                w_lx: v.real(vr::w_lx),
+            },
+            model: CraneModel {
+                kx: v.real(vr::Kx),
+                w0: v.real(vr::w0),
+                z0: v.real(vr::z0),
+                kp1: v.real(vr::Kp1),
+                kp2: v.real(vr::Kp2),
+            },
+        };
+        let t = s.rls.sampling_interval;
+        if t >= s.rls.tau_id0 {
+            return Err(format!(
+                "tau_id0 = {} is out of range: must be > T = {t} (lambda0 = 1 - T/tau_id0 (90))",
+                s.rls.tau_id0
+            ));
+        }
+        let nyquist = std::f64::consts::PI / t;
+        for (name, w) in [
+            ("w_hp", s.corners.w_hp),
+            ("w_lp", s.corners.w_lp),
+            ("w_hx", s.corners.w_hx),
+            ("w_lx", s.corners.w_lx),
+        ] {
+            if w >= nyquist {
+                return Err(format!(
+                    "{name} = {w} is out of range: must be below the Nyquist frequency pi/T = {nyquist}"
+                ));
+            }
+        }
+        if 2.0 * s.end_margin >= s.stroke {
+            return Err(format!(
+                "end_margin = {} is out of range: must be < stroke/2 = {}",
+                s.end_margin,
+                s.stroke / 2.0
+            ));
+        }
+        if s.design.z0e < s.model.z0 && s.mode == Mode::Fixed {
+            return Err(format!(
+                "z0e = {} is out of range: must be >= z0 = {} (69)",
+                s.design.z0e, s.model.z0
+            ));
+        }
+        Ok(s)
+    }
+}

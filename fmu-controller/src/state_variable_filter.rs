@@ -1,0 +1,160 @@
+//! The identification prefilter of the report §4.5: a first-order
+//! high-pass at ωhp followed by a low-pass (s/ωlp + 1)^M of order M = n + 1
+//! in state-space form — the highest derivative is computed and the others
+//! are integrated with the trapezoidal rule (bilinear transform). The states
+//! are the filtered signal and its first M − 1 derivatives, so the
+//! regression works on the continuous-time model (91).
+
+use nalgebra::{DMatrix, SMatrix, SVector};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct StateVariableFilter<const M: usize> {
+    /// Trapezoidal discretization of the low-pass: z⁺ = ad z + bd (v + v⁺).
+    ad: SMatrix<f64, M, M>,
+    bd: SVector<f64, M>,
+    /// High-pass coefficients: (2 + ωT) y_k = (2 − ωT) y_{k−1} + 2 (v_k − v_{k−1}).
+    hp_pole: f64,
+    hp_gain: f64,
+    /// The filtered signal and its derivatives y_f, y_f', …, y_f^(M−1).
+    pub z: SVector<f64, M>,
+    hp_in: f64,
+    hp_out: f64,
+    started: bool,
+}
+
+fn binomial(n: usize, k: usize) -> f64 {
+    (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
+}
+
+impl<const M: usize> StateVariableFilter<M> {
+    /// `w_hp = 0` leaves out the high-pass. Requires T > 0, w_lp > 0.
+    pub fn new(w_hp: f64, w_lp: f64, t: f64) -> Self {
+        // Companion form of (s/ω + 1)^M: y^(M) = ω^M v − Σ_k C(M,k) ω^(M−k) y^(k).
+        let mut a = DMatrix::<f64>::zeros(M, M);
+        for k in 0..M - 1 {
+            a[(k, k + 1)] = 1.0;
+        }
+        for k in 0..M {
+            a[(M - 1, k)] = -binomial(M, k) * w_lp.powi((M - k) as i32);
+        }
+        let mut b = DMatrix::<f64>::zeros(M, 1);
+        b[(M - 1, 0)] = w_lp.powi(M as i32);
+        let i = DMatrix::<f64>::identity(M, M);
+        let inv = (&i - &a * (t / 2.0))
+            .try_inverse()
+            .expect("I − T A/2 is invertible for a stable filter");
+        let ad = &inv * (&i + &a * (t / 2.0));
+        let bd = &inv * &b * (t / 2.0);
+        StateVariableFilter {
+            ad: SMatrix::from_fn(|r, c| ad[(r, c)]),
+            bd: SVector::from_fn(|r, _| bd[(r, 0)]),
+            hp_pole: (2.0 - w_hp * t) / (2.0 + w_hp * t),
+            hp_gain: if w_hp > 0.0 {
+                2.0 / (2.0 + w_hp * t)
+            } else {
+                1.0
+            },
+            z: SVector::zeros(),
+            hp_in: 0.0,
+            hp_out: 0.0,
+            started: false,
+        }
+    }
+
+    /// Filters one sample; the first sample starts the filter at rest
+    /// (a constant offset such as the piston's start position or a static
+    /// load pressure gives no transient).
+    pub fn update(&mut self, v: f64) -> &SVector<f64, M> {
+        if !self.started {
+            self.started = true;
+            self.hp_in = v;
+            self.hp_out = 0.0;
+            if self.hp_gain == 1.0 {
+                self.hp_out = v;
+                self.z[0] = v;
+            }
+            return &self.z;
+        }
+        let hp = if self.hp_gain == 1.0 {
+            v
+        } else {
+            self.hp_pole * self.hp_out + self.hp_gain * (v - self.hp_in)
+        };
+        self.z = self.ad * self.z + self.bd * (self.hp_out + hp);
+        self.hp_in = v;
+        self.hp_out = hp;
+        &self.z
+    }
+
+    /// The dynamic state as plain numbers (for the FMU state).
+    pub fn save(&self) -> Vec<f64> {
+        let mut s = self.z.as_slice().to_vec();
+        s.extend([self.hp_in, self.hp_out, self.started as u8 as f64]);
+        s
+    }
+
+    pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
+        if s.len() != M + 3 {
+            return Err("state-variable filter state has the wrong length".into());
+        }
+        self.z.copy_from_slice(&s[..M]);
+        self.hp_in = s[M];
+        self.hp_out = s[M + 1];
+        self.started = s[M + 2] != 0.0;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Step response of 1/(s/ω + 1)^3 without high-pass against the analytic
+    /// y = 1 − e^{−ωt}(1 + ωt + (ωt)²/2), and its derivative.
+    #[test]
+    fn low_pass_step_response_is_analytic() {
+        let (w, t) = (20.0, 1e-3);
+        let mut f = StateVariableFilter::<3>::new(0.0, w, t);
+        f.update(0.0);
+        let mut worst: f64 = 0.0;
+        for k in 1..=1000 {
+            let z = *f.update(1.0);
+            let x = w * (k as f64 * t - t / 2.0); // the step enters half a sample late (trapezoid)
+            let y = 1.0 - (-x).exp() * (1.0 + x + x * x / 2.0);
+            let dy = w * (-x).exp() * x * x / 2.0;
+            worst = worst.max((z[0] - y).abs()).max((z[1] - dy).abs() / w);
+        }
+        assert!(worst < 2e-3, "{worst}");
+    }
+
+    /// The high-pass + low-pass pair on a sine: amplitude and phase of
+    /// s/(s+ωhp) · 1/(s/ωlp+1)^2 at the sine's frequency.
+    #[test]
+    fn band_pass_sine_response_is_analytic() {
+        let (whp, wlp, t, w) = (3.0, 20.0, 1e-3, 7.0);
+        let mut f = StateVariableFilter::<2>::new(whp, wlp, t);
+        let g = {
+            let s = nalgebra::Complex::new(0.0, w);
+            s / (s + whp) / ((s / wlp + 1.0) * (s / wlp + 1.0))
+        };
+        let mut err: f64 = 0.0;
+        for k in 0..20000 {
+            let tk = k as f64 * t;
+            let z = *f.update((w * tk).sin());
+            if tk > 10.0 {
+                let y = g.norm() * (w * tk + g.arg()).sin();
+                let dy = g.norm() * w * (w * tk + g.arg()).cos();
+                err = err.max((z[0] - y).abs()).max((z[1] - dy).abs() / w);
+            }
+        }
+        assert!(err < 2e-3, "{err}");
+    }
+
+    #[test]
+    fn constant_offset_gives_no_transient() {
+        let mut f = StateVariableFilter::<3>::new(3.0, 20.0, 0.02);
+        for _ in 0..100 {
+            assert_eq!(f.update(0.4).norm(), 0.0);
+        }
+    }
+}
