@@ -71,20 +71,37 @@ def simulate(u, f, h, p: Parameters = Parameters()):
     held over [k h, (k+1) h) (zero-order hold, exact by expm). The output at
     t = k h uses the input of the step that starts there (f feeds through to
     aL); the last output uses the last input."""
-    A, B, C, D = state_space(p)
+    return simulate_from(initial_state(p), u, f, h, p)[0]
+
+
+def discretize(h, p: Parameters = Parameters()):
+    """(Ad, Bd): the exact zero-order-hold discretization for step h,
+    expm([[A, B], [0, 0]] h). Computed with the pressures in MPa (a diagonal
+    similarity): in SI units the matrix spans ~1e-2..1e10, which costs expm
+    digits."""
+    A, B, _, _ = state_space(p)
+    s = np.ones(10)
+    s[4:6] = 1e6
     M = np.zeros((10, 10))
     M[:8, :8], M[:8, 8:] = A * h, B * h
-    E = expm(M)
-    Ad, Bd = E[:8, :8], E[:8, 8:]
+    E = expm(M * s[None, :] / s[:, None]) * s[:, None] / s[None, :]
+    return E[:8, :8], E[:8, 8:]
+
+
+def simulate_from(x0, u, f, h, p: Parameters = Parameters()):
+    """As `simulate`, from the state x0 (e.g. after a parameter change);
+    returns (y, x_end), x_end the state at t = n h."""
+    _, _, C, D = state_space(p)
+    Ad, Bd = discretize(h, p)
     n = len(u)
-    x = initial_state(p)
+    x = np.array(x0, dtype=float)
     ys = np.empty((n + 1, 3))
     for k in range(n):
         w = np.array([u[k], f[k]])
         ys[k] = C @ x + D @ w
         x = Ad @ x + Bd @ w
     ys[n] = C @ x + D @ np.array([u[-1], f[-1]])
-    return ys
+    return ys, x
 
 
 def frequency_response(w, p: Parameters = Parameters()):

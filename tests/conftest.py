@@ -1,0 +1,252 @@
+"""Shared set-up of the pytest suite: the FMUs under test, their extraction,
+instances with a log-capturing logger, and small co-simulation helpers.
+
+Run from the repository root:  .venv/bin/python -m pytest tests
+"""
+import sys
+from ctypes import byref, c_void_p
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "python"))
+
+from crane.paths import PLANT_FMU  # noqa: E402
+
+from fmpy import extract, read_model_description  # noqa: E402
+from fmpy.fmi1 import FMICallException  # noqa: E402
+from fmpy.fmi2 import (  # noqa: E402
+    FMU2Slave,
+    defaultCallbacks,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+from fmpy.logging import addLoggerProxy  # noqa: E402
+
+FMI2_ERROR = 3
+
+
+@dataclass(frozen=True)
+class FmuCase:
+    """One FMU and what the FMI-generic tests need to drive it."""
+
+    id: str
+    path: Path
+    # Inputs set before every step, name -> typical magnitude (the generic
+    # run drives each as a smooth signal of that size).
+    inputs: dict
+    # Outputs read after every step.
+    outputs: tuple
+    # A tunable parameter and a legal new value for it (set during a run).
+    tunable: tuple
+    # A fixed (non-tunable) parameter and a legal value for it.
+    fixed_parameter: tuple
+    # A parameter value refused at fmi2SetReal: (name, value).
+    bad_parameter: tuple
+    extra: dict = field(default_factory=dict)
+
+
+# The FMUs every FMI-generic test runs on. The controller FMU is appended
+# here once it exists; it must then pass the same checks.
+FMI_FMUS = [
+    FmuCase(
+        id="CranePlant",
+        path=PLANT_FMU,
+        inputs={"u": 0.3, "f": 2.0e4},
+        outputs=("xp", "pLe", "aL", "xL", "vp", "vL", "p1", "p2", "xv"),
+        tunable=("M2", 1.2e5),
+        fixed_parameter=("M1", 120.0),
+        bad_parameter=("M1", -1.0),
+    ),
+]
+
+for _case in FMI_FMUS:
+    if not _case.path.is_file():
+        pytest.exit(
+            f"{_case.path} is missing: run scripts/build-fmus first "
+            "(and scripts/venv for the Python environment)",
+            returncode=4,
+        )
+
+# ----- logging ---------------------------------------------------------------
+
+
+class Log:
+    """The messages an FMU instance sent to its logger callback."""
+
+    def __init__(self):
+        self.messages = []  # (status, category, text)
+
+    def texts(self):
+        return [m for _, _, m in self.messages]
+
+    def since(self, n):
+        return [m for _, _, m in self.messages[n:]]
+
+    def clear(self):
+        self.messages.clear()
+
+
+# fmpy's logger proxy (a small C library) formats the variadic message and
+# calls one Python function kept in a single C global. So all instances share
+# one dispatcher that finds the right Log by componentEnvironment.
+_LOGS = {}
+
+
+def _dispatch(env, instance_name, status, category, message):
+    log = _LOGS.get(env)
+    text = message.decode("utf-8", "replace") if message else ""
+    if log is None:
+        print(f"[{status}] {instance_name!r}: {text}")
+        return
+    log.messages.append((status, (category or b"").decode(), text))
+
+
+_DISPATCH = fmi2CallbackLoggerTYPE(_dispatch)
+_CALLBACKS = []  # keep every struct alive for the whole session
+
+
+def callbacks_for(log: Log):
+    """fmi2CallbackFunctions whose logger appends to `log`."""
+    key = len(_CALLBACKS) + 1
+    _LOGS[key] = log
+    cb = fmi2CallbackFunctions()
+    cb.logger = _DISPATCH
+    cb.allocateMemory = defaultCallbacks.allocateMemory
+    cb.freeMemory = defaultCallbacks.freeMemory
+    cb.componentEnvironment = c_void_p(key)
+    addLoggerProxy(byref(cb))
+    _CALLBACKS.append(cb)
+    return cb
+
+
+# ----- FMUs and instances ----------------------------------------------------
+
+
+class Unpacked:
+    """An extracted FMU with its model description."""
+
+    def __init__(self, case: FmuCase, directory: str):
+        self.case = case
+        self.dir = directory
+        self.md = read_model_description(str(case.path))
+        self.by_name = {v.name: v for v in self.md.modelVariables}
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+
+    def slave(self, name="instance", guid=None, log=None, instantiate=True):
+        """An FMU2Slave (instantiated unless told otherwise) logging into `log`."""
+        fmu = FMU2Slave(
+            guid=self.md.guid if guid is None else guid,
+            unzipDirectory=self.dir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
+        fmu.log = Log() if log is None else log
+        fmu.cb = callbacks_for(fmu.log)
+        if instantiate:
+            fmu.instantiate(callbacks=fmu.cb)
+        return fmu
+
+    def input_vrs(self):
+        return [self.vr[n] for n in self.case.inputs]
+
+    def output_vrs(self):
+        return [self.vr[n] for n in self.case.outputs]
+
+    def input_values(self, t):
+        """The generic run's inputs at time t: smooth, non-trivial, bounded."""
+        return [
+            mag * (0.5 + 0.5 * np.sin(3.0 * t + i) + 0.2 * np.sin(17.0 * t))
+            for i, mag in enumerate(self.case.inputs.values())
+        ]
+
+
+_UNPACKED = {}
+
+
+@pytest.fixture(scope="session")
+def unpacked(tmp_path_factory):
+    """unpacked(case) -> Unpacked, extracting each FMU once per session."""
+
+    def get(case: FmuCase) -> Unpacked:
+        if case.id not in _UNPACKED:
+            d = tmp_path_factory.mktemp(case.id)
+            _UNPACKED[case.id] = Unpacked(case, extract(str(case.path), unzipdir=str(d)))
+        return _UNPACKED[case.id]
+
+    return get
+
+
+@pytest.fixture(scope="session")
+def plant(unpacked):
+    return unpacked(FMI_FMUS[0])
+
+
+def initialize(fmu, start=0.0, stop=None, params=None, vr=None):
+    """setupExperiment, enter/exit initialization mode (params set in between)."""
+    fmu.setupExperiment(startTime=start, stopTime=stop)
+    fmu.enterInitializationMode()
+    for name, value in (params or {}).items():
+        fmu.setReal([vr[name]], [value])
+    fmu.exitInitializationMode()
+
+
+def generic_run(u: Unpacked, fmu, n, h, k0=0):
+    """Drive `fmu` from t = k0 h for n steps of h with the generic inputs;
+    the outputs after each step, shape (n, n_outputs), exactly as returned."""
+    ins, outs = u.input_vrs(), u.output_vrs()
+    ys = np.empty((n, len(outs)))
+    for k in range(n):
+        t = (k0 + k) * h
+        fmu.setReal(ins, u.input_values(t))
+        fmu.doStep(t, h)
+        ys[k] = fmu.getReal(outs)
+    return ys
+
+
+def plant_cosimulate(plant, u, f, h, params=None, retune=None, outputs=("xp", "pLe", "aL")):
+    """Our stepping loop over CranePlant, in linear_model.simulate's
+    convention: at t_k set u[k], f[k], read the outputs, doStep(t_k, h);
+    after the last step read once more (with the last input). `retune` =
+    (k, {name: value}) sets parameters at t_k, before that step's inputs and
+    outputs. Returns shape (n + 1, len(outputs))."""
+    fmu = plant.slave()
+    vr = plant.vr
+    initialize(fmu, params=params, vr=vr)
+    ins, outs = [vr["u"], vr["f"]], [vr[n] for n in outputs]
+    n = len(u)
+    ys = np.empty((n + 1, len(outs)))
+    for k in range(n):
+        if retune is not None and k == retune[0]:
+            for name, value in retune[1].items():
+                fmu.setReal([vr[name]], [value])
+        fmu.setReal(ins, [u[k], f[k]])
+        ys[k] = fmu.getReal(outs)
+        fmu.doStep(k * h, h)
+    ys[n] = fmu.getReal(outs)
+    fmu.terminate()
+    fmu.freeInstance()
+    return ys
+
+
+def expect_error(fmu, call, *texts, status=FMI2_ERROR):
+    """`call()` fails with `status` and logs a message containing every text."""
+    n = len(fmu.log.messages)
+    with pytest.raises(FMICallException) as e:
+        call()
+    assert e.value.status == status, f"expected status {status}, got {e.value.status}"
+    new = fmu.log.since(n)
+    assert new, "the failing call logged nothing"
+    joined = " | ".join(new)
+    for t in texts:
+        assert t.lower() in joined.lower(), f"{t!r} not in the log: {joined}"
+    return joined
+
+
+def rel_err(actual, expected):
+    """Norm-based relative error of one signal."""
+    actual, expected = np.asarray(actual, float), np.asarray(expected, float)
+    return np.linalg.norm(actual - expected) / np.linalg.norm(expected)
