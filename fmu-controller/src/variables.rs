@@ -171,7 +171,7 @@ pub fn variables() -> Vec<V> {
         .non_negative(),
         V::parameter(
             vr!(KP),
-            10.0,
+            8.0,
             "1/m",
             "Gain of the proportional controller (also before t_adapt)",
         )
