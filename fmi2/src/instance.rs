@@ -378,6 +378,11 @@ impl<M: Model> Component for Instance<M> {
                 None
             };
             r.finish()?;
+            // Stepping and retuning rely on a model after initialization;
+            // only hand-made bytes (with a valid checksum) can lack one.
+            if model.is_none() && matches!(state, State::StepComplete | State::StepFailed) {
+                return Err(format!("FMU state in mode {state:?} has no model state"));
+            }
             Ok((state, time, experiment, stop_time, values, model))
         })()
         .map_err(|e| Failure::usage(format!("cannot restore FMU state: {e}")))?;
