@@ -16,10 +16,16 @@ pub struct ModelCrate {
 }
 
 /// Every model that gets a header. A new model is one more line.
-pub const MODELS: &[ModelCrate] = &[ModelCrate {
-    name: "CranePlant",
-    dir: "fmu-plant",
-}];
+pub const MODELS: &[ModelCrate] = &[
+    ModelCrate {
+        name: "CranePlant",
+        dir: "fmu-plant",
+    },
+    ModelCrate {
+        name: "CraneController",
+        dir: "fmu-controller",
+    },
+];
 
 /// Items of the `fmi2` crate that must not appear in a header: the official
 /// `fmi2Functions.h` defines the types, and the model hook is a Rust-ABI
