@@ -21,7 +21,6 @@ use fmu_plant::{CranePlant, vr};
 const OK: fmi2Status = 0;
 const DISCARD: fmi2Status = 2;
 const ERROR: fmi2Status = 3;
-const FATAL: fmi2Status = 4;
 
 /// The measurements and the other outputs, in the order of `outputs()`.
 const OUTPUTS: [u32; 9] = [
@@ -1121,52 +1120,65 @@ fn corrupted_or_foreign_serialized_state_is_refused() {
     assert_eq!(fmu.step(1e-3, 1e-3), OK, "still usable");
 }
 
-/// Bytes with a valid header and checksum but a payload no instance can have
-/// written (mode "step complete" without a model state). Before the check in
-/// `Instance::restore_state` this reached an `expect` in fmi2DoStep: the panic
-/// was caught (fmi2Fatal), but the standard asks for fmi2Error at restore.
-#[test]
-fn hand_made_inconsistent_state_is_refused_not_a_panic() {
-    let fmu = in_state(S::StepComplete);
-    let n_values = {
-        let mut s = ptr::null_mut();
-        assert_eq!(fmu.get_state(&mut s), OK);
-        assert_eq!(fmu.free_state(&mut s), OK);
-        CranePlant::description()
-            .variables
-            .iter()
-            .map(|v| v.value_reference as usize + 1)
-            .max()
-            .unwrap()
-    };
+/// Sealed bytes (valid header and checksum) of a hand-written payload in the
+/// layout of `Instance::payload`: mode `state`, t = 0, no model state.
+fn hand_made_state(state: u64) -> Vec<u8> {
+    let md = CranePlant::description();
     let mut w = fmi2::StateWriter::default();
-    w.u64(4); // StepComplete
+    w.u64(state);
     w.f64(0.0); // time
     w.f64(0.0); // start time
     w.bool(false);
     w.f64(0.0); // no tolerance
     w.bool(false);
     w.f64(0.0); // no stop time
-    let values = fmi2::values::Table::new(&CranePlant::description()).start_values();
-    assert_eq!(values.as_slice().len(), n_values);
-    w.f64s(values.as_slice());
-    w.bool(false); // no model
-    let bytes = fmi2::snapshot::seal(&CranePlant::description().guid(), &w.into_bytes());
+    w.f64s(fmi2::values::Table::new(&md).start_values().as_slice());
+    w.bool(false); // no model state
+    fmi2::snapshot::seal(&md.guid(), &w.into_bytes())
+}
+
+/// Deserialize and set `bytes`; the first status that is not fmi2OK.
+fn restore(fmu: &Fmu, bytes: &[u8]) -> fmi2Status {
     let mut slot = ptr::null_mut();
-    let status = fmu.deserialize(&bytes, &mut slot);
-    let status = if status == OK {
-        let s = fmu.set_state(slot);
-        assert_eq!(fmu.free_state(&mut slot), OK);
-        s
-    } else {
-        status
-    };
-    assert_eq!(status, ERROR);
+    match fmu.deserialize(bytes, &mut slot) {
+        OK => {
+            let s = fmu.set_state(slot);
+            assert_eq!(fmu.free_state(&mut slot), OK);
+            s
+        }
+        s => s,
+    }
+}
+
+/// A payload no instance can have written: mode "step complete" without a
+/// model state. Before the check in `Instance::restore_state` it was accepted
+/// and the next fmi2DoStep reached an `expect`: the panic was caught
+/// (fmi2Fatal, the instance lost), where the standard asks for fmi2Error at
+/// restore. The same bytes in mode "instantiated" are valid, which shows the
+/// hand-made layout is right and the refusal is for the missing model.
+#[test]
+fn hand_made_inconsistent_state_is_refused_not_a_panic() {
+    let fmu = in_state(S::StepComplete);
+    assert_eq!(
+        restore(&fmu, &hand_made_state(4)),
+        ERROR,
+        "step complete, no model"
+    );
     assert_eq!(
         fmu.step(1e-3, 1e-3),
         OK,
         "not fatal: the instance is unchanged"
     );
+    assert_eq!(
+        restore(&fmu, &hand_made_state(1)),
+        OK,
+        "instantiated, no model"
+    );
+    assert_eq!(fmu.step(0.0, 1e-3), ERROR, "now in mode instantiated");
+    assert_eq!(fmu.setup(0.0, None), OK);
+    assert_eq!(fmu.enter(), OK);
+    assert_eq!(fmu.exit(), OK);
+    assert_eq!(fmu.step(0.0, 1e-3), OK);
 }
 
 /// An FMU state object belongs to the library, not to one instance.
@@ -1246,5 +1258,4 @@ fn a_step_that_makes_the_state_non_finite_is_not_ok() {
         "fmi2OK with outputs {:?}",
         fmu.outputs()
     );
-    let _ = FATAL;
 }
