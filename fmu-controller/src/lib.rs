@@ -176,6 +176,8 @@ impl Model for CraneController {
             self.samples += 1;
         }
         self.u = deadband_compensation(self.command.limited, self.settings.u_db);
+        // The gain outputs follow the estimates just updated.
+        self.update_gains();
         Ok(())
     }
 
@@ -285,7 +287,7 @@ mod tests {
         c.outputs(&mut v);
         let k1 = 4.0 / 0.15;
         assert!((v.real(vr::K1) - k1).abs() < 1e-12);
-        let k3 = 2.0 * (1.0 - 0.1) / (20.0 * k1 * 7.5e5);
+        let k3 = 2.0 * (0.5 - 0.1) / (20.0 * k1 * 7.5e5);
         assert!((v.real(vr::K3) - k3).abs() < 1e-12 * k3);
     }
 

@@ -195,7 +195,7 @@ pub fn variables() -> Vec<V> {
         .tunable(),
         V::parameter(
             vr!(z0e),
-            1.0,
+            0.5,
             "1",
             "Resonance damping zeta_0e given by the feedback F3 (69)",
         )
@@ -203,7 +203,7 @@ pub fn variables() -> Vec<V> {
         .tunable(),
         V::parameter(
             vr!(spread),
-            2.0,
+            8.0,
             "1",
             "F3 band-pass corners omega0/r and omega0*r (65); r > 1",
         )

@@ -257,13 +257,14 @@ def run_libcosim(system: System, stop_time: float, step: float = 1e-3, start_tim
     External inputs and events go through an override manipulator, set
     before each step from the master's time functions. Rows as in run_fmpy;
     the inputs recorded are the values set for the step starting at t."""
-    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimManipulator import CosimManipulator
     from libcosimpy.CosimObserver import CosimObserver
     from libcosimpy.CosimSlave import CosimLocalSlave
 
     assert start_time == 0.0, "libcosim runs start at 0"
+    log_output_level(CosimLogLevel.ERROR)
     ns = int(round(step * 1e9))
     ex = CosimExecution.from_step_size(step_size=ns)
     index, variables = {}, {}

@@ -1,0 +1,197 @@
+"""The closed loop CranePlant + CraneController through the one master
+(python/crane/master.py): settling, overshoot, resonance damping, load
+change, saturation, and fmpy vs libcosimpy. Runs on the linear plant and,
+when the plant has the `model` parameter, on the nonlinear one."""
+import numpy as np
+import pytest
+from fmpy import read_model_description
+
+from crane import linear_model as lm
+from crane import master
+from crane.closed_loop_metrics import design_overshoot, resonance_decay_time, step_metrics, step_times
+from crane.paths import CONTROLLER_FMU, PLANT_FMU
+
+H = 1e-3
+WA, ZA = 4.0, 0.8  # the controller defaults
+
+
+def _has_nonlinear():
+    return any(v.name == "model" for v in read_model_description(str(PLANT_FMU)).modelVariables)
+
+
+PLANTS = [pytest.param({}, id="linear")]
+if _has_nonlinear():
+    # Dead band of the valve compensated by the controller (as on the real crane).
+    PLANTS.append(pytest.param({"model": 2}, id="nonlinear"))
+
+CONTROLLER_FOR = {"linear": {}, "nonlinear": {"u_db": 0.05}}
+
+_cache = {}
+
+
+def run(plant_start, controller_start, stop=60.0, **kw):
+    key = (tuple(sorted(plant_start.items())), tuple(sorted(controller_start.items())), stop,
+           tuple(sorted((k, repr(v)) for k, v in kw.items())))
+    if key not in _cache:
+        _cache[key] = master.run_fmpy(master.closed_loop(plant_start, controller_start, **kw), stop, H)
+    return _cache[key]
+
+
+def windows(r):
+    ks = list(step_times(r)) + [len(r)]
+    return [(a, b) for a, b in zip(ks[:-1], ks[1:])]
+
+
+@pytest.mark.parametrize("plant", PLANTS)
+def test_adaptive_steps_settle_without_excess_overshoot(plant, request):
+    cs = CONTROLLER_FOR[request.node.callspec.id]
+    r = run(plant, cs)
+    bound = design_overshoot(WA, ZA) + 0.03
+    checked = 0
+    for k0, k1 in windows(r):
+        if r["time"][k0] < 10.0:
+            continue
+        m = step_metrics(r, k0, k1)
+        assert m["settling_time"] < 8.0, m
+        assert abs(m["final_error"]) < 1e-3, m
+        assert m["overshoot"] <= bound, (m, bound)
+        checked += 1
+    assert checked == 5
+    assert (r["controller.active_mode"][r["time"] >= 10.0 + H] == 2).all()
+
+
+def _with_force_pulse(plant, controller, t_pulse=45.0):
+    """The standard run plus a 0.05 s force pulse of 50 kN on the load at
+    t_pulse (after the last reference step has settled): it rings the
+    resonance directly, so its decay shows the damping the loop gives it."""
+    system = master.closed_loop(plant, controller)
+    system.inputs["plant.f"] = lambda t: 5e4 if t_pulse <= t < t_pulse + 0.05 else 0.0
+    return master.run_fmpy(system, 50.0, H)
+
+
+@pytest.mark.parametrize("plant", PLANTS)
+def test_resonance_decays_faster_than_under_p_control(plant, request):
+    from crane.closed_loop_metrics import resonance_decay_rate
+
+    cs = CONTROLLER_FOR[request.node.callspec.id]
+    w0 = lm.resonance()[0]
+    k0 = int(45.0 / H)
+    rates = {}
+    for name, mode in (("P", 1), ("adaptive", 3)):
+        r = _with_force_pulse(plant, dict(cs, mode=mode))
+        rates[name] = resonance_decay_rate(r, k0, len(r), w0)
+    ratio = rates["adaptive"] / rates["P"]
+    print(f"resonance decay rate after a force pulse: P {rates['P']:.2f} 1/s, "
+          f"adaptive {rates['adaptive']:.2f} 1/s, ratio {ratio:.1f}")
+    assert ratio > 2.0, rates
+
+
+def _python_control_loop(kx, w0, z0, kp1):
+    """xr -> xP of the oracle's linear plant closed by
+    u = F1 (xr - F2 xP - F3 pLe) with the gains of (63)(69), in python-control:
+    U = F1/(1 + F1 Y) Xr with Y = F2 Pxp + F3 Pp, then XP = Pxp U."""
+    import control
+
+    A, B, C, _ = lm.state_space()
+    s = control.tf("s")
+    z0e, r = 0.5, 8.0  # the controller defaults
+    k1 = WA / kx
+    k3 = 2 * (z0e - z0) / (w0 * k1 * kp1)
+    f1 = k1 * (WA / s + 1)
+    f2 = (s / (WA / (2 * ZA)) + 1) / (s / WA + 1)
+    w31, w32 = w0 / r, w0 * r
+    f3 = k3 * s * (1 / w31 + 1 / w32) / ((s / w31 + 1) * (s / w32 + 1))
+    pxp = control.ss(A, B[:, [0]], C[[0]], 0)
+    ppl = control.ss(A, B[:, [0]], C[[1]], 0)
+    y = control.ss(f2) * pxp + control.ss(f3) * ppl
+    return pxp * control.feedback(control.ss(f1), y)
+
+
+def test_position_loop_matches_58_from_python_control():
+    """Fixed mode with the plant's true model, a step small enough not to
+    limit the command: the simulated xp matches the closed loop computed with
+    python-control (the oracle plant with F1, F2, F3), and stays near the
+    design (58) (s/wa + 1)/(s²/wa² + 2 za s/wa + 1)."""
+    import control
+
+    w0, z0 = lm.resonance()
+    kx = lm.velocity_gain()
+    kp1 = (lm.frequency_response([0.5])[0][1] / 0.5j).real
+    cs = dict(mode=2, Kx=kx, w0=w0, z0=z0, Kp1=kp1, u_max=1.0)
+    r = run({}, cs, stop=5.0, xr=master.reference_steps((0.41,), period=100.0))
+    t = r["time"]
+    xp = (r["plant.xp"] - 0.4) / 0.01
+    assert np.abs(r["controller.u"]).max() < 1.0
+    _, y_full = control.step_response(_python_control_loop(kx, w0, z0, kp1), t)
+    _, y58 = control.step_response(control.tf([1 / WA, 1], [1 / WA**2, 2 * ZA / WA, 1]), t)
+    err_full = np.abs(xp - y_full).max()
+    err58 = np.abs(xp - y58).max()
+    print(f"max |xp - python-control loop| = {err_full:.4f}, max |xp - (58)| = {err58:.4f} of the step")
+    assert err_full < 0.02
+    assert err58 < 0.25
+
+
+@pytest.mark.parametrize("z0e,bound", [(0.3, 0.05), (0.5, 0.08)])
+def test_load_change_is_followed(z0e, bound):
+    """M2 doubles at t = 20 s; ω0_hat reaches the new resonance within 15 s.
+    Under the adaptive loop ω0_hat is biased high, the more the stronger the
+    resonance damping asked (z0e = 0.3: ~2 %, the default 0.5: ~6 %; under P
+    control < 1 %): the bounds say so."""
+    levels = tuple(0.4 + 0.05 * ((-1) ** i) for i in range(40))
+    r = run({}, {"z0e": z0e}, stop=40.0, xr=master.reference_steps(levels, period=1.0),
+            events=[(20.0, "plant.M2", 1.2e5)])
+    new = lm.resonance(lm.Parameters(M2=1.2e5))[0]
+    old = lm.resonance()[0]
+    w = r["controller.w0_hat"]
+    assert abs(w[int(19.9 / H)] / old - 1) < 0.1
+    late = w[int(35.0 / H):]
+    print(f"z0e {z0e}: w0_hat/new - 1 after 15 s = {late[0] / new - 1:+.3f}")
+    assert np.abs(late / new - 1).max() < bound, (late.min(), late.max(), new)
+    # Stable: the position stays near the reference band, the command bounded.
+    assert np.abs(r["plant.xp"] - 0.4).max() < 0.1
+    ends = [int((k + 0.99) / H) for k in range(21, 40)]
+    assert np.abs(r["plant.xp"][ends] - r["controller.xr"][ends]).max() < 5e-3
+
+
+def test_saturation_no_windup_and_estimates_hold():
+    r = run({}, {"t_adapt": 5.0}, stop=20.0, xr=master.reference_steps((0.45, 0.45, 0.75, 0.75), period=5.0))
+    k0 = int(10.0 / H)
+    lim = r["controller.limited"][k0:] > 0.5
+    assert lim.sum() * H > 0.5, "the large step must limit the command"
+    m = step_metrics(r, k0, len(r))
+    assert m["overshoot"] <= design_overshoot(WA, ZA) + 0.03, m
+    assert abs(m["final_error"]) < 1e-3
+    assert np.abs(r["controller.u"]).max() <= 0.9 + 1e-12
+    # While limited the identification is frozen: the estimates do not move.
+    idx = np.nonzero(lim)[0] + k0
+    for name in ("Kx_hat", "w0_hat", "Kp1_hat"):
+        v = r["controller." + name]
+        jumps = np.abs(np.diff(v))[idx[:-1]]
+        assert jumps.max() <= 1e-12 * np.abs(v).max(), name
+
+
+def test_fmpy_and_libcosim_agree():
+    system = master.closed_loop(
+        controller_start={"t_adapt": 1.0},
+        xr=master.reference_steps((0.5, 0.45, 0.5), period=1.0),
+        events=[(1.5, "plant.M2", 1.2e5)],
+    )
+    a = master.run_fmpy(system, 3.0, H)
+    b = master.run_libcosim(system, 3.0, H)
+    assert a.dtype.names == b.dtype.names
+    for n in a.dtype.names:
+        scale = max(1.0, np.abs(a[n]).max())
+        d = np.abs(a[n][1:] - b[n][1:]).max()
+        assert d <= 1e-9 * scale, (n, d, scale)
+
+
+def test_csv_writer(tmp_path):
+    r = run({}, {}, stop=1.0)
+    master.write_csv(r, tmp_path / "r.csv")
+    back = np.genfromtxt(tmp_path / "r.csv", delimiter=",", names=True, deletechars="")
+    assert back.dtype.names == r.dtype.names
+    assert np.allclose(back["plant.xp"], r["plant.xp"], rtol=1e-9)
+
+
+def test_controller_fmu_exists():
+    assert CONTROLLER_FMU.exists()
