@@ -1,0 +1,87 @@
+"""CraneController's identification against the truth of the numpy oracle
+(python/crane/linear_model.py), the RLS invariants seen through the FMU, and
+the gain outputs against the formulas of MODEL.md §2.2."""
+import numpy as np
+import pytest
+
+from crane import linear_model as lm
+from crane import master
+
+H = 1e-3
+T, TAU_ID0, X_MIN = 0.02, 1.0, 0.03
+LAMBDA0 = 1 - T / TAU_ID0  # (90)
+GAMMA_MAX = {"x": (1 - LAMBDA0) * 1 / X_MIN**2, "p": (1 - LAMBDA0) * 4 / X_MIN**2}  # (89)
+OFF_START = {"Kx": 0.1, "w0": 12.0, "z0": 0.3, "Kp1": 3e5}
+
+
+def exciting_reference(seed, period=0.5, amplitude=0.04, centre=0.4):
+    """Pseudo-random reference levels: a persistently exciting command under P control."""
+    levels = centre + amplitude * np.random.default_rng(seed).uniform(-1, 1, 400)
+    return master.reference_steps(tuple(levels), period)
+
+
+@pytest.mark.parametrize("m2", [3e4, 6e4, 1.2e5])
+def test_identification_finds_the_plant(m2):
+    p = lm.Parameters(M2=m2)
+    w0_true = lm.resonance(p)[0]  # eigenvalue pair of A
+    kx_true = lm.velocity_gain(p)
+    r = master.run_fmpy(
+        master.closed_loop({"M2": m2}, dict(OFF_START, mode=1), xr=exciting_reference(1)), 20.0, H
+    )
+    w0, kx = r["controller.w0_hat"][-1], r["controller.Kx_hat"][-1]
+    ew, ek = w0 / w0_true - 1, kx / kx_true - 1
+    print(f"M2 = {m2:.3g} kg: w0_hat {w0:.3f} (true {w0_true:.3f}, {100 * ew:+.2f} %), "
+          f"Kx_hat {kx:.4f} (true {kx_true:.4f}, {100 * ek:+.2f} %)")
+    assert abs(ew) < 0.05
+    assert abs(ek) < 0.05
+
+
+@pytest.mark.parametrize("seed", [2, 3, 4])
+def test_rls_invariants_and_no_drift_without_excitation(seed):
+    rng = np.random.default_rng(seed)
+    m2 = rng.uniform(3e4, 1.2e5)
+    levels = tuple(0.4 + 0.05 * rng.uniform(-1, 1, 20)) + (0.4,) * 100
+    start = dict(OFF_START, mode=1, KP=rng.uniform(5, 10))
+    r = master.run_fmpy(master.closed_loop({"M2": m2}, start, xr=master.reference_steps(levels, 0.5)), 50.0, H)
+    for k in ("x", "p"):
+        tr = r[f"controller.trace_P{k}"]
+        lam = r[f"controller.lambda_{k}"][1:]
+        assert tr.max() <= GAMMA_MAX[k] * (1 + 1e-12), (k, tr.max())
+        assert lam.min() >= LAMBDA0 - 1e-15 and lam.max() <= 1.0, k
+    # The reference is constant from t = 10 s; once the motion has died out
+    # (t = 20 s) there is no excitation: 30 s without drift.
+    k10 = int(20.0 / H)
+    for name in ("Kx_hat", "w0_hat", "z0_hat", "Kp1_hat"):
+        v = r["controller." + name][k10:]
+        drift = np.abs(v / v[0] - 1).max()
+        assert drift < 0.01, (name, drift)
+    assert r["controller.trace_Pp"][k10:].max() <= GAMMA_MAX["p"] * (1 + 1e-12)
+
+
+def test_gain_outputs_follow_63_69():
+    """Adaptive mode: at every step K1 = wa/Kx_hat (63) and
+    K3 = 2 (z0e - z0_hat)/(w0_hat K1 Kp1_hat) (69), from the outputs themselves."""
+    wa, z0e = 4.0, 0.5
+    r = master.run_fmpy(master.closed_loop({}, dict(OFF_START), xr=exciting_reference(5)), 12.0, H)[1:]
+    k1 = wa / r["controller.Kx_hat"]
+    z0 = np.clip(r["controller.z0_hat"], 0, z0e)
+    k3 = 2 * (z0e - z0) / (r["controller.w0_hat"] * k1 * r["controller.Kp1_hat"])
+    assert np.allclose(r["controller.K1"], k1, rtol=1e-12)
+    assert np.allclose(r["controller.K3"], k3, rtol=1e-9)
+    # Fixed mode: the given model.
+    r = master.run_fmpy(master.closed_loop({}, dict(mode=2, Kx=0.2, w0=25.0, z0=0.05, Kp1=6e5)), 0.01, H)
+    k1 = wa / 0.2
+    assert r["controller.K1"][-1] == pytest.approx(k1, rel=1e-12)
+    assert r["controller.K3"][-1] == pytest.approx(2 * (z0e - 0.05) / (25.0 * k1 * 6e5), rel=1e-12)
+
+
+def test_freeze_input_and_parameter_stop_the_identification():
+    r = master.run_fmpy(master.closed_loop({}, dict(OFF_START, mode=1, identify=False), xr=exciting_reference(6)), 5.0, H)
+    assert (r["controller.w0_hat"] == 12.0).all() and (r["controller.a_p"] == 0).all()
+    system = master.closed_loop({}, dict(OFF_START, mode=1), xr=exciting_reference(6))
+    system.record = ["controller.w0_hat", "controller.a_p"]
+    # fmpy master: the Boolean input through a start value is not a time
+    # function; freeze it for the whole run with the start value instead.
+    system.fmus["controller"][1]["freeze"] = True
+    r = master.run_fmpy(system, 5.0, H)
+    assert (r["controller.w0_hat"] == 12.0).all() and (r["controller.a_p"] == 0).all()
