@@ -272,7 +272,8 @@ impl<M: Model> Component for Instance<M> {
                 .map_err(|e| Failure::usage(format!("refused: {e}")))?;
             retune |= effect == Effect::Retune;
         }
-        let old = self.values.clone();
+        // Only a retune can be refused after storing, so only then keep the old values.
+        let old = retune.then(|| self.values.clone());
         for (i, &vr) in vrs.iter().enumerate() {
             self.values.set(vr, source(i));
         }
@@ -285,7 +286,7 @@ impl<M: Model> Component for Instance<M> {
                 .as_mut()
                 .expect("a model exists after initialization");
             if let Err(e) = model.retune(&self.values) {
-                self.values = old;
+                self.values = old.expect("kept for a retune");
                 model
                     .retune(&self.values)
                     .expect("the previous parameters were accepted");
@@ -321,7 +322,21 @@ impl<M: Model> Component for Instance<M> {
         match model.do_step(&self.values, t, h) {
             Ok(()) => {
                 self.time = t + h;
-                self.outputs_fresh = false;
+                model.outputs(&mut self.values);
+                self.outputs_fresh = true;
+                // Never hand out NaN: a step that leaves the representable
+                // range (absurd but finite inputs, parameters or h) is an error.
+                let bad =
+                    (self.table.outputs.iter()).find(|&&(vr, _)| !self.values.real(vr).is_finite());
+                if let Some(&(vr, name)) = bad {
+                    let message = format!(
+                        "the step from t = {t} to {} gave {name} = {}: inputs, parameters or step size are \
+                         beyond what the model can represent; reset or restore a saved FMU state",
+                        t + h,
+                        self.values.real(vr)
+                    );
+                    return Err(self.model_error(message));
+                }
                 Ok(Status::Ok)
             }
             Err(StepFailure::Discard(m)) => {

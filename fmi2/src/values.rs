@@ -11,6 +11,8 @@ pub struct Table {
     pub variables: Vec<Variable>,
     /// Position in `variables` of each value reference.
     index: Vec<Option<usize>>,
+    /// (value reference, name) of the Real outputs.
+    pub outputs: Vec<(u32, &'static str)>,
 }
 
 impl Table {
@@ -25,9 +27,14 @@ impl Table {
         for (i, v) in md.variables.iter().enumerate() {
             index[v.value_reference as usize] = Some(i);
         }
+        let outputs = (md.variables.iter())
+            .filter(|v| v.causality == Causality::Output && matches!(v.kind, Kind::Real { .. }))
+            .map(|v| (v.value_reference, v.name))
+            .collect();
         Table {
             variables: md.variables.clone(),
             index,
+            outputs,
         }
     }
 

@@ -1243,19 +1243,11 @@ fn debug_logging_categories_are_checked() {
     assert_eq!(fmu.setup(0.0, None), OK, "still usable");
 }
 
-// ----- Known problems ---------------------------------------------------------------
+// ----- Steps beyond what the model can represent ---------------------------------
 
-/// A step that leaves the state non-finite should not report fmi2OK.
+/// A step that leaves the state non-finite is an error, never fmi2OK with NaN.
 #[test]
-#[ignore = "known problem: fmi2DoStep returns fmi2OK with NaN outputs for extreme (finite) \
-            step sizes or parameters; neither the plant nor fmi2 checks the state after a step"]
-fn a_step_that_makes_the_state_non_finite_is_not_ok() {
+fn a_step_that_makes_the_state_non_finite_is_an_error() {
     let fmu = Fmu::running();
-    let status = fmu.step(0.0, 1e300);
-    let finite = fmu.outputs().iter().all(|x| x.is_finite());
-    assert!(
-        status != OK || finite,
-        "fmi2OK with outputs {:?}",
-        fmu.outputs()
-    );
+    assert_eq!(fmu.step(0.0, 1e300), ERROR);
 }

@@ -15,13 +15,20 @@ fn description() -> ModelDescription {
             V::input((0, "u"), 0.0, "1", "input"),
             V::output((1, "p"), "Pa", "pressure").display("MPa"),
             V::parameter((2, "k"), 1.2272e-2, "m2", "area").positive(),
-            V::parameter((3, "m"), 6.0e4, "kg", "mass").positive().tunable(),
+            V::parameter((3, "m"), 6.0e4, "kg", "mass")
+                .positive()
+                .tunable(),
             V::enumeration((4, "mode"), "Mode", MODES, 2, "mode"),
             V::boolean((5, "hit"), Causality::Output, None, "hit"),
             V::integer((6, "n"), Causality::Output, None, "count"),
         ],
         log_categories: &[("logAll", "everything")],
-        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 10.0, tolerance: 1e-6, step_size: 1e-3 },
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 10.0,
+            tolerance: 1e-6,
+            step_size: 1e-3,
+        },
         documentation: "<p>doc</p>",
     }
 }
@@ -39,9 +46,22 @@ fn structure_is_derived_from_the_variables() {
 #[test]
 fn xml_has_the_schema_order_and_no_empty_attributes() {
     let xml = description().to_xml();
-    assert!(xml.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription fmiVersion=\"2.0\""));
-    let order = ["<CoSimulation", "<UnitDefinitions", "<TypeDefinitions", "<LogCategories", "<DefaultExperiment", "<ModelVariables", "<ModelStructure"];
-    let at: Vec<_> = order.iter().map(|e| xml.find(e).unwrap_or_else(|| panic!("{e} missing"))).collect();
+    assert!(xml.starts_with(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription fmiVersion=\"2.0\""
+    ));
+    let order = [
+        "<CoSimulation",
+        "<UnitDefinitions",
+        "<TypeDefinitions",
+        "<LogCategories",
+        "<DefaultExperiment",
+        "<ModelVariables",
+        "<ModelStructure",
+    ];
+    let at: Vec<_> = order
+        .iter()
+        .map(|e| xml.find(e).unwrap_or_else(|| panic!("{e} missing")))
+        .collect();
     assert!(at.windows(2).all(|w| w[0] < w[1]), "{at:?}");
     assert!(!xml.contains("=\"\""), "an empty attribute was written");
     assert!(xml.contains("description=\"a probe &lt;with&gt; &amp; &quot;specials&quot;\""));
@@ -80,7 +100,11 @@ fn the_package_is_reproducible_and_complete() {
     let b = fmu_bytes(&md, b"\x7fELF binary").unwrap();
     assert_eq!(a, b, "same input, same bytes");
     let text = String::from_utf8_lossy(&a);
-    for name in ["modelDescription.xml", "binaries/linux64/Probe.so", "documentation/index.html"] {
+    for name in [
+        "modelDescription.xml",
+        "binaries/linux64/Probe.so",
+        "documentation/index.html",
+    ] {
         assert!(text.contains(name), "{name} missing");
     }
     assert_ne!(a, fmu_bytes(&md, b"\x7fELF other").unwrap());
