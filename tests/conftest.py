@@ -14,7 +14,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
-from crane.paths import PLANT_FMU  # noqa: E402
+from crane.paths import CONTROLLER_FMU, PLANT_FMU  # noqa: E402
 
 from fmpy import extract, read_model_description  # noqa: E402
 from fmpy.fmi1 import FMICallException  # noqa: E402
@@ -60,6 +60,15 @@ FMI_FMUS = [
         tunable=("M2", 1.2e5),
         fixed_parameter=("M1", 120.0),
         bad_parameter=("M1", -1.0),
+    ),
+    FmuCase(
+        id="CraneController",
+        path=CONTROLLER_FMU,
+        inputs={"xr": 0.05, "xp": 0.05, "pLe": 1.0e5, "aL": 0.5},
+        outputs=("u", "Kx_hat", "w0_hat", "z0_hat", "Kp1_hat", "Kp2_hat", "lambda_p", "trace_Pp", "K1", "K3"),
+        tunable=("wa", 3.0),
+        fixed_parameter=("tau_id0", 2.0),
+        bad_parameter=("tau_id0", -1.0),
     ),
 ]
 
