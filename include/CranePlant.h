@@ -244,6 +244,12 @@
  */
 #define CranePlant_vr_seed 118
 
+/**
+ * Integer: the variant for importers that ignore Enumeration variables
+ * (libcosim): 0 = as `model` says, 1 = linear, 2 = nonlinear.
+ */
+#define CranePlant_vr_model_code 119
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus

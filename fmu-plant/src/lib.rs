@@ -49,7 +49,13 @@ impl Model for CranePlant {
     }
 
     fn new(values: &Values, experiment: &Experiment) -> Result<Self, String> {
-        if values.integer(vr::model) == NONLINEAR {
+        let code = values.integer(vr::model_code);
+        let variant = if code == 0 {
+            values.integer(vr::model)
+        } else {
+            code
+        };
+        if variant == NONLINEAR {
             Ok(CranePlant::Nonlinear(NonlinearPlant::new(
                 &NonlinearParameters::from_values(values)?,
                 values.real(vr::f),

@@ -241,5 +241,13 @@ pub fn variables() -> Vec<V> {
             Some(1),
             "Nonlinear: seed of the sensor noise; the same seed gives the same sequence",
         ),
+        V::integer(
+            vr!(model_code),
+            Causality::Parameter,
+            Some(0),
+            "The variant as a number, for importers that ignore Enumeration variables \
+             (libcosim): 0 = as model says, 1 = linear, 2 = nonlinear",
+        )
+        .range(0.0, 2.0),
     ]
 }

@@ -106,3 +106,6 @@ pub const sigma_pLe: u32 = 116;
 pub const sigma_aL: u32 = 117;
 /// Integer: seed of the sensor noise.
 pub const seed: u32 = 118;
+/// Integer: the variant for importers that ignore Enumeration variables
+/// (libcosim): 0 = as `model` says, 1 = linear, 2 = nonlinear.
+pub const model_code: u32 = 119;
