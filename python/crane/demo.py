@@ -3,16 +3,22 @@ summary under out/. Run through scripts/demo."""
 import sys
 import time
 
-from . import demo_plant
-from .paths import OUT_DIR, PLANT_FMU
+from . import demo_closed_loop, demo_nonlinear, demo_plant
+from .paths import CONTROLLER_FMU, OUT_DIR, PLANT_FMU
 
 
 def main() -> int:
-    if not PLANT_FMU.exists():
-        print(f"{PLANT_FMU} is missing: run scripts/build-fmus", file=sys.stderr)
-        return 1
+    for fmu in (PLANT_FMU, CONTROLLER_FMU):
+        if not fmu.exists():
+            print(f"{fmu} is missing: run scripts/build-fmus", file=sys.stderr)
+            return 1
     OUT_DIR.mkdir(parents=True, exist_ok=True)
-    parts = [("open-loop plant (linear model)", demo_plant.run)]
+    parts = [
+        ("open-loop plant, linear model: step, sweep, Bode diagram (Figures 3-5)", demo_plant.run),
+        ("open-loop plant, nonlinear model: dead band and end stop", demo_nonlinear.run),
+        ("closed loop on the nonlinear plant: adaptive control from t = 10 s (Figures 14-19)",
+         demo_closed_loop.run),
+    ]
     summary = []
     for title, run in parts:
         print(f"== {title}", flush=True)

@@ -2,13 +2,12 @@
 command inside the valve's dead band (the piston does not move), then a
 large opening that drives the piston into the end stop at xP = l, then
 back. Writes nonlinear.csv and nonlinear.png into out_dir."""
-import csv
 from pathlib import Path
 
 import numpy as np
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
+from fmpy import read_model_description
 
+from crane import master
 from crane.paths import PLANT_FMU
 
 H = 1e-3
@@ -28,41 +27,25 @@ def command(t):
     return -0.5
 
 
-def simulate(fmu_path=PLANT_FMU):
-    md = read_model_description(str(fmu_path))
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(fmu_path)),
-                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="demo")
-    fmu.instantiate()
-    fmu.setupExperiment(startTime=0.0)
-    fmu.enterInitializationMode()
-    fmu.setInteger([vr["model"]], [2])  # nonlinear
-    fmu.exitInitializationMode()
-    n = int(round(T_END / H))
-    real = [vr[o] for o in OUTPUTS if o != "n_steps"]
-    rows = []
-    for k in range(n + 1):
-        t = k * H
-        u = command(t)
-        fmu.setReal([vr["u"]], [u])
-        rows.append([t, u, *fmu.getReal(real), fmu.getInteger([vr["n_steps"]])[0]])
-        if k < n:
-            fmu.doStep(t, H)
-    fmu.terminate()
-    fmu.freeInstance()
-    return np.array(rows), {v.name: v.start for v in md.modelVariables if v.start is not None}
+def simulate():
+    """The scenario through the project's co-simulation master (fmpy)."""
+    system = master.System(
+        fmus={"plant": (PLANT_FMU, {"model": 2})},  # nonlinear
+        connections=[],
+        inputs={"plant.u": command},
+        record=["plant." + o for o in ("u",) + OUTPUTS],
+    )
+    return master.run_fmpy(system, T_END, H)
 
 
 def run(out_dir: Path) -> str:
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    data, start = simulate()
-    header = ("t", "u") + OUTPUTS
-    with open(out_dir / "nonlinear.csv", "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(header)
-        w.writerows(data.tolist())
-    col = {name: data[:, i] for i, name in enumerate(header)}
+    r = simulate()
+    master.write_csv(r, out_dir / "nonlinear.csv")
+    start = {v.name: v.start for v in read_model_description(str(PLANT_FMU)).modelVariables}
+    col = {name.removeprefix("plant."): r[name] for name in r.dtype.names}
+    col["t"] = r["time"]
     t = col["t"]
     overlap, stroke = float(start["overlap"]), float(start["l"])
 

@@ -11,6 +11,7 @@ from fmpy import simulate_fmu
 
 from . import linear_model
 from .frequency import fit_sine, sine_window
+from .master import write_csv
 from .paths import PLANT_FMU
 
 H = 1e-3
@@ -35,11 +36,6 @@ def bode_from_cosimulation(ws, amplitude=0.01):
         for j, name in enumerate(OUTPUTS):
             G[i, j] = fit_sine(r["time"][keep], r[name][keep], w, drift=(j == 0)) / amplitude
     return G
-
-
-def write_csv(path, r):
-    np.savetxt(path, np.column_stack([r[n] for n in r.dtype.names]), delimiter=",",
-               header=",".join(r.dtype.names), comments="")
 
 
 def plot_time(path, step, sweep):
@@ -88,8 +84,8 @@ def run(out_dir: Path) -> str:
     w0, w1, T = 1.0, 100.0, 20.0  # exponential chirp
     k = np.log(w1 / w0) / T
     sweep = simulate(lambda t: 0.01 * np.sin(w0 * (np.exp(k * t) - 1) / k), T)
-    write_csv(out_dir / "plant_step.csv", step)
-    write_csv(out_dir / "plant_sweep.csv", sweep)
+    write_csv(step, out_dir / "plant_step.csv")
+    write_csv(sweep, out_dir / "plant_sweep.csv")
     plot_time(out_dir / "plant_time_responses.png", step, sweep)
 
     ws = np.array([1, 2, 3, 5, 8, 12, 16, 20.55, 25, 30, 40, 60, 100.0])
