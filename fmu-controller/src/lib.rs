@@ -13,6 +13,7 @@
 //! h > T takes every identification sample due in it from the same held
 //! inputs.
 
+pub mod care;
 pub mod identification;
 pub mod pid_type;
 pub mod rls;
