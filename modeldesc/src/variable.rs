@@ -164,33 +164,41 @@ impl Variable {
     /// A Boolean variable of the given causality (parameters are fixed,
     /// inputs and outputs discrete).
     pub fn boolean(
-        (value_reference, name): (u32, &'static str),
+        vr: (u32, &'static str),
         causality: Causality,
         start: Option<bool>,
         description: &'static str,
     ) -> Self {
-        let variability = match causality {
-            Causality::Parameter => Variability::Fixed,
-            _ => Variability::Discrete,
-        };
-        Variable {
-            name,
-            value_reference,
-            description,
+        Self::discrete(
+            vr,
+            Kind::Boolean,
             causality,
-            variability,
-            kind: Kind::Boolean,
-            start: start.map(|b| b as u8 as f64),
-            min: None,
-            max: None,
-        }
+            start.map(|b| b as u8 as f64),
+            description,
+        )
     }
 
     /// An Integer variable (parameters fixed, others discrete).
     pub fn integer(
-        (value_reference, name): (u32, &'static str),
+        vr: (u32, &'static str),
         causality: Causality,
         start: Option<i32>,
+        description: &'static str,
+    ) -> Self {
+        Self::discrete(
+            vr,
+            Kind::Integer,
+            causality,
+            start.map(f64::from),
+            description,
+        )
+    }
+
+    fn discrete(
+        (value_reference, name): (u32, &'static str),
+        kind: Kind,
+        causality: Causality,
+        start: Option<f64>,
         description: &'static str,
     ) -> Self {
         let variability = match causality {
@@ -203,8 +211,8 @@ impl Variable {
             description,
             causality,
             variability,
-            kind: Kind::Integer,
-            start: start.map(f64::from),
+            kind,
+            start,
             min: None,
             max: None,
         }
