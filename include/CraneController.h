@@ -254,6 +254,16 @@
  */
 #define CraneController_vr_Kp2 74
 
+/**
+ * Valve natural frequency of the identifiers' valve model (rad/s), (10); 0 = off.
+ */
+#define CraneController_vr_wv_id 200
+
+/**
+ * Valve damping of the identifiers' valve model (1), (10).
+ */
+#define CraneController_vr_zv_id 201
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus

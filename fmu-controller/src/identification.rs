@@ -10,8 +10,29 @@
 //! taken in MPa, so x_min (report: 0.03) is a small command amplitude and
 //! the command regressors dominate trace P, as the report describes (§4.6).
 //! The position stays in metres. Estimates leave this module in SI units.
+//!
+//! Two corrections make the closed-loop estimates match the plant:
+//!
+//! - The valve. (24) is the low-frequency model of the spool position
+//!   xV → pLe; the valve (10) (ωv = 100 rad/s, ζv = 0.7) adds ~17° of lag at
+//!   ω0 ≈ 20 rad/s, which a second-order fit absorbs into a biased ω0, ζ0 —
+//!   the more, the more the closed loop reshapes the command's spectrum
+//!   around ω0 (pressure feedback). With `wv_id > 0` both identifiers see a
+//!   model of the known valve (data sheet) driven by the command as the plant
+//!   receives it: stepped at every communication step with exact zero-order
+//!   hold and one step of computation delay (the controller's output is
+//!   applied one step after it is computed), sampled at T. Sampling the
+//!   spool model instead of the raw command also removes the error of
+//!   reading a 1 ms staircase with jumps (reference steps) as samples at T.
+//! - Frequency warping. The state-variable filters are discretized by the
+//!   trapezoidal rule, so their derivative states are related by the
+//!   bilinear operator s_w = (2/T)(z − 1)/(z + 1): the regression identifies
+//!   H(s_w) ≈ G(jω) with s_w = j (2/T) tan(ωT/2), a resonance that appears
+//!   at (2/T) tan(ω0 T/2) (+1.4 % at 20 rad/s, +4.4 % at 35 rad/s with
+//!   T = 0.02 s). The poles of the fit are mapped back with the exact
+//!   s = (2/T) atanh(s_w T/2) (z = e^{sT}).
 
-use nalgebra::SVector;
+use nalgebra::{Complex, SMatrix, SVector};
 
 use crate::rls::{Rls, RlsSettings};
 use crate::state_variable_filter::StateVariableFilter;
@@ -35,31 +56,135 @@ pub struct CraneModel {
 }
 
 impl CraneModel {
-    /// θ of the pressure identifier (MPa): (a1, a2, b1, b2).
-    pub fn pressure_theta(&self) -> SVector<f64, 4> {
+    /// θ of the pressure identifier (MPa): (a1, a2, b1, b2), for the
+    /// filters discretized at interval `t` (0: continuous, no warping).
+    pub fn pressure_theta(&self, t: f64) -> SVector<f64, 4> {
         let a2 = self.w0 * self.w0;
+        // The resonance pair as the bilinear-domain regression sees it.
+        let (a1w, a2w) = map_poles(2.0 * self.z0 * self.w0, a2, |s| {
+            if t > 0.0 {
+                (s * (t / 2.0)).tanh() * (2.0 / t)
+            } else {
+                s
+            }
+        })
+        .unwrap_or((2.0 * self.z0 * self.w0, a2));
         SVector::<f64, 4>::new(
-            2.0 * self.z0 * self.w0,
-            a2,
-            a2 * self.kp1 * PRESSURE_SCALE,
-            a2 * self.kp2 * PRESSURE_SCALE,
+            a1w,
+            a2w,
+            a2w * self.kp1 * PRESSURE_SCALE,
+            a2w * self.kp2 * PRESSURE_SCALE,
         )
     }
 
-    /// The inverse mapping; `None` unless a2 > 0 (no resonance otherwise).
-    pub fn from_pressure_theta(kx: f64, th: &SVector<f64, 4>) -> Option<CraneModel> {
+    /// The inverse mapping; `None` unless a2 > 0 (no resonance otherwise)
+    /// and the unwarped poles are finite.
+    pub fn from_pressure_theta(kx: f64, th: &SVector<f64, 4>, t: f64) -> Option<CraneModel> {
         let (a1, a2, b1, b2) = (th[0], th[1], th[2], th[3]);
         if a2.is_nan() || a2 <= 0.0 {
             return None;
         }
-        let w0 = a2.sqrt();
+        let (a1c, a2c) = if t > 0.0 {
+            map_poles(a1, a2, |s| (s * (t / 2.0)).atanh() * (2.0 / t))?
+        } else {
+            (a1, a2)
+        };
+        if a2c.is_nan() || a2c <= 0.0 {
+            return None;
+        }
+        let w0 = a2c.sqrt();
         Some(CraneModel {
             kx,
             w0,
-            z0: a1 / (2.0 * w0),
+            z0: a1c / (2.0 * w0),
+            // b1/a2, b2/a2 are the model's low-frequency gains, which the
+            // warping leaves unchanged (s_w → s as ωT → 0).
             kp1: b1 / a2 / PRESSURE_SCALE,
             kp2: b2 / a2 / PRESSURE_SCALE,
         })
+    }
+}
+
+/// The roots of s² + a1 s + a2 mapped one by one by `f`, as the
+/// coefficients (a1, a2) of the polynomial with the mapped roots; `None`
+/// if a mapped root is not finite.
+fn map_poles(a1: f64, a2: f64, f: impl Fn(Complex<f64>) -> Complex<f64>) -> Option<(f64, f64)> {
+    let d = Complex::new(a1 * a1 - 4.0 * a2, 0.0).sqrt();
+    let r1 = f((-d - a1) * 0.5);
+    let r2 = f((d - a1) * 0.5);
+    let (sum, prod) = (r1 + r2, r1 * r2);
+    if !(sum.re.is_finite() && prod.re.is_finite()) {
+        return None;
+    }
+    Some((-sum.re, prod.re))
+}
+
+/// A model of the valve spool (10), ẍV + 2ζvωv ẋV + ωv² xV = ωv² u, driven
+/// by the command with one communication step of delay and stepped exactly
+/// (zero-order hold) at the communication step h. Its position is the
+/// identifiers' input when enabled (`wv_id > 0`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ValveModel {
+    wv: f64,
+    zv: f64,
+    /// (xV, ẋV) of the model.
+    x: SVector<f64, 2>,
+    /// The command the plant receives during the next step.
+    pending: f64,
+    /// The step the discretization below is for (NaN: none yet).
+    h: f64,
+    ad: SMatrix<f64, 2, 2>,
+    bd: SVector<f64, 2>,
+}
+
+impl ValveModel {
+    /// `None` for `wv = 0` (the identifiers then see the command itself).
+    pub fn new(wv: f64, zv: f64) -> Option<ValveModel> {
+        (wv > 0.0).then_some(ValveModel {
+            wv,
+            zv,
+            x: SVector::zeros(),
+            pending: 0.0,
+            h: f64::NAN,
+            ad: SMatrix::identity(),
+            bd: SVector::zeros(),
+        })
+    }
+
+    /// The spool position of the model now.
+    pub fn position(&self) -> f64 {
+        self.x[0]
+    }
+
+    /// Advance the model over one communication step h, in which the plant
+    /// receives the command computed one step before; `u` is the command
+    /// computed in this step (the plant's input during the next one).
+    pub fn advance(&mut self, u: f64, h: f64) {
+        if h != self.h {
+            // exp([[A, B], [0, 0]] h) = [[Ad, Bd], [0, 1]].
+            let (w, z) = (self.wv, self.zv);
+            let mut m = SMatrix::<f64, 3, 3>::zeros();
+            m[(0, 1)] = h;
+            m[(1, 0)] = -w * w * h;
+            m[(1, 1)] = -2.0 * z * w * h;
+            m[(1, 2)] = w * w * h;
+            let e = m.exp();
+            self.ad = e.fixed_view::<2, 2>(0, 0).into_owned();
+            self.bd = e.fixed_view::<2, 1>(0, 2).into_owned();
+            self.h = h;
+        }
+        self.x = self.ad * self.x + self.bd * self.pending;
+        self.pending = u;
+    }
+
+    fn save(&self) -> [f64; 3] {
+        [self.x[0], self.x[1], self.pending]
+    }
+
+    fn load(&mut self, s: &[f64]) {
+        self.x = SVector::<f64, 2>::new(s[0], s[1]);
+        self.pending = s[2];
+        self.h = f64::NAN;
     }
 }
 
@@ -86,6 +211,9 @@ pub struct Identification {
     pub pressure: Rls<4>,
     /// The last estimate with a2 > 0 (what the control law uses).
     pub model: CraneModel,
+    /// The valve model whose spool position both identifiers see (None:
+    /// they see the command).
+    valve: Option<ValveModel>,
 }
 
 impl Identification {
@@ -98,15 +226,32 @@ impl Identification {
             position: Rls::new(&settings, SVector::<f64, 1>::new(initial.kx)),
             u_p: StateVariableFilter::new(corners.w_hp, corners.w_lp, t),
             ple: StateVariableFilter::new(corners.w_hp, corners.w_lp, t),
-            pressure: Rls::new(&settings, initial.pressure_theta()),
+            pressure: Rls::new(&settings, initial.pressure_theta(t)),
             model: initial,
+            valve: None,
+        }
+    }
+
+    /// Identify through a model of the valve (see the module notes).
+    pub fn with_valve(mut self, valve: Option<ValveModel>) -> Self {
+        self.valve = valve;
+        self
+    }
+
+    /// Once per communication step h, after the command `u` of the step is
+    /// known (the limited command, as the identifiers see it).
+    pub fn advance_valve(&mut self, u: f64, h: f64) {
+        if let Some(v) = &mut self.valve {
+            v.advance(u, h);
         }
     }
 
     /// One identification sample at interval T: the limited command `u`,
     /// the measurements `xp` (m) and `ple` (Pa). `frozen` sets a_t = 0 in
-    /// both identifiers (the filters keep running).
+    /// both identifiers (the filters keep running). With a valve model its
+    /// spool position replaces `u`.
     pub fn update(&mut self, u: f64, xp: f64, ple: f64, frozen: bool) {
+        let u = self.valve.as_ref().map_or(u, ValveModel::position);
         let ux = *self.u_x.update(u);
         let x = *self.xp.update(xp);
         // (23): ẋP,f = Kx u_f.
@@ -120,7 +265,8 @@ impl Identification {
         self.pressure.update(&phi, p[2], frozen);
 
         let kx = self.position.theta[0];
-        if let Some(m) = CraneModel::from_pressure_theta(kx, &self.pressure.theta) {
+        let t = self.settings.sampling_interval;
+        if let Some(m) = CraneModel::from_pressure_theta(kx, &self.pressure.theta, t) {
             self.model = m;
         } else {
             self.model.kx = kx;
@@ -151,6 +297,7 @@ impl Identification {
         ]);
         let m = self.model;
         s.extend([m.kx, m.w0, m.z0, m.kp1, m.kp2]);
+        s.extend(self.valve.as_ref().map_or([0.0; 3], ValveModel::save));
         s
     }
 
@@ -193,10 +340,14 @@ impl Identification {
             kp1: m[3],
             kp2: m[4],
         };
+        let v = take(3);
+        if let Some(valve) = &mut self.valve {
+            valve.load(v);
+        }
         Ok(())
     }
 
-    const SAVED_LEN: usize = 5 + 5 + 6 + 6 + 1 + 1 + 2 + 4 + 16 + 2 + 5;
+    const SAVED_LEN: usize = 5 + 5 + 6 + 6 + 1 + 1 + 2 + 4 + 16 + 2 + 5 + 3;
 }
 
 #[cfg(test)]
@@ -213,17 +364,50 @@ mod tests {
 
     #[test]
     fn parameter_mapping_round_trips() {
-        let th = NOMINAL.pressure_theta();
-        let m = CraneModel::from_pressure_theta(NOMINAL.kx, &th).unwrap();
-        for (a, b) in [
-            (m.w0, NOMINAL.w0),
-            (m.z0, NOMINAL.z0),
-            (m.kp1, NOMINAL.kp1),
-            (m.kp2, NOMINAL.kp2),
-        ] {
-            assert!((a - b).abs() <= 1e-12 * b.abs());
+        for t in [0.0, 0.02] {
+            let th = NOMINAL.pressure_theta(t);
+            let m = CraneModel::from_pressure_theta(NOMINAL.kx, &th, t).unwrap();
+            for (a, b) in [
+                (m.w0, NOMINAL.w0),
+                (m.z0, NOMINAL.z0),
+                (m.kp1, NOMINAL.kp1),
+                (m.kp2, NOMINAL.kp2),
+            ] {
+                assert!((a - b).abs() <= 1e-12 * b.abs(), "T = {t}: {a} vs {b}");
+            }
+            assert!(CraneModel::from_pressure_theta(1.0, &SVector::zeros(), t).is_none());
         }
-        assert!(CraneModel::from_pressure_theta(1.0, &SVector::zeros()).is_none());
+        // The warped resonance sits at (2/T) tan(ω0 T/2) (to first order in ζ0).
+        let th = NOMINAL.pressure_theta(0.02);
+        let w_warped = 2.0 / 0.02 * (NOMINAL.w0 * 0.01).tan();
+        assert!(
+            (th[1].sqrt() / w_warped - 1.0).abs() < 1e-3,
+            "{}",
+            th[1].sqrt()
+        );
+    }
+
+    /// The valve model's step response against the analytic one of (10)
+    /// with ζ < 1, one communication step late (the computation delay).
+    #[test]
+    fn valve_model_step_response_is_analytic() {
+        let (w, z, h) = (100.0_f64, 0.7_f64, 1e-3);
+        let mut v = ValveModel::new(w, z).unwrap();
+        assert!(ValveModel::new(0.0, z).is_none());
+        let wd = w * (1.0 - z * z).sqrt();
+        let mut worst: f64 = 0.0;
+        for k in 0..200 {
+            // The command 1 from step 0 on reaches the valve from step 1 on.
+            let tau = (k as f64 - 1.0) * h;
+            let want = if tau <= 0.0 {
+                0.0
+            } else {
+                1.0 - (-z * w * tau).exp() * ((wd * tau).cos() + z * w / wd * (wd * tau).sin())
+            };
+            worst = worst.max((v.position() - want).abs());
+            v.advance(1.0, h);
+        }
+        assert!(worst < 1e-12, "{worst}");
     }
 
     /// Exact simulation of the low-frequency models (23)(24) by small-step

@@ -93,7 +93,9 @@ impl Model for CraneController {
         let gains = Gains::new(&settings.model, &settings.design).ok_or_else(|| {
             "Kx, w0 and Kp1 must be > 0 to compute the gains (63)(69)".to_string()
         })?;
-        let identification = Identification::new(settings.rls, settings.corners, settings.model);
+        let (wv, zv) = settings.valve_id;
+        let identification = Identification::new(settings.rls, settings.corners, settings.model)
+            .with_valve(identification::ValveModel::new(wv, zv));
         let active = match settings.mode {
             Mode::Fixed => Active::PidType,
             Mode::Adaptive if settings.t_adapt <= experiment.start_time => Active::PidType,
@@ -176,6 +178,7 @@ impl Model for CraneController {
             self.limited_since_sample = false;
             self.samples += 1;
         }
+        self.identification.advance_valve(self.command.limited, h);
         self.u = deadband_compensation(self.command.limited, self.settings.u_db);
         // The gain outputs follow the estimates just updated.
         self.update_gains();

@@ -28,6 +28,8 @@ pub struct Settings {
     pub identify: bool,
     pub rls: RlsSettings,
     pub corners: FilterCorners,
+    /// The identifiers' valve model (10): (ωv, ζv); ωv = 0 is off.
+    pub valve_id: (f64, f64),
     /// The given model: used in fixed mode, the identification's start.
     pub model: CraneModel,
 }
@@ -70,6 +72,7 @@ impl Settings {
                 w_hx: v.real(vr::w_hx),
                 w_lx: v.real(vr::w_lx),
             },
+            valve_id: (v.real(vr::wv_id), v.real(vr::zv_id)),
             model: CraneModel {
                 kx: v.real(vr::Kx),
                 w0: v.real(vr::w0),

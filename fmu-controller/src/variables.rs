@@ -285,6 +285,21 @@ pub fn variables() -> Vec<V> {
         )
         .positive(),
         V::parameter(
+            vr!(wv_id),
+            100.0,
+            "rad/s",
+            "Valve natural frequency (data sheet) of the valve model (10) both identifiers see \
+             as their input; 0 = off, the identifiers see the command",
+        )
+        .non_negative(),
+        V::parameter(
+            vr!(zv_id),
+            0.7,
+            "1",
+            "Valve damping (data sheet) of the identifiers' valve model (10)",
+        )
+        .positive(),
+        V::parameter(
             vr!(Kx),
             0.15,
             "m/s",

@@ -110,3 +110,9 @@ pub const z0: u32 = 72;
 pub const Kp1: u32 = 73;
 /// Pressure gain Kp2 (Pa per unit u).
 pub const Kp2: u32 = 74;
+
+// Parameters: the valve model the identifiers see (200-249: identification)
+/// Valve natural frequency of the identifiers' valve model (rad/s), (10); 0 = off.
+pub const wv_id: u32 = 200;
+/// Valve damping of the identifiers' valve model (1), (10).
+pub const zv_id: u32 = 201;
