@@ -15,6 +15,7 @@
 
 pub mod care;
 pub mod identification;
+pub mod lqg;
 pub mod pid_type;
 pub mod rls;
 pub mod settings;

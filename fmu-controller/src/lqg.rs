@@ -1,0 +1,598 @@
+//! LQG control with integral action, report §3.1 (MODEL.md §2.1, eqs.
+//! (28)–(47)), for the linear crane model of §2.2 built from the plant's
+//! parameters (the controller has them as its own parameters, same names).
+//!
+//! Design (in scaled units: pressures in MPa, forces in MN — in SI the
+//! model spans ~20 decades and no Riccati solver copes):
+//! - extended model (28)–(33): Ā = [[A, 0], [−C1, 0]], B̄ = [B; 0], x9 = ∫(xr − xP);
+//! - LQ gain L̄ = Q2⁻¹ B̄ᵀ S, S from (37), weights Q1 (9×9 diagonal), Q2;
+//! - Kalman gain from (39)(40). The integrator x9 is the controller's own
+//!   state, known exactly: it is not observable from y (C̄ has a zero
+//!   column) and carries no noise (R1₉₉ = 0), so (40) on the 9-state model
+//!   has no stabilizing solution (its (9,9) block reduces to a scalar
+//!   condition on P's last column that generally fails). The Kalman filter is
+//!   therefore designed on the plant's 8 states (optionally plus the
+//!   disturbance force f of §6.2 as a constant state), and the integrator
+//!   row of K̄ is (−1, 0, 0): ẋ9 = xr − C1 x̂ − (y1 − C1 x̂) = xr − y1, the
+//!   integral of the measured error (zero steady-state error in xP however
+//!   the model is off). K̄ = [K; (−1, 0, 0)].
+//!
+//! Implementation (Fig. 7's structure): the integrator is the one state
+//! that integrates the error; the observer runs on the command actually
+//! applied (the limited one), so only the integrator can wind up, and it
+//! is held while the limit is active in the direction the error pushes
+//! (conditional integration) — the integrator "handles saturation".
+//!
+//! Discretization: the observer (38) with u, xr and y held over the
+//! communication step h is exact: exp([[F, G], [0, 0]] h) with
+//! F = A − K C, G = [B, K] (scaled; nalgebra's exp loses ~6 digits in SI).
+//! The step at t uses y(t) and the command applied over [t, t + h] (the
+//! one output at t), so x̂ is predicted to t + h, where the new command
+//! (34) u = −L̄ X̂ + l0 xr becomes the output — this compensates the
+//! controller's one-step delay.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::care::{CareError, solve_care};
+
+/// The design units: lengths in cm, pressures in MPa, forces in kN
+/// (design value = scale · SI value). In SI the model spans ~20 decades;
+/// the report's example weights (48)(49) are read in these units (in
+/// metres the same numbers give a 0.4 rad/s position loop and leave the
+/// resonance at ζ = 0.07; the report's Appendix B with its units is not in
+/// our copy).
+pub const LENGTH_SCALE: f64 = 100.0;
+pub const PRESSURE_SCALE: f64 = 1e-6;
+pub const FORCE_SCALE: f64 = 1e-3;
+
+/// The plant's physical parameters (MODEL.md §1.4), SI units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlantParameters {
+    pub a1: f64,
+    pub a2: f64,
+    pub l: f64,
+    pub beta: f64,
+    pub m1: f64,
+    pub m2: f64,
+    pub k: f64,
+    pub b: f64,
+    pub bp: f64,
+    pub kq: f64,
+    pub kc: f64,
+    pub wv: f64,
+    pub zv: f64,
+}
+
+impl PlantParameters {
+    /// (12)–(21) in the design units (lengths in cm, pressures in MPa, f in
+    /// kN): A (8×8), B (8), Bf (8), C (3×8), Df (3); y = (xP, pLe, aL).
+    /// The scaling is the similarity T A T⁻¹ with T = diag(state_scale).
+    #[allow(clippy::type_complexity)]
+    pub fn scaled_state_space(
+        &self,
+    ) -> (DMatrix<f64>, DVector<f64>, DVector<f64>, DMatrix<f64>, DVector<f64>) {
+        let p = self;
+        let c1 = p.a1 * p.l / (2.0 * p.beta); // (6)
+        let c2 = p.a2 * p.l / (2.0 * p.beta);
+        let (m1, m2, k, b) = (p.m1, p.m2, p.k, p.b);
+        #[rustfmt::skip]
+        let a = DMatrix::from_row_slice(8, 8, &[
+            0.0,     1.0,              0.0,     0.0,     0.0,         0.0,         0.0,          0.0,
+            -k / m1, -(b + p.bp) / m1, k / m1,  b / m1,  p.a1 / m1,   -p.a2 / m1,  0.0,          0.0,
+            0.0,     0.0,              0.0,     1.0,     0.0,         0.0,         0.0,          0.0,
+            k / m2,  b / m2,           -k / m2, -b / m2, 0.0,         0.0,         0.0,          0.0,
+            0.0,     -p.a1 / c1,       0.0,     0.0,     -p.kc / c1,  0.0,         p.kq / c1,    0.0,
+            0.0,     p.a2 / c2,        0.0,     0.0,     0.0,         -p.kc / c2,  -p.kq / c2,   0.0,
+            0.0,     0.0,              0.0,     0.0,     0.0,         0.0,         0.0,          1.0,
+            0.0,     0.0,              0.0,     0.0,     0.0,         0.0,         -p.wv * p.wv, -2.0 * p.zv * p.wv,
+        ]);
+        #[rustfmt::skip]
+        let c = DMatrix::from_row_slice(3, 8, &[
+            1.0,    0.0,    0.0,     0.0,     0.0, 0.0,          0.0, 0.0, // (16)
+            0.0,    0.0,    0.0,     0.0,     1.0, -p.a2 / p.a1, 0.0, 0.0, // (17)
+            k / m2, b / m2, -k / m2, -b / m2, 0.0, 0.0,          0.0, 0.0, // (18)
+        ]);
+        let t = Design::state_scale;
+        let ty = Design::output_scale;
+        let a = DMatrix::from_fn(8, 8, |i, j| a[(i, j)] * t(i) / t(j));
+        let c = DMatrix::from_fn(3, 8, |i, j| c[(i, j)] * ty(i) / t(j));
+        let mut bu = DVector::zeros(8);
+        bu[7] = p.wv * p.wv; // (14)
+        let mut bf = DVector::zeros(8);
+        bf[3] = -1.0 / m2 * t(3) / FORCE_SCALE; // (15)
+        let df = DVector::from_column_slice(&[0.0, 0.0, -1.0 / m2 * ty(2) / FORCE_SCALE]); // (21)
+        (a, bu, bf, c, df)
+    }
+}
+
+/// Design weights of (35) and noise intensities of (39)(40), diagonal,
+/// in the design units (cm, MPa, kN; see `LENGTH_SCALE`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Weights {
+    /// Q1 on X = (xP, vP, xL, vL, p1, p2, xV, vV, x9) (35).
+    pub q1: [f64; 9],
+    pub q2: f64,
+    /// R1 on the plant's 8 states (the integrator has none, see above).
+    pub r1: [f64; 8],
+    /// R2 on (xP, pLe, aL).
+    pub r2: [f64; 3],
+    /// R1 of the disturbance state f (§6.2), kN²/s.
+    pub r1_f: f64,
+}
+
+impl Weights {
+    /// The report's example (48)(49).
+    pub const REPORT: Weights = Weights {
+        q1: [0.0, 0.0, 0.4, 0.04, 0.0, 0.0, 0.0, 0.0, 1.0],
+        q2: 1.0,
+        r1: [0.01, 0.0, 0.01, 1.0, 0.0, 0.0, 0.0, 0.0],
+        r2: [1e-4, 10.0, 1.0],
+        r1_f: 1e-2,
+    };
+}
+
+/// Which measurements and which observer model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Structure {
+    /// Feed back aL besides xP and pLe.
+    pub use_al: bool,
+    /// Observer with the disturbance force f as a constant state (§6.2).
+    pub disturbance: bool,
+}
+
+/// The LQG design: gains in scaled and SI units, and the discretization
+/// cache of the observer.
+#[derive(Clone, Debug)]
+pub struct Design {
+    pub structure: Structure,
+    /// S of (37), scaled units, 9×9.
+    pub s: DMatrix<f64>,
+    /// P of (40) for the observer's model (8 or 9 states), scaled units.
+    pub p: DMatrix<f64>,
+    /// L̄ (36) on the scaled X (9).
+    pub l_scaled: DVector<f64>,
+    /// Observer gain K (39) on the scaled states and measurements (n_o × 3;
+    /// zero column for an unused measurement).
+    pub k_scaled: DMatrix<f64>,
+    /// l0 of (34): L̄₁ + L̄₃, so that the integrator is empty at rest without load.
+    pub l0: f64,
+    /// Observer model (scaled): A_o, B_o (u), C_o (3 × n_o).
+    a_o: DMatrix<f64>,
+    b_o: DVector<f64>,
+    c_o: DMatrix<f64>,
+    /// 1/K: deformation per force (m/N), for Δx̂ = f̂/K (§6.2).
+    pub compliance: f64,
+    /// ZOH of the observer for step h: x⁺ = Φ x + Γ (u, y).
+    zoh: Option<(f64, DMatrix<f64>, DMatrix<f64>)>,
+}
+
+/// Number of observer states.
+impl Design {
+    pub fn n_observer(&self) -> usize {
+        self.a_o.nrows()
+    }
+
+    pub fn new(
+        p: &PlantParameters,
+        w: &Weights,
+        structure: Structure,
+    ) -> Result<Design, CareError> {
+        let (a, bu, bf, c, df) = p.scaled_state_space();
+        // (30)–(33): Ā = [[A, 0], [−C1, 0]], B̄ = [B; 0].
+        let mut ab = DMatrix::zeros(9, 9);
+        ab.view_mut((0, 0), (8, 8)).copy_from(&a);
+        ab[(8, 0)] = -1.0;
+        let mut bb = DMatrix::zeros(9, 1);
+        bb[(7, 0)] = bu[7];
+        let q1 = DMatrix::from_diagonal(&DVector::from_column_slice(&w.q1));
+        let q2 = DMatrix::from_element(1, 1, w.q2);
+        let s = solve_care(&ab, &bb, &q1, &q2)?.x;
+        // (36): L̄ = Q2⁻¹ B̄ᵀ S.
+        let l_scaled = (bb.transpose() * &s / w.q2)
+            .transpose()
+            .column(0)
+            .into_owned();
+
+        // Observer model: the plant (8 states), optionally with ḟ = 0 (§6.2).
+        let n_o = if structure.disturbance { 9 } else { 8 };
+        let mut a_o = DMatrix::zeros(n_o, n_o);
+        a_o.view_mut((0, 0), (8, 8)).copy_from(&a);
+        let mut c_o = DMatrix::zeros(3, n_o);
+        c_o.view_mut((0, 0), (3, 8)).copy_from(&c);
+        if structure.disturbance {
+            a_o.view_mut((0, 8), (8, 1)).copy_from(&bf);
+            c_o.view_mut((0, 8), (3, 1)).copy_from(&df);
+        }
+        let mut b_o = DVector::zeros(n_o);
+        b_o[7] = bu[7];
+        let used: Vec<usize> = if structure.use_al {
+            vec![0, 1, 2]
+        } else {
+            vec![0, 1]
+        };
+        let cu = DMatrix::from_fn(used.len(), n_o, |i, j| c_o[(used[i], j)]);
+        let r2 = DMatrix::from_diagonal(&DVector::from_iterator(
+            used.len(),
+            used.iter().map(|&i| w.r2[i]),
+        ));
+        let mut r1d = w.r1.to_vec();
+        if structure.disturbance {
+            r1d.push(w.r1_f);
+        }
+        let r1 = DMatrix::from_diagonal(&DVector::from_vec(r1d));
+        // (40) is the dual of (37): (Aᵀ, Cᵀ, R1, R2).
+        let pm = solve_care(&a_o.transpose(), &cu.transpose(), &r1, &r2)?.x;
+        // (39): K = P Cᵀ R2⁻¹.
+        let r2_inv = DMatrix::from_diagonal(&r2.diagonal().map(|v| 1.0 / v));
+        let ku = &pm * cu.transpose() * r2_inv;
+        let mut k_scaled = DMatrix::zeros(n_o, 3);
+        for (col, &i) in used.iter().enumerate() {
+            k_scaled.set_column(i, &ku.column(col));
+        }
+        let l0 = l_scaled[0] + l_scaled[2];
+        Ok(Design {
+            structure,
+            s,
+            p: pm,
+            l_scaled,
+            k_scaled,
+            l0,
+            a_o,
+            b_o,
+            c_o,
+            compliance: 1.0 / p.k,
+            zoh: None,
+        })
+    }
+
+    /// Scale of the plant state i (0..8) and of the disturbance state f
+    /// (i = 8 in the observer): design value = scale · SI value.
+    pub fn state_scale(i: usize) -> f64 {
+        match i {
+            0..=3 => LENGTH_SCALE,
+            4 | 5 => PRESSURE_SCALE,
+            8 => FORCE_SCALE,
+            _ => 1.0,
+        }
+    }
+
+    /// Scale of the integrator x9 = ∫(xr − xP) dt (cm·s).
+    pub const INTEGRAL_SCALE: f64 = LENGTH_SCALE;
+
+    /// Measurement scale of y_j = (xP, pLe, aL).
+    pub fn output_scale(j: usize) -> f64 {
+        if j == 1 { PRESSURE_SCALE } else { LENGTH_SCALE }
+    }
+
+    /// L̄ (36) in SI units: u = −Σ L̄_i X_i + l0 xr with X in SI (p in Pa, x9 in m·s).
+    pub fn l_si(&self) -> [f64; 9] {
+        std::array::from_fn(|i| {
+            self.l_scaled[i]
+                * if i == 8 {
+                    Self::INTEGRAL_SCALE
+                } else {
+                    Self::state_scale(i)
+                }
+        })
+    }
+
+    /// l0 of (34) in SI units (per metre).
+    pub fn l0_si(&self) -> f64 {
+        self.l0 * LENGTH_SCALE
+    }
+
+    /// K̄ (39) in SI units, rows (xP, vP, xL, vL, p1, p2, xV, vV, x9),
+    /// columns (xP, pLe, aL): dX̂/dt = … + K̄ (y − C̄ X̂). Row 9 is (−1, 0, 0).
+    pub fn kbar_si(&self) -> [[f64; 3]; 9] {
+        let mut k = [[0.0; 3]; 9];
+        for (i, row) in k.iter_mut().enumerate().take(8) {
+            for (j, v) in row.iter_mut().enumerate() {
+                *v = self.k_scaled[(i, j)] * Self::output_scale(j) / Self::state_scale(i);
+            }
+        }
+        k[8][0] = -1.0;
+        k
+    }
+
+    /// The closed-loop matrices of (41) in scaled units, the observer on
+    /// the plant's 8 states with the integrator: (Ā − B̄L̄, Ā − K̄C̄).
+    pub fn closed_loop_matrices(&self) -> (DMatrix<f64>, DMatrix<f64>) {
+        let n = 9;
+        let mut ab = DMatrix::zeros(n, n);
+        ab.view_mut((0, 0), (8, 8))
+            .copy_from(&self.a_o.view((0, 0), (8, 8)));
+        ab[(8, 0)] = -1.0;
+        let mut bb = DMatrix::zeros(n, 1);
+        bb[(7, 0)] = self.b_o[7];
+        let lq = &ab - &bb * self.l_scaled.transpose();
+        let mut kc = DMatrix::zeros(n, n);
+        let kcp = self.k_scaled.view((0, 0), (8, 3)) * self.c_o.view((0, 0), (3, 8));
+        kc.view_mut((0, 0), (8, 8)).copy_from(&kcp);
+        kc[(8, 0)] = -1.0;
+        (lq, ab - kc)
+    }
+
+    /// Φ, Γ of the observer for step h (cached).
+    fn discretization(&mut self, h: f64) -> &(f64, DMatrix<f64>, DMatrix<f64>) {
+        if self.zoh.as_ref().is_none_or(|z| z.0 != h) {
+            let n = self.n_observer();
+            let f = &self.a_o - &self.k_scaled * &self.c_o;
+            let mut m = DMatrix::zeros(n + 4, n + 4);
+            m.view_mut((0, 0), (n, n)).copy_from(&(f * h));
+            m.view_mut((0, n), (n, 1)).copy_from(&(&self.b_o * h));
+            m.view_mut((0, n + 1), (n, 3))
+                .copy_from(&(&self.k_scaled * h));
+            let e = m.exp();
+            self.zoh = Some((
+                h,
+                e.view((0, 0), (n, n)).into_owned(),
+                e.view((0, n), (n, 4)).into_owned(),
+            ));
+        }
+        self.zoh.as_ref().expect("just computed")
+    }
+}
+
+/// The LQG controller's dynamic state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lqg {
+    /// Observer state x̂, scaled units (8 or 9 entries).
+    pub x_hat: DVector<f64>,
+    /// The integrator x9 = ∫(xr − xP) dt (28), design units (cm·s).
+    pub integral: f64,
+    started: bool,
+    /// Work buffers (no allocation per step).
+    next: DVector<f64>,
+    inputs: DVector<f64>,
+}
+
+/// One LQG command.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LqgCommand {
+    pub unlimited: f64,
+    pub limited: f64,
+    pub is_limited: bool,
+    /// The reference added by the deformation compensation (§6.2), m.
+    pub deformation: f64,
+}
+
+impl Lqg {
+    pub fn new(n_observer: usize) -> Self {
+        Lqg {
+            x_hat: DVector::zeros(n_observer),
+            integral: 0.0,
+            started: false,
+            next: DVector::zeros(n_observer),
+            inputs: DVector::zeros(4),
+        }
+    }
+
+    /// f̂ (N) of the §6.2 observer; 0 without the disturbance state.
+    pub fn force(&self) -> f64 {
+        if self.x_hat.len() > 8 {
+            self.x_hat[8] / FORCE_SCALE
+        } else {
+            0.0
+        }
+    }
+
+    /// Starts the observer at rest at the measurements: xP = xL + A1 pLe/K
+    /// (the spring carries the load pressure) and f̂ = A1 pLe.
+    fn start(&mut self, p: &PlantParameters, xp: f64, ple: f64) {
+        self.x_hat.fill(0.0);
+        let force = p.a1 * ple;
+        self.x_hat[0] = xp * LENGTH_SCALE;
+        self.x_hat[2] = (xp - force / p.k) * LENGTH_SCALE;
+        self.x_hat[4] = ple * PRESSURE_SCALE;
+        if self.x_hat.len() > 8 {
+            self.x_hat[8] = force * FORCE_SCALE;
+        }
+        self.started = true;
+    }
+
+    /// One communication step: the observer (38) from t to t + h with the
+    /// command `u_applied` applied over the step and the measurements
+    /// y = (xP, pLe, aL) at t; the integrator (28) with anti-windup; then
+    /// the command (34) for t + h, limited to ±u_max. `hold` stops the
+    /// integrator (valve closed after an impact).
+    #[allow(clippy::too_many_arguments)]
+    pub fn step(
+        &mut self,
+        d: &mut Design,
+        p: &PlantParameters,
+        xr: f64,
+        y: [f64; 3],
+        u_applied: f64,
+        u_max: f64,
+        h: f64,
+        hold: bool,
+    ) -> LqgCommand {
+        if !self.started {
+            self.start(p, y[0], y[1]);
+        }
+        let compensate = d.structure.disturbance;
+        // Δx̂ = f̂/K added to the reference (115)–(118).
+        let deformation = if compensate {
+            self.force() * d.compliance
+        } else {
+            0.0
+        };
+        let xr_eff = (xr + deformation) * LENGTH_SCALE;
+        let (_, phi, gamma) = d.discretization(h);
+        self.inputs[0] = u_applied;
+        for j in 0..3 {
+            self.inputs[j + 1] = y[j] * Design::output_scale(j);
+        }
+        self.next.gemv(1.0, phi, &self.x_hat, 0.0);
+        self.next.gemv(1.0, gamma, &self.inputs, 1.0);
+        std::mem::swap(&mut self.x_hat, &mut self.next);
+
+        let l = &d.l_scaled;
+        let feedback = |x_hat: &DVector<f64>, integral: f64| {
+            let mut s = 0.0;
+            for i in 0..8 {
+                s += l[i] * x_hat[i];
+            }
+            -s - l[8] * integral + d.l0 * xr_eff
+        };
+        // ẋ9 = xr − y1 (the integrator row of K̄), exact for held inputs.
+        let candidate = self.integral + h * (xr_eff - y[0] * LENGTH_SCALE);
+        let unlimited = feedback(&self.x_hat, candidate);
+        let pushes_out = (unlimited > u_max && candidate * -l[8] > self.integral * -l[8])
+            || (unlimited < -u_max && candidate * -l[8] < self.integral * -l[8]);
+        if !hold && !pushes_out {
+            self.integral = candidate;
+        }
+        let unlimited = feedback(&self.x_hat, self.integral);
+        let limited = unlimited.clamp(-u_max, u_max);
+        LqgCommand {
+            unlimited,
+            limited,
+            is_limited: limited != unlimited,
+            deformation,
+        }
+    }
+
+    /// Bumpless transfer: the integrator is set so that (34) continues
+    /// from the command `u_prev` of the controller that was active.
+    pub fn take_over(&mut self, d: &Design, xr: f64, u_prev: f64) {
+        let l = &d.l_scaled;
+        if l[8] == 0.0 || !self.started {
+            return;
+        }
+        let mut s = 0.0;
+        for i in 0..8 {
+            s += l[i] * self.x_hat[i];
+        }
+        self.integral = (-s + d.l0 * xr * LENGTH_SCALE - u_prev) / l[8];
+    }
+
+    pub fn save(&self) -> Vec<f64> {
+        let mut v = self.x_hat.as_slice().to_vec();
+        v.push(self.integral);
+        v.push(self.started as u8 as f64);
+        v
+    }
+
+    pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
+        let n = self.x_hat.len();
+        if s.len() != n + 2 {
+            return Err("LQG state has the wrong length".into());
+        }
+        self.x_hat.copy_from_slice(&s[..n]);
+        self.integral = s[n];
+        self.started = s[n + 1] != 0.0;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    pub const DEFAULT: PlantParameters = PlantParameters {
+        a1: 1.2272e-2,
+        a2: 8.4234e-3,
+        l: 0.8,
+        beta: 1e9,
+        m1: 100.0,
+        m2: 6e4,
+        k: 5e7,
+        b: 1e5,
+        bp: 5e3,
+        kq: 1.667e-3,
+        kc: 2e-11,
+        wv: 100.0,
+        zv: 0.7,
+    };
+
+    fn design(structure: Structure) -> Design {
+        Design::new(&DEFAULT, &Weights::REPORT, structure).unwrap()
+    }
+
+    #[test]
+    fn report_example_is_stable_and_riccati_holds() {
+        for disturbance in [false, true] {
+            for use_al in [false, true] {
+                let d = design(Structure {
+                    use_al,
+                    disturbance,
+                });
+                let (lq, ob) = d.closed_loop_matrices();
+                let max_re = |m: &DMatrix<f64>| {
+                    m.complex_eigenvalues()
+                        .iter()
+                        .map(|e| e.re)
+                        .fold(f64::NEG_INFINITY, f64::max)
+                };
+                assert!(max_re(&lq) < 0.0);
+                // The integrator's observer eigenvalue is 0 (x9 is exact);
+                // all others stable.
+                let ev = ob.complex_eigenvalues();
+                assert_eq!(ev.iter().filter(|e| e.norm() < 1e-9).count(), 1, "{ev}");
+                assert!(ev.iter().all(|e| e.norm() < 1e-9 || e.re < 0.0));
+                assert!((&d.s - d.s.transpose()).norm() <= 1e-12 * d.s.norm());
+                assert!((&d.p - d.p.transpose()).norm() <= 1e-12 * d.p.norm());
+            }
+        }
+    }
+
+    /// The closed loop of the design and the linear model in continuous
+    /// time (the observer exact): a unit step settles with zero error.
+    #[test]
+    fn step_has_zero_steady_state_error_on_the_model() {
+        let mut d = design(Structure {
+            use_al: false,
+            disturbance: false,
+        });
+        let (a, bu, _, c, _) = DEFAULT.scaled_state_space();
+        let h = 1e-3;
+        // Plant ZOH for h.
+        let mut m = DMatrix::zeros(9, 9);
+        m.view_mut((0, 0), (8, 8)).copy_from(&(&a * h));
+        m.view_mut((0, 8), (8, 1)).copy_from(&(&bu * h));
+        let e = m.exp();
+        let (ad, bd) = (
+            e.view((0, 0), (8, 8)).into_owned(),
+            e.view((0, 8), (8, 1)).into_owned(),
+        );
+        let mut x = DVector::zeros(8);
+        x[0] = 40.0;
+        x[2] = 40.0;
+        let mut ctrl = Lqg::new(8);
+        let mut u = 0.0;
+        for _ in 0..20_000 {
+            let yv = &c * &x;
+            let y = [yv[0] / LENGTH_SCALE, yv[1] / PRESSURE_SCALE, yv[2] / LENGTH_SCALE];
+            let cmd = ctrl.step(&mut d, &DEFAULT, 0.45, y, u, 10.0, h, false);
+            x = &ad * &x + &bd * u;
+            u = cmd.limited;
+        }
+        assert!((x[0] - 45.0).abs() < 1e-6, "{}", x[0]);
+        assert!((x[2] - 45.0).abs() < 1e-6, "{}", x[2]);
+    }
+
+    #[test]
+    fn save_load_round_trip() {
+        let mut d = design(Structure {
+            use_al: true,
+            disturbance: true,
+        });
+        let mut a = Lqg::new(9);
+        for k in 0..10 {
+            a.step(
+                &mut d,
+                &DEFAULT,
+                0.5,
+                [0.4, 1e6 + k as f64, 0.1],
+                0.1,
+                0.9,
+                1e-3,
+                false,
+            );
+        }
+        let mut b = Lqg::new(9);
+        b.load(&a.save()).unwrap();
+        assert_eq!(a.save(), b.save());
+    }
+}
