@@ -455,3 +455,30 @@ mod c_abi {
         }
     }
 }
+
+/// `header::check` accepts exactly the header that names each variable once
+/// with its value reference, and says what disagrees otherwise.
+#[test]
+fn header_check_names_every_disagreement() {
+    let md = Lag::description();
+    let good = "#define Lag_vr_u 0\n#define Lag_vr_y 1\n  #define Lag_vr_T 2\n\
+                #define Lag_vr_y0 3\n#define Lag_vr_on 4\n#define OTHER_vr_x 9\n";
+    assert_eq!(crate::header::check(&md, good), Ok(()));
+    let wrong = good.replace("Lag_vr_y 1", "Lag_vr_y 7");
+    let e = crate::header::check(&md, &wrong).unwrap_err();
+    assert!(e.contains("Lag_vr_y is 7"), "{e}");
+    let missing = good.replace("#define Lag_vr_on 4\n", "#define Lag_vr_extra 5\n");
+    let e = crate::header::check(&md, &missing).unwrap_err();
+    assert!(
+        e.contains("Lag_vr_on missing") && e.contains("Lag_vr_extra names no variable"),
+        "{e}"
+    );
+    let twice = format!("{good}#define Lag_vr_u 0\n");
+    assert!(
+        crate::header::check(&md, &twice)
+            .unwrap_err()
+            .contains("twice")
+    );
+    let e = crate::header::check(&md, "#define Lag_vr_u x\n").unwrap_err();
+    assert!(e.contains("not a plain integer"), "{e}");
+}
