@@ -198,14 +198,14 @@ pub fn solve_care(
         };
         let candidate = &x + d;
         let rel_c = relative_residual(a, &g, &q, &candidate);
-        if !(rel_c < rel) {
+        if rel_c.is_nan() || rel_c >= rel {
             break;
         }
         x = candidate;
         rel = rel_c;
         newton_steps += 1;
     }
-    if !(rel < 1e-10) {
+    if rel.is_nan() || rel >= 1e-10 {
         return Err(CareError::Residual(rel));
     }
     let closed = a - &g * &x;
@@ -214,7 +214,7 @@ pub fn solve_care(
         .iter()
         .map(|e| e.re)
         .fold(f64::NEG_INFINITY, f64::max);
-    if !(unstable < 0.0) {
+    if unstable.is_nan() || unstable >= 0.0 {
         return Err(CareError::NoStabilizingSolution(format!(
             "closed loop has an eigenvalue with real part {unstable:e}"
         )));

@@ -14,7 +14,9 @@
 //! inputs.
 
 pub mod care;
+pub mod deformation;
 pub mod identification;
+pub mod impact;
 pub mod lqg;
 pub mod pid_type;
 pub mod rls;

@@ -70,7 +70,13 @@ impl PlantParameters {
     #[allow(clippy::type_complexity)]
     pub fn scaled_state_space(
         &self,
-    ) -> (DMatrix<f64>, DVector<f64>, DVector<f64>, DMatrix<f64>, DVector<f64>) {
+    ) -> (
+        DMatrix<f64>,
+        DVector<f64>,
+        DVector<f64>,
+        DMatrix<f64>,
+        DVector<f64>,
+    ) {
         let p = self;
         let c1 = p.a1 * p.l / (2.0 * p.beta); // (6)
         let c2 = p.a2 * p.l / (2.0 * p.beta);
@@ -420,8 +426,8 @@ impl Lqg {
         let xr_eff = (xr + deformation) * LENGTH_SCALE;
         let (_, phi, gamma) = d.discretization(h);
         self.inputs[0] = u_applied;
-        for j in 0..3 {
-            self.inputs[j + 1] = y[j] * Design::output_scale(j);
+        for (j, yj) in y.iter().enumerate() {
+            self.inputs[j + 1] = yj * Design::output_scale(j);
         }
         self.next.gemv(1.0, phi, &self.x_hat, 0.0);
         self.next.gemv(1.0, gamma, &self.inputs, 1.0);
@@ -563,7 +569,11 @@ pub(crate) mod tests {
         let mut u = 0.0;
         for _ in 0..20_000 {
             let yv = &c * &x;
-            let y = [yv[0] / LENGTH_SCALE, yv[1] / PRESSURE_SCALE, yv[2] / LENGTH_SCALE];
+            let y = [
+                yv[0] / LENGTH_SCALE,
+                yv[1] / PRESSURE_SCALE,
+                yv[2] / LENGTH_SCALE,
+            ];
             let cmd = ctrl.step(&mut d, &DEFAULT, 0.45, y, u, 10.0, h, false);
             x = &ad * &x + &bd * u;
             u = cmd.limited;
