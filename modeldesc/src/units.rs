@@ -160,6 +160,11 @@ pub const UNITS: &[Unit] = &[
         base: b(0, 0, 2, 0),
         display: &[],
     },
+    Unit {
+        name: "Pa/m",
+        base: b(1, -2, -2, 0),
+        display: &[],
+    },
 ];
 
 /// The definition of a unit by name.
