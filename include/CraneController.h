@@ -264,6 +264,295 @@
  */
 #define CraneController_vr_zv_id 201
 
+/**
+ * Piston area, bore side (m2).
+ */
+#define CraneController_vr_A1 300
+
+/**
+ * Piston area, rod side (m2).
+ */
+#define CraneController_vr_A2 301
+
+/**
+ * Chamber length (m).
+ */
+#define CraneController_vr_l 302
+
+/**
+ * Bulk modulus (Pa).
+ */
+#define CraneController_vr_beta 303
+
+/**
+ * Piston mass (kg).
+ */
+#define CraneController_vr_M1 304
+
+/**
+ * Load mass referred to the cylinder (kg).
+ */
+#define CraneController_vr_M2 305
+
+/**
+ * Structure stiffness referred to the cylinder (N/m).
+ */
+#define CraneController_vr_K 306
+
+/**
+ * Structure damping (N.s/m).
+ */
+#define CraneController_vr_B 307
+
+/**
+ * Piston friction (N.s/m).
+ */
+#define CraneController_vr_Bp 308
+
+/**
+ * Valve flow gain (m3/s per unit u).
+ */
+#define CraneController_vr_Kq 309
+
+/**
+ * Valve flow-pressure coefficient (m3/(s.Pa)).
+ */
+#define CraneController_vr_Kc 310
+
+/**
+ * Valve natural frequency (rad/s).
+ */
+#define CraneController_vr_wv 311
+
+/**
+ * Valve damping (1).
+ */
+#define CraneController_vr_zv 312
+
+#define CraneController_vr_Q1_1 320
+
+#define CraneController_vr_Q1_2 321
+
+#define CraneController_vr_Q1_3 322
+
+#define CraneController_vr_Q1_4 323
+
+#define CraneController_vr_Q1_5 324
+
+#define CraneController_vr_Q1_6 325
+
+#define CraneController_vr_Q1_7 326
+
+#define CraneController_vr_Q1_8 327
+
+#define CraneController_vr_Q1_9 328
+
+#define CraneController_vr_Q2 329
+
+#define CraneController_vr_R1_1 330
+
+#define CraneController_vr_R1_2 331
+
+#define CraneController_vr_R1_3 332
+
+#define CraneController_vr_R1_4 333
+
+#define CraneController_vr_R1_5 334
+
+#define CraneController_vr_R1_6 335
+
+#define CraneController_vr_R1_7 336
+
+#define CraneController_vr_R1_8 337
+
+#define CraneController_vr_R2_xp 338
+
+#define CraneController_vr_R2_pLe 339
+
+#define CraneController_vr_R2_aL 340
+
+/**
+ * Process noise intensity of the disturbance state f (kN2/s), §6.2.
+ */
+#define CraneController_vr_R1_f 341
+
+/**
+ * Boolean: the LQG feeds back aL besides xp and pLe.
+ */
+#define CraneController_vr_lqg_aL 342
+
+/**
+ * Boolean: add the deformation estimate to the piston reference.
+ */
+#define CraneController_vr_deformation_compensation 350
+
+/**
+ * Low-pass corner of the deformation estimate (rad/s).
+ */
+#define CraneController_vr_w_deformation 351
+
+/**
+ * High-pass corner of the G_xp identifier (rad/s).
+ */
+#define CraneController_vr_w_hd 352
+
+/**
+ * Low-pass corner of the G_xp identifier (rad/s).
+ */
+#define CraneController_vr_w_ld 353
+
+/**
+ * Boolean: impact detection on.
+ */
+#define CraneController_vr_impact_detection 360
+
+/**
+ * High-pass corner on aL (rad/s).
+ */
+#define CraneController_vr_w_impact 361
+
+/**
+ * Threshold on the high-passed aL (m/s2).
+ */
+#define CraneController_vr_impact_threshold 362
+
+/**
+ * Low-pass corner of the contact-force estimate (rad/s).
+ */
+#define CraneController_vr_w_force 363
+
+/**
+ * Corner of the static-force tracker (rad/s).
+ */
+#define CraneController_vr_w_static 364
+
+/**
+ * Boolean: clears the impact latch.
+ */
+#define CraneController_vr_impact_reset 370
+
+/**
+ * Boolean: an impact was detected (latched until impact_reset).
+ */
+#define CraneController_vr_impact 380
+
+/**
+ * Estimated contact force (N), from (1)+(2).
+ */
+#define CraneController_vr_f_impact_hat 381
+
+/**
+ * Estimated deformation xp - xL (m), (98) or f_hat/K (§6.2).
+ */
+#define CraneController_vr_deformation_hat 382
+
+/**
+ * Estimated Kpx = K/A1 (Pa/m), (114).
+ */
+#define CraneController_vr_Kpx_hat 383
+
+/**
+ * Estimated static force on the load (N).
+ */
+#define CraneController_vr_f_hat 384
+
+/**
+ * High-passed load acceleration (m/s2).
+ */
+#define CraneController_vr_aL_hp 385
+
+/**
+ * LQ gain L (36), SI units, on (xp, vp, xL, vL, p1, p2, xv, vv, x9).
+ */
+#define CraneController_vr_Lbar_1 390
+
+#define CraneController_vr_Lbar_2 391
+
+#define CraneController_vr_Lbar_3 392
+
+#define CraneController_vr_Lbar_4 393
+
+#define CraneController_vr_Lbar_5 394
+
+#define CraneController_vr_Lbar_6 395
+
+#define CraneController_vr_Lbar_7 396
+
+#define CraneController_vr_Lbar_8 397
+
+#define CraneController_vr_Lbar_9 398
+
+/**
+ * Reference gain l0 of (34) (1/m).
+ */
+#define CraneController_vr_l0 399
+
+/**
+ * Kalman gain K (39), SI units: Kbar_<state>_<measurement>.
+ */
+#define CraneController_vr_Kbar_1_xp 400
+
+#define CraneController_vr_Kbar_1_pLe 401
+
+#define CraneController_vr_Kbar_1_aL 402
+
+#define CraneController_vr_Kbar_2_xp 403
+
+#define CraneController_vr_Kbar_2_pLe 404
+
+#define CraneController_vr_Kbar_2_aL 405
+
+#define CraneController_vr_Kbar_3_xp 406
+
+#define CraneController_vr_Kbar_3_pLe 407
+
+#define CraneController_vr_Kbar_3_aL 408
+
+#define CraneController_vr_Kbar_4_xp 409
+
+#define CraneController_vr_Kbar_4_pLe 410
+
+#define CraneController_vr_Kbar_4_aL 411
+
+#define CraneController_vr_Kbar_5_xp 412
+
+#define CraneController_vr_Kbar_5_pLe 413
+
+#define CraneController_vr_Kbar_5_aL 414
+
+#define CraneController_vr_Kbar_6_xp 415
+
+#define CraneController_vr_Kbar_6_pLe 416
+
+#define CraneController_vr_Kbar_6_aL 417
+
+#define CraneController_vr_Kbar_7_xp 418
+
+#define CraneController_vr_Kbar_7_pLe 419
+
+#define CraneController_vr_Kbar_7_aL 420
+
+#define CraneController_vr_Kbar_8_xp 421
+
+#define CraneController_vr_Kbar_8_pLe 422
+
+#define CraneController_vr_Kbar_8_aL 423
+
+#define CraneController_vr_Kbar_9_xp 424
+
+#define CraneController_vr_Kbar_9_pLe 425
+
+#define CraneController_vr_Kbar_9_aL 426
+
+/**
+ * Kalman gain rows of the disturbance state f (§6.2), N per unit of the measurement.
+ */
+#define CraneController_vr_Kbar_f_xp 427
+
+#define CraneController_vr_Kbar_f_pLe 428
+
+#define CraneController_vr_Kbar_f_aL 429
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus

@@ -1,6 +1,8 @@
 //! The continuous algebraic Riccati equation
 //!
-//!     0 = Aᵀ X + X A + Q − X B R⁻¹ Bᵀ X
+//! ```text
+//! 0 = Aᵀ X + X A + Q − X B R⁻¹ Bᵀ X
+//! ```
 //!
 //! of the LQ design (37) and, for (Aᵀ, Cᵀ, R1, R2), of the Kalman design
 //! (40). nalgebra has no solver; this one is the matrix-sign iteration on

@@ -2,7 +2,9 @@
 //! Δx = xP − xL (95) under a static load; in steady state K Δx = f (96) =
 //! A1 pLe (97), so Δx̂ = A1 pLe/K (98). K is not known: identify
 //!
-//!     G_xp(s) = PLe(s)/XP(s) = (Ka s² + Kb s)/(s²/ωmt² + 2ζmt s/ωmt + 1)   (109)
+//! ```text
+//! G_xp(s) = PLe(s)/XP(s) = (Ka s² + Kb s)/(s²/ωmt² + 2ζmt s/ωmt + 1)   (109)
+//! ```
 //!
 //! with Ka = M2/A1, K = ωmt² (M1 + M2) (110)(111) and Kpx = K/A1 ≈ Ka ωmt²
 //! (114), so Δx̂ = pLe/Kpx; low-pass it (≈ 3 rad/s, an order of magnitude
@@ -14,8 +16,10 @@
 //! two derivatives) and the RLS with adjustable forgetting factor. Times
 //! the denominator, (109) is the continuous-time regression
 //!
-//!     p̈_f = −a1 ṗ_f − a2 p_f + b0 ẍ_f + b1 ẋ_f,
-//!     a1 = 2ζmt ωmt, a2 = ωmt², b0 = Ka ωmt² = Kpx, b1 = Kb ωmt²,
+//! ```text
+//! p̈_f = −a1 ṗ_f − a2 p_f + b0 ẍ_f + b1 ẋ_f,
+//! a1 = 2ζmt ωmt, a2 = ωmt², b0 = Ka ωmt² = Kpx, b1 = Kb ωmt²,
+//! ```
 //!
 //! so Kpx (114) is b0 itself. Pressure in MPa, as in the other identifiers.
 //!

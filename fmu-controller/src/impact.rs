@@ -15,6 +15,9 @@
 use crate::lqg::PlantParameters;
 use crate::state_variable_filter::StateVariableFilter;
 
+/// Default of `impact_threshold` (m/s²): see the demo's normal operation.
+pub const DEFAULT_THRESHOLD: f64 = 5.0;
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ImpactSettings {
     pub enabled: bool,
@@ -92,14 +95,28 @@ impl ImpactDetector {
             self.hp_in = al;
         }
         // Force estimate from (1) + (2), all signals through the same low-pass.
-        if self.filters.as_ref().is_none_or(|f| f.0 != h) {
-            let mk = || StateVariableFilter::<3>::new(0.0, s.w_force, h);
-            let mut f = [mk(), mk(), mk()];
-            // Start at the current samples (no transient).
-            f[0].update(xp);
-            f[1].update(ple);
-            f[2].update(al);
-            self.filters = Some((h, f));
+        // Built at the first step; rebuilt (state kept) only if h changes by
+        // more than rounding (an importer's step may jitter in the last bits).
+        let changed = self.filters.as_ref().map(|f| (f.0 - h).abs() > 1e-9 * h);
+        let mk = || StateVariableFilter::<3>::new(0.0, s.w_force, h);
+        match changed {
+            None => {
+                let mut f = [mk(), mk(), mk()];
+                // Start at the current samples (no transient).
+                f[0].update(xp);
+                f[1].update(ple);
+                f[2].update(al);
+                self.filters = Some((h, f));
+            }
+            Some(true) => {
+                let (_, old) = self.filters.as_ref().expect("checked");
+                let mut f = [mk(), mk(), mk()];
+                for (n, o) in f.iter_mut().zip(old) {
+                    n.load(&o.save()).expect("same filter order");
+                }
+                self.filters = Some((h, f));
+            }
+            Some(false) => {}
         }
         let (_, [fx, fp, fa]) = self.filters.as_mut().expect("just built");
         let x = *fx.update(xp);

@@ -28,7 +28,9 @@ pub mod vr;
 use fmi2::{Experiment, Model, StateReader, StateWriter, StepFailure, Values};
 use modeldesc::{DefaultExperiment, ModelDescription};
 
+use crate::deformation::Deformation;
 use crate::identification::Identification;
+use crate::impact::ImpactDetector;
 use crate::pid_type::{Command, Feedback, Gains, PidType, deadband_compensation};
 use crate::settings::{Mode, Settings};
 
@@ -37,6 +39,7 @@ use crate::settings::{Mode, Settings};
 pub enum Active {
     Proportional = 1,
     PidType = 2,
+    Lqg = 3,
 }
 
 pub struct CraneController {
@@ -53,6 +56,15 @@ pub struct CraneController {
     limited_since_sample: bool,
     command: Command,
     u: f64,
+    /// The LQG design and state (§3.1); the design exists whenever the
+    /// weights give one, the state is used in LQG mode.
+    lqg: Option<(lqg::Design, lqg::Lqg)>,
+    /// Deformation compensation (§6): G_xp identifier and Δx̂.
+    deformation: Deformation,
+    /// What the compensation adds to the reference (m) and the force estimate (N).
+    deformation_hat: f64,
+    f_hat: f64,
+    impact: ImpactDetector,
 }
 
 impl CraneController {
@@ -62,6 +74,40 @@ impl CraneController {
             Mode::Fixed => self.settings.model,
             _ => self.identification.model,
         }
+    }
+
+    /// L̄, l0 and K̄ (36)(39) in SI units as outputs (0 without a design).
+    fn lqg_gain_outputs(&self, values: &mut Values) {
+        use vr::*;
+        let lr = [
+            Lbar_1, Lbar_2, Lbar_3, Lbar_4, Lbar_5, Lbar_6, Lbar_7, Lbar_8, Lbar_9,
+        ];
+        let kr = [
+            [Kbar_1_xp, Kbar_1_pLe, Kbar_1_aL],
+            [Kbar_2_xp, Kbar_2_pLe, Kbar_2_aL],
+            [Kbar_3_xp, Kbar_3_pLe, Kbar_3_aL],
+            [Kbar_4_xp, Kbar_4_pLe, Kbar_4_aL],
+            [Kbar_5_xp, Kbar_5_pLe, Kbar_5_aL],
+            [Kbar_6_xp, Kbar_6_pLe, Kbar_6_aL],
+            [Kbar_7_xp, Kbar_7_pLe, Kbar_7_aL],
+            [Kbar_8_xp, Kbar_8_pLe, Kbar_8_aL],
+            [Kbar_9_xp, Kbar_9_pLe, Kbar_9_aL],
+        ];
+        let kf = [Kbar_f_xp, Kbar_f_pLe, Kbar_f_aL];
+        let (lg, l0v, kg, fg) = match &self.lqg {
+            Some((d, _)) => (d.l_si(), d.l0_si(), d.kbar_si(), d.kbar_f_si()),
+            None => ([0.0; 9], 0.0, [[0.0; 3]; 9], [0.0; 3]),
+        };
+        for i in 0..9 {
+            values.set(lr[i], lg[i]);
+            for j in 0..3 {
+                values.set(kr[i][j], kg[i][j]);
+            }
+        }
+        for j in 0..3 {
+            values.set(kf[j], fg[j]);
+        }
+        values.set(vr::l0, l0v);
     }
 
     fn update_gains(&mut self) {
@@ -99,7 +145,20 @@ impl Model for CraneController {
         let (wv, zv) = settings.valve_id;
         let identification = Identification::new(settings.rls, settings.corners, settings.model)
             .with_valve(identification::ValveModel::new(wv, zv));
+        let lqg = match lqg::Design::new(&settings.plant, &settings.weights, settings.lqg_structure)
+        {
+            Ok(d) => {
+                let n = d.n_observer();
+                Some((d, lqg::Lqg::new(n)))
+            }
+            Err(e) if settings.mode == Mode::Lqg => {
+                return Err(format!("LQG design (36)-(40) with Q1, Q2, R1, R2: {e}"));
+            }
+            Err(_) => None,
+        };
+        let deformation = Deformation::new(&settings.deformation, &settings.rls, &settings.plant);
         let active = match settings.mode {
+            Mode::Lqg => Active::Lqg,
             Mode::Fixed => Active::PidType,
             Mode::Adaptive if settings.t_adapt <= experiment.start_time => Active::PidType,
             _ => Active::Proportional,
@@ -119,6 +178,11 @@ impl Model for CraneController {
                 is_limited: false,
             },
             u: 0.0,
+            lqg,
+            deformation,
+            deformation_hat: 0.0,
+            f_hat: 0.0,
+            impact: ImpactDetector::default(),
         })
     }
 
@@ -140,12 +204,34 @@ impl Model for CraneController {
             Feedback::Pressure => ple,
             Feedback::Acceleration => values.real(vr::aL),
         };
+        let al = values.real(vr::aL);
+        // Impact detection (§7) in every mode: a latched impact closes the valve.
+        let impact = self.impact.step(
+            &s.impact,
+            &s.plant,
+            xp,
+            ple,
+            al,
+            values.boolean(vr::impact_reset),
+            h,
+        );
+        // Deformation estimate (98)(114), low-passed; added to the piston
+        // reference of the P and PID-type controllers when switched on.
+        let dx = self.deformation.estimate(ple, s.deformation.w_lp, h);
+        self.deformation_hat = dx;
+        self.f_hat = s.plant.a1 * self.deformation.kpx * dx;
+        let xr_piston = if s.deformation.enabled && s.mode != Mode::Lqg {
+            xr + dx
+        } else {
+            xr
+        };
         self.update_gains();
         let g = self.gains;
         let u_max = self.settings.u_max;
         // F2 and F3 run in every mode, so a switch finds them settled.
-        self.pid.filter(&g, xr, xp, y3, h);
+        self.pid.filter(&g, xr_piston, xp, y3, h);
         let wanted = match self.settings.mode {
+            Mode::Lqg => Active::Lqg,
             Mode::Proportional => Active::Proportional,
             Mode::Fixed => Active::PidType,
             Mode::Adaptive if t + 0.5 * h >= self.settings.t_adapt => Active::PidType,
@@ -156,9 +242,40 @@ impl Model for CraneController {
             self.pid.take_over(&g, self.command.limited, u_max);
         }
         self.active = wanted;
+        let applied = self.command.limited;
         self.command = match self.active {
+            _ if impact && self.active != Active::Lqg => Command {
+                unlimited: 0.0,
+                limited: 0.0,
+                is_limited: false,
+            },
+            Active::Lqg => {
+                let (d, state) = self
+                    .lqg
+                    .as_mut()
+                    .expect("LQG mode has a design (checked in new)");
+                let s = &self.settings;
+                let c = state.step(d, &s.plant, xr, [xp, ple, al], applied, u_max, h, impact);
+                if s.lqg_structure.disturbance {
+                    self.deformation_hat = c.deformation;
+                    self.f_hat = state.force();
+                }
+                if impact {
+                    Command {
+                        unlimited: 0.0,
+                        limited: 0.0,
+                        is_limited: false,
+                    }
+                } else {
+                    Command {
+                        unlimited: c.unlimited,
+                        limited: c.limited,
+                        is_limited: c.is_limited,
+                    }
+                }
+            }
             Active::Proportional => {
-                let unlimited = self.settings.kp * (xr - xp);
+                let unlimited = self.settings.kp * (xr_piston - xp);
                 let limited = unlimited.clamp(-u_max, u_max);
                 Command {
                     unlimited,
@@ -178,6 +295,7 @@ impl Model for CraneController {
             let frozen = frozen_outside || self.limited_since_sample;
             self.identification
                 .update(self.command.limited, xp, ple, frozen);
+            self.deformation.identify(xp, ple, frozen);
             self.limited_since_sample = false;
             self.samples += 1;
         }
@@ -212,9 +330,16 @@ impl Model for CraneController {
             (vr::limited, self.command.is_limited as u8 as f64),
             (vr::a_x, px.dead_zone_factor),
             (vr::a_p, pp.dead_zone_factor),
+            (vr::impact, self.impact.impact as u8 as f64),
+            (vr::f_impact_hat, self.impact.contact_force()),
+            (vr::aL_hp, self.impact.al_high_pass()),
+            (vr::deformation_hat, self.deformation_hat),
+            (vr::Kpx_hat, self.deformation.kpx),
+            (vr::f_hat, self.f_hat),
         ] {
             values.set(r, value);
         }
+        self.lqg_gain_outputs(values);
     }
 
     fn save(&self, w: &mut StateWriter) {
@@ -232,6 +357,11 @@ impl Model for CraneController {
         w.bool(self.command.is_limited);
         w.bool(self.limited_since_sample);
         w.bool(self.active == Active::PidType);
+        w.bool(self.active == Active::Lqg);
+        w.f64s(&self.lqg.as_ref().map(|(_, l)| l.save()).unwrap_or_default());
+        w.f64s(&self.deformation.save());
+        w.f64s(&self.impact.save());
+        w.f64s(&[self.deformation_hat, self.f_hat]);
     }
 
     fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
@@ -264,6 +394,23 @@ impl Model for CraneController {
         } else {
             Active::Proportional
         };
+        if r.bool()? {
+            self.active = Active::Lqg;
+        }
+        let l = r.f64s()?;
+        match self.lqg.as_mut() {
+            Some((_, state)) => state.load(&l)?,
+            None if l.is_empty() => {}
+            None => return Err("CraneController state has an LQG state but no LQG design".into()),
+        }
+        self.deformation.load(&r.f64s()?)?;
+        self.impact.load(&self.settings.impact, &r.f64s()?)?;
+        let e = r.f64s()?;
+        if e.len() != 2 {
+            return Err("CraneController state has the wrong length".into());
+        }
+        self.deformation_hat = e[0];
+        self.f_hat = e[1];
         Ok(())
     }
 }

@@ -300,6 +300,15 @@ impl Design {
         k
     }
 
+    /// The Kalman gain row of the disturbance state f (§6.2), SI (N per
+    /// unit of xP, pLe, aL); zeros without it.
+    pub fn kbar_f_si(&self) -> [f64; 3] {
+        if self.n_observer() < 9 {
+            return [0.0; 3];
+        }
+        std::array::from_fn(|j| self.k_scaled[(8, j)] * Self::output_scale(j) / FORCE_SCALE)
+    }
+
     /// The closed-loop matrices of (41) in scaled units, the observer on
     /// the plant's 8 states with the integrator: (Ā − B̄L̄, Ā − K̄C̄).
     pub fn closed_loop_matrices(&self) -> (DMatrix<f64>, DMatrix<f64>) {
@@ -320,7 +329,8 @@ impl Design {
 
     /// Φ, Γ of the observer for step h (cached).
     fn discretization(&mut self, h: f64) -> &(f64, DMatrix<f64>, DMatrix<f64>) {
-        if self.zoh.as_ref().is_none_or(|z| z.0 != h) {
+        // Recomputed when h changes by more than rounding.
+        if self.zoh.as_ref().is_none_or(|z| (z.0 - h).abs() > 1e-9 * h) {
             let n = self.n_observer();
             let f = &self.a_o - &self.k_scaled * &self.c_o;
             let mut m = DMatrix::zeros(n + 4, n + 4);

@@ -2,7 +2,10 @@
 
 use fmi2::Values;
 
+use crate::deformation::DeformationSettings;
 use crate::identification::{CraneModel, FilterCorners};
+use crate::impact::ImpactSettings;
+use crate::lqg::{PlantParameters, Structure, Weights};
 use crate::pid_type::{Design, Feedback};
 use crate::rls::RlsSettings;
 use crate::vr;
@@ -13,6 +16,8 @@ pub enum Mode {
     Proportional = 1,
     Fixed = 2,
     Adaptive = 3,
+    /// LQG with integral action (§3.1).
+    Lqg = 4,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -32,6 +37,43 @@ pub struct Settings {
     pub valve_id: (f64, f64),
     /// The given model: used in fixed mode, the identification's start.
     pub model: CraneModel,
+    /// The plant's parameters (LQG design, force estimate, Kpx start).
+    pub plant: PlantParameters,
+    pub weights: Weights,
+    pub lqg_structure: Structure,
+    pub deformation: DeformationSettings,
+    pub impact: ImpactSettings,
+}
+
+fn plant_parameters(v: &Values) -> PlantParameters {
+    PlantParameters {
+        a1: v.real(vr::A1),
+        a2: v.real(vr::A2),
+        l: v.real(vr::l),
+        beta: v.real(vr::beta),
+        m1: v.real(vr::M1),
+        m2: v.real(vr::M2),
+        k: v.real(vr::K),
+        b: v.real(vr::B),
+        bp: v.real(vr::Bp),
+        kq: v.real(vr::Kq),
+        kc: v.real(vr::Kc),
+        wv: v.real(vr::wv),
+        zv: v.real(vr::zv),
+    }
+}
+
+fn weights(v: &Values) -> Weights {
+    use vr::*;
+    let q1 = [Q1_1, Q1_2, Q1_3, Q1_4, Q1_5, Q1_6, Q1_7, Q1_8, Q1_9];
+    let r1 = [R1_1, R1_2, R1_3, R1_4, R1_5, R1_6, R1_7, R1_8];
+    Weights {
+        q1: q1.map(|r| v.real(r)),
+        q2: v.real(Q2),
+        r1: r1.map(|r| v.real(r)),
+        r2: [v.real(R2_xp), v.real(R2_pLe), v.real(R2_aL)],
+        r1_f: v.real(R1_f),
+    }
 }
 
 impl Settings {
@@ -39,6 +81,7 @@ impl Settings {
         let mode = match v.integer(vr::mode) {
             1 => Mode::Proportional,
             2 => Mode::Fixed,
+            4 => Mode::Lqg,
             _ => Mode::Adaptive,
         };
         let feedback = match v.integer(vr::feedback) {
@@ -80,6 +123,25 @@ impl Settings {
                 kp1: v.real(vr::Kp1),
                 kp2: v.real(vr::Kp2),
             },
+            plant: plant_parameters(v),
+            weights: weights(v),
+            lqg_structure: Structure {
+                use_al: v.boolean(vr::lqg_aL),
+                disturbance: mode == Mode::Lqg && v.boolean(vr::deformation_compensation),
+            },
+            deformation: DeformationSettings {
+                enabled: v.boolean(vr::deformation_compensation),
+                w_lp: v.real(vr::w_deformation),
+                w_hd: v.real(vr::w_hd),
+                w_ld: v.real(vr::w_ld),
+            },
+            impact: ImpactSettings {
+                enabled: v.boolean(vr::impact_detection),
+                w_hp: v.real(vr::w_impact),
+                threshold: v.real(vr::impact_threshold),
+                w_force: v.real(vr::w_force),
+                w_static: v.real(vr::w_static),
+            },
         };
         let t = s.rls.sampling_interval;
         if t >= s.rls.tau_id0 {
@@ -90,6 +152,8 @@ impl Settings {
         }
         let nyquist = std::f64::consts::PI / t;
         for (name, w) in [
+            ("w_hd", s.deformation.w_hd),
+            ("w_ld", s.deformation.w_ld),
             ("w_hp", s.corners.w_hp),
             ("w_lp", s.corners.w_lp),
             ("w_hx", s.corners.w_hx),
@@ -106,6 +170,12 @@ impl Settings {
                 "end_margin = {} is out of range: must be < stroke/2 = {}",
                 s.end_margin,
                 s.stroke / 2.0
+            ));
+        }
+        if s.deformation.w_ld <= s.deformation.w_hd {
+            return Err(format!(
+                "w_ld = {} is out of range: must be > w_hd = {} (the G_xp identifier's band)",
+                s.deformation.w_ld, s.deformation.w_hd
             ));
         }
         if s.design.z0e < s.model.z0 && s.mode == Mode::Fixed {

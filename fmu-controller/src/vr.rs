@@ -116,3 +116,138 @@ pub const Kp2: u32 = 74;
 pub const wv_id: u32 = 200;
 /// Valve damping of the identifiers' valve model (1), (10).
 pub const zv_id: u32 = 201;
+
+// Issue 5 (300+): LQG, deformation compensation, impact detection.
+// Parameters: the plant's, same names as CranePlant's (MODEL.md §1.4), for the LQG design.
+/// Piston area, bore side (m2).
+pub const A1: u32 = 300;
+/// Piston area, rod side (m2).
+pub const A2: u32 = 301;
+/// Chamber length (m).
+pub const l: u32 = 302;
+/// Bulk modulus (Pa).
+pub const beta: u32 = 303;
+/// Piston mass (kg).
+pub const M1: u32 = 304;
+/// Load mass referred to the cylinder (kg).
+pub const M2: u32 = 305;
+/// Structure stiffness referred to the cylinder (N/m).
+pub const K: u32 = 306;
+/// Structure damping (N.s/m).
+pub const B: u32 = 307;
+/// Piston friction (N.s/m).
+pub const Bp: u32 = 308;
+/// Valve flow gain (m3/s per unit u).
+pub const Kq: u32 = 309;
+/// Valve flow-pressure coefficient (m3/(s.Pa)).
+pub const Kc: u32 = 310;
+/// Valve natural frequency (rad/s).
+pub const wv: u32 = 311;
+/// Valve damping (1).
+pub const zv: u32 = 312;
+// LQG weights (35)(39)(40), diagonal, design units cm, MPa, kN.
+pub const Q1_1: u32 = 320;
+pub const Q1_2: u32 = 321;
+pub const Q1_3: u32 = 322;
+pub const Q1_4: u32 = 323;
+pub const Q1_5: u32 = 324;
+pub const Q1_6: u32 = 325;
+pub const Q1_7: u32 = 326;
+pub const Q1_8: u32 = 327;
+pub const Q1_9: u32 = 328;
+pub const Q2: u32 = 329;
+pub const R1_1: u32 = 330;
+pub const R1_2: u32 = 331;
+pub const R1_3: u32 = 332;
+pub const R1_4: u32 = 333;
+pub const R1_5: u32 = 334;
+pub const R1_6: u32 = 335;
+pub const R1_7: u32 = 336;
+pub const R1_8: u32 = 337;
+pub const R2_xp: u32 = 338;
+pub const R2_pLe: u32 = 339;
+pub const R2_aL: u32 = 340;
+/// Process noise intensity of the disturbance state f (kN2/s), §6.2.
+pub const R1_f: u32 = 341;
+/// Boolean: the LQG feeds back aL besides xp and pLe.
+pub const lqg_aL: u32 = 342;
+// Deformation compensation (§6).
+/// Boolean: add the deformation estimate to the piston reference.
+pub const deformation_compensation: u32 = 350;
+/// Low-pass corner of the deformation estimate (rad/s).
+pub const w_deformation: u32 = 351;
+/// High-pass corner of the G_xp identifier (rad/s).
+pub const w_hd: u32 = 352;
+/// Low-pass corner of the G_xp identifier (rad/s).
+pub const w_ld: u32 = 353;
+// Impact detection (§7).
+/// Boolean: impact detection on.
+pub const impact_detection: u32 = 360;
+/// High-pass corner on aL (rad/s).
+pub const w_impact: u32 = 361;
+/// Threshold on the high-passed aL (m/s2).
+pub const impact_threshold: u32 = 362;
+/// Low-pass corner of the contact-force estimate (rad/s).
+pub const w_force: u32 = 363;
+/// Corner of the static-force tracker (rad/s).
+pub const w_static: u32 = 364;
+// Inputs
+/// Boolean: clears the impact latch.
+pub const impact_reset: u32 = 370;
+// Outputs
+/// Boolean: an impact was detected (latched until impact_reset).
+pub const impact: u32 = 380;
+/// Estimated contact force (N), from (1)+(2).
+pub const f_impact_hat: u32 = 381;
+/// Estimated deformation xp - xL (m), (98) or f_hat/K (§6.2).
+pub const deformation_hat: u32 = 382;
+/// Estimated Kpx = K/A1 (Pa/m), (114).
+pub const Kpx_hat: u32 = 383;
+/// Estimated static force on the load (N).
+pub const f_hat: u32 = 384;
+/// High-passed load acceleration (m/s2).
+pub const aL_hp: u32 = 385;
+/// LQ gain L (36), SI units, on (xp, vp, xL, vL, p1, p2, xv, vv, x9).
+pub const Lbar_1: u32 = 390;
+pub const Lbar_2: u32 = 391;
+pub const Lbar_3: u32 = 392;
+pub const Lbar_4: u32 = 393;
+pub const Lbar_5: u32 = 394;
+pub const Lbar_6: u32 = 395;
+pub const Lbar_7: u32 = 396;
+pub const Lbar_8: u32 = 397;
+pub const Lbar_9: u32 = 398;
+/// Reference gain l0 of (34) (1/m).
+pub const l0: u32 = 399;
+/// Kalman gain K (39), SI units: Kbar_<state>_<measurement>.
+pub const Kbar_1_xp: u32 = 400;
+pub const Kbar_1_pLe: u32 = 401;
+pub const Kbar_1_aL: u32 = 402;
+pub const Kbar_2_xp: u32 = 403;
+pub const Kbar_2_pLe: u32 = 404;
+pub const Kbar_2_aL: u32 = 405;
+pub const Kbar_3_xp: u32 = 406;
+pub const Kbar_3_pLe: u32 = 407;
+pub const Kbar_3_aL: u32 = 408;
+pub const Kbar_4_xp: u32 = 409;
+pub const Kbar_4_pLe: u32 = 410;
+pub const Kbar_4_aL: u32 = 411;
+pub const Kbar_5_xp: u32 = 412;
+pub const Kbar_5_pLe: u32 = 413;
+pub const Kbar_5_aL: u32 = 414;
+pub const Kbar_6_xp: u32 = 415;
+pub const Kbar_6_pLe: u32 = 416;
+pub const Kbar_6_aL: u32 = 417;
+pub const Kbar_7_xp: u32 = 418;
+pub const Kbar_7_pLe: u32 = 419;
+pub const Kbar_7_aL: u32 = 420;
+pub const Kbar_8_xp: u32 = 421;
+pub const Kbar_8_pLe: u32 = 422;
+pub const Kbar_8_aL: u32 = 423;
+pub const Kbar_9_xp: u32 = 424;
+pub const Kbar_9_pLe: u32 = 425;
+pub const Kbar_9_aL: u32 = 426;
+/// Kalman gain rows of the disturbance state f (§6.2), N per unit of the measurement.
+pub const Kbar_f_xp: u32 = 427;
+pub const Kbar_f_pLe: u32 = 428;
+pub const Kbar_f_aL: u32 = 429;
