@@ -255,12 +255,12 @@
 #define CraneController_vr_Kp2 74
 
 /**
- * Valve natural frequency of the identifiers' valve model (rad/s), (10); 0 = off.
+ * Valve natural frequency of the pressure identifier's valve model (rad/s), (10); 0 = off.
  */
 #define CraneController_vr_wv_id 200
 
 /**
- * Valve damping of the identifiers' valve model (1), (10).
+ * Valve damping of the pressure identifier's valve model (1), (10).
  */
 #define CraneController_vr_zv_id 201
 

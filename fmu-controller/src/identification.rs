@@ -17,8 +17,8 @@
 //!   xV → pLe; the valve (10) (ωv = 100 rad/s, ζv = 0.7) adds ~17° of lag at
 //!   ω0 ≈ 20 rad/s, which a second-order fit absorbs into a biased ω0, ζ0 —
 //!   the more, the more the closed loop reshapes the command's spectrum
-//!   around ω0 (pressure feedback). With `wv_id > 0` both identifiers see a
-//!   model of the known valve (data sheet) driven by the command as the plant
+//!   around ω0 (pressure feedback). With `wv_id > 0` the pressure identifier
+//!   sees a model of the known valve (data sheet) driven by the command as the plant
 //!   receives it: stepped at every communication step with exact zero-order
 //!   hold and one step of computation delay (the controller's output is
 //!   applied one step after it is computed), sampled at T. Sampling the
@@ -211,8 +211,8 @@ pub struct Identification {
     pub pressure: Rls<4>,
     /// The last estimate with a2 > 0 (what the control law uses).
     pub model: CraneModel,
-    /// The valve model whose spool position both identifiers see (None:
-    /// they see the command).
+    /// The valve model whose spool position the pressure identifier sees
+    /// (None: it sees the command).
     valve: Option<ValveModel>,
 }
 
@@ -249,24 +249,31 @@ impl Identification {
     /// One identification sample at interval T: the limited command `u`,
     /// the measurements `xp` (m) and `ple` (Pa). `frozen` sets a_t = 0 in
     /// both identifiers (the filters keep running). With a valve model its
-    /// spool position replaces `u`.
+    /// spool position replaces `u` in the pressure identifier.
     pub fn update(&mut self, u: f64, xp: f64, ple: f64, frozen: bool) {
-        let u = self.valve.as_ref().map_or(u, ValveModel::position);
+        // (23) is a model below ~3 rad/s, where the valve is a unit gain:
+        // the position identifier keeps the command itself.
+        let uv = self.valve.as_ref().map_or(u, ValveModel::position);
         let ux = *self.u_x.update(u);
         let x = *self.xp.update(xp);
         // (23): ẋP,f = Kx u_f.
         self.position
             .update(&SVector::<f64, 1>::new(ux[0]), x[1], frozen);
 
-        let up = *self.u_p.update(u);
+        let up = *self.u_p.update(uv);
         let p = *self.ple.update(ple * PRESSURE_SCALE);
         // (24): p̈_f = −a1 ṗ_f − a2 p_f + b1 u̇_f + b2 u_f.
         let phi = SVector::<f64, 4>::new(-p[1], -p[0], up[1], up[0]);
+        let before = self.pressure.theta;
         self.pressure.update(&phi, p[2], frozen);
 
         let kx = self.position.theta[0];
         let t = self.settings.sampling_interval;
-        if let Some(m) = CraneModel::from_pressure_theta(kx, &self.pressure.theta, t) {
+        // An unchanged θ (frozen) keeps the model bit for bit (the warping
+        // round trip is exact only to rounding).
+        if self.pressure.theta == before {
+            self.model.kx = kx;
+        } else if let Some(m) = CraneModel::from_pressure_theta(kx, &self.pressure.theta, t) {
             self.model = m;
         } else {
             self.model.kx = kx;

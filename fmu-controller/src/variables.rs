@@ -292,8 +292,8 @@ pub fn variables() -> Vec<V> {
             vr!(wv_id),
             100.0,
             "rad/s",
-            "Valve natural frequency (data sheet) of the valve model (10) both identifiers see \
-             as their input; 0 = off, the identifiers see the command",
+            "Valve natural frequency (data sheet) of the valve model (10) the pressure \
+             identifier sees as its input; 0 = off, it sees the command",
         )
         .non_negative(),
         V::parameter(

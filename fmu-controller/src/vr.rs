@@ -112,9 +112,9 @@ pub const Kp1: u32 = 73;
 pub const Kp2: u32 = 74;
 
 // Parameters: the valve model the identifiers see (200-249: identification)
-/// Valve natural frequency of the identifiers' valve model (rad/s), (10); 0 = off.
+/// Valve natural frequency of the pressure identifier's valve model (rad/s), (10); 0 = off.
 pub const wv_id: u32 = 200;
-/// Valve damping of the identifiers' valve model (1), (10).
+/// Valve damping of the pressure identifier's valve model (1), (10).
 pub const zv_id: u32 = 201;
 
 // Issue 5 (300+): LQG, deformation compensation, impact detection.
