@@ -2,6 +2,7 @@
 (python/crane/master.py): settling, overshoot, resonance damping, load
 change, saturation, and fmpy vs libcosimpy. Runs on the linear plant and,
 when the plant has the `model` parameter, on the nonlinear one."""
+import control
 import numpy as np
 import pytest
 from fmpy import read_model_description
@@ -86,6 +87,40 @@ def test_resonance_decays_faster_than_under_p_control(plant, request):
     assert ratio > 2.0, rates
 
 
+def test_resonance_decays_faster_after_reference_steps():
+    """The report's reference steps on the linear plant. After each step the
+    command is limited (adaptive: K1 = wa/Kx asks for u ~ 5 on 0.2 m; P:
+    KP 0.2 = 1.6) and the loop is open until the limit releases; from there
+    the resonance in pLe decays at the closed loop's rate. Measured by an AR
+    fit (free_resonance_decay_rate); the P figure is checked against the P
+    loop's resonant eigenvalue (numpy), the adaptive one against the
+    python-control loop with the estimates at the step."""
+    from crane.closed_loop_metrics import free_resonance_decay_rate
+
+    w0 = lm.resonance()[0]
+    A, B, C, _ = lm.state_space()
+    ev = np.linalg.eigvals(A - 8.0 * B[:, [0]] @ C[[0]])  # u = KP (xr - xp), KP = 8
+    sigma_p_true = min(-e.real for e in ev if e.imag > 0 and w0 / 2 < abs(e) < 2 * w0)
+    rates = {}
+    for name, mode in (("P", 1), ("adaptive", 3)):
+        r = run({}, {"mode": mode})
+        ks = list(step_times(r)) + [len(r)]
+        rates[name] = [free_resonance_decay_rate(r, k0, k1, w0) for k0, k1 in zip(ks[:-1], ks[1:])
+                       if r["time"][k0] > 15.0]
+        if name == "adaptive":
+            k = ks[1]
+            est = [r["controller." + n][k] for n in ("Kx_hat", "w0_hat", "z0_hat", "Kp1_hat")]
+    poles = control.poles(_python_control_loop(*est))
+    sigma_pc = max(-p.real for p in poles if p.imag > 0 and w0 / 2 < abs(p) < 2 * w0 and -p.real > 5)
+    print(f"free resonance decay after reference steps: P {np.round(rates['P'], 2)} 1/s (eigenvalue "
+          f"{sigma_p_true:.2f}), adaptive {np.round(rates['adaptive'], 1)} 1/s (python-control "
+          f"{sigma_pc:.1f}); ratio >= {min(rates['adaptive']) / max(rates['P']):.1f}")
+    assert len(rates["P"]) == len(rates["adaptive"]) == 4
+    assert np.allclose(rates["P"], sigma_p_true, rtol=0.05)
+    assert min(rates["adaptive"]) > 0.7 * sigma_pc
+    assert min(rates["adaptive"]) / max(rates["P"]) > 10.0
+
+
 def _python_control_loop(kx, w0, z0, kp1):
     """xr -> xP of the oracle's linear plant closed by
     u = F1 (xr - F2 xP - F3 pLe) with the gains of (63)(69), in python-control:
@@ -131,21 +166,24 @@ def test_position_loop_matches_58_from_python_control():
     assert err58 < 0.25
 
 
-@pytest.mark.parametrize("z0e,bound", [(0.3, 0.05), (0.5, 0.08)])
-def test_load_change_is_followed(z0e, bound):
-    """M2 doubles at t = 20 s; ω0_hat reaches the new resonance within 15 s.
-    Under the adaptive loop ω0_hat is biased high, the more the stronger the
-    resonance damping asked (z0e = 0.3: ~2 %, the default 0.5: ~6 %; under P
-    control < 1 %): the bounds say so."""
+@pytest.mark.parametrize("z0e", [0.3, 0.5])
+def test_load_change_is_followed(z0e):
+    """M2 doubles at t = 20 s; ω0_hat reaches the new resonance (the
+    eigenvalue pair of the oracle's A) within 5 % within 15 s (MODEL.md §4).
+    Without the identifiers' valve model (wv_id = 0) the second-order fit of
+    (24) absorbs the valve's lag and ω0_hat settled ~6 % high at z0e = 0.5;
+    with it -1.3 % (z0e 0.5), -0.4 % (0.3)."""
     levels = tuple(0.4 + 0.05 * ((-1) ** i) for i in range(40))
     r = run({}, {"z0e": z0e}, stop=40.0, xr=master.reference_steps(levels, period=1.0),
             events=[(20.0, "plant.M2", 1.2e5)])
     new = lm.resonance(lm.Parameters(M2=1.2e5))[0]
     old = lm.resonance()[0]
     w = r["controller.w0_hat"]
-    assert abs(w[int(19.9 / H)] / old - 1) < 0.1
+    assert abs(w[int(19.9 / H)] / old - 1) < 0.05
     late = w[int(35.0 / H):]
-    print(f"z0e {z0e}: w0_hat/new - 1 after 15 s = {late[0] / new - 1:+.3f}")
+    print(f"z0e {z0e}: w0_hat/old - 1 at 19.9 s = {w[int(19.9 / H)] / old - 1:+.4f}, "
+          f"w0_hat/new - 1 over 35-40 s = {(late / new - 1).min():+.4f}..{(late / new - 1).max():+.4f}")
+    bound = 0.05
     assert np.abs(late / new - 1).max() < bound, (late.min(), late.max(), new)
     # Stable: the position stays near the reference band, the command bounded.
     assert np.abs(r["plant.xp"] - 0.4).max() < 0.1

@@ -85,3 +85,50 @@ def test_freeze_input_and_parameter_stop_the_identification():
     system.fmus["controller"][1]["freeze"] = True
     r = master.run_fmpy(system, 5.0, H)
     assert (r["controller.w0_hat"] == 12.0).all() and (r["controller.a_p"] == 0).all()
+
+
+def test_linearized_nonlinear_oracle_is_the_linear_model_at_its_assumptions():
+    """crane.truth linearizes the nonlinear oracle; with no dead volumes at
+    mid-stroke (V = A l/2, as C1, C2 of (6)) and F0 putting p1 = p2 = ps/2
+    (where the orifice's gain is Kq by construction) its Jacobian is the
+    linear model's A, and its values the linear model's."""
+    from dataclasses import replace
+
+    from crane import nonlinear_model as nl
+    from crane import truth
+
+    p = replace(nl.Parameters(), V01=0.0, V02=0.0)
+    A, b, _ = truth.linearize(0.4, p)
+    A_lin, B_lin, _, _ = lm.state_space()
+    scale = np.abs(A_lin).max(axis=1, keepdims=True)
+    assert (np.abs(A - A_lin) / scale).max() < 1e-6
+    assert np.allclose(b, B_lin[:, 0], rtol=1e-6)
+    tv = truth.true_values(0.4, p)
+    w0, z0 = lm.resonance()
+    assert tv["w0"] == pytest.approx(w0, rel=1e-6) and tv["z0"] == pytest.approx(z0, rel=1e-5)
+    assert tv["Kx"] == pytest.approx(lm.velocity_gain(), rel=1e-6)
+
+
+@pytest.mark.parametrize("centre", [0.3, 0.5])
+def test_identification_finds_the_nonlinear_plant(centre):
+    """The nonlinear plant (dead band compensated, u_db = overlap) under P
+    control with small pseudo-random steps around `centre`: ω0_hat is within
+    5 % of the resonance of the nonlinear oracle linearized at rest there
+    (crane.truth; 20.98 rad/s at 0.3, 20.45 at 0.5: the chamber volumes),
+    (Measured: within 0.6 %.) Kx_hat and Kp1_hat are printed, not asserted:
+    Kx_hat is ~45 % low here (an open issue of the position identifier on
+    the dead-band plant, which sees the raw command); for Kp1 the low-frequency expansion that defines the true Kp1 and the
+    band 3-20 rad/s the identifier fits differ by ~3 % on the linear model
+    already, and the open valve in motion adds more (+3..+7 % at 0.5).)"""
+    from crane import truth
+
+    tv = truth.true_values(centre)
+    start = dict(OFF_START, mode=1, u_db=0.05)
+    r = master.run_fmpy(master.closed_loop({"model": 2}, start,
+                                           xr=exciting_reference(1, amplitude=0.01, centre=centre)), 20.0, H)
+    late = slice(int(15.0 / H), None)
+    errs = {n: r[f"controller.{n}_hat"][late] / tv[n] - 1 for n in ("w0", "Kx", "Kp1")}
+    print(f"nonlinear plant at xp = {centre}: true w0 {tv['w0']:.3f} z0 {tv['z0']:.4f}; "
+          f"w0_hat {r['controller.w0_hat'][-1]:.3f} z0_hat {r['controller.z0_hat'][-1]:.4f}; "
+          + ", ".join(f"{n} {100 * e.min():+.2f}..{100 * e.max():+.2f} %" for n, e in errs.items()))
+    assert np.abs(errs["w0"]).max() < 0.05, (errs["w0"].min(), errs["w0"].max())

@@ -60,3 +60,27 @@ def resonance_decay_rate(r, k0, k1, w0, ple="plant.pLe", floor=0.05):
         return np.inf
     slope = np.polyfit(p * h, np.log(osc[p]), 1)[0]
     return -slope
+
+
+def free_resonance_decay_rate(r, k0, k1, w0, ple="plant.pLe", limited="controller.limited",
+                              length=1.5, dec=5, order=12):
+    """Decay rate σ (1/s) of the resonance in pLe once the loop is closed
+    again after the step at k0: from the first row after the command's last
+    limited row in [k0, k1) (while the command is limited the loop, and the
+    damping feedback F3 with it, is open, and the resonance rings at the
+    plant's own rate), `length` s of pLe decimated by `dec` are fitted by
+    an autoregressive model of `order` (the closed loop's order: plant 8,
+    controller 4); of its poles s = ln(z)/(dec h) with imaginary part in
+    (w0/2, 2 w0) the least damped gives σ = -Re s. No band-pass: a filter's
+    own ringing (~10 1/s for 10-40 rad/s) would mask a faster decay."""
+    h = r["time"][1] - r["time"][0]
+    lim = np.nonzero(r[limited][k0:k1] > 0.5)[0]
+    kf = k0 + (lim[-1] + 1 if len(lim) else 0)
+    y = r[ple][kf:kf + int(round(length / h)):dec]
+    y = (y - y.mean()) / np.abs(y - y.mean()).max()
+    n = len(y)
+    X = np.column_stack([y[order - i - 1:n - i - 1] for i in range(order)])
+    a = np.linalg.lstsq(X, y[order:], rcond=None)[0]
+    s = np.log(np.roots(np.concatenate([[1.0], -a])).astype(complex)) / (dec * h)
+    band = [x for x in s if w0 / 2 < x.imag < 2 * w0]
+    return min(-x.real for x in band) if band else np.inf

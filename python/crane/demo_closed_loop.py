@@ -20,9 +20,17 @@ NONLINEAR = {"model": 2}
 CONTROLLER = {"u_db": 0.05}
 
 
-def true_values(plant_start):
-    """The plant's values by the numpy oracle of the linear model (at the
-    operating point for the nonlinear plant)."""
+def true_values(plant_start, xp=None):
+    """The plant's values: for the nonlinear plant (model = 2) the nonlinear
+    oracle linearized at rest at piston position xp (crane.truth: the
+    chamber volumes and dead volumes move the resonance); otherwise the
+    numpy oracle of the linear model."""
+    if plant_start.get("model") == 2:
+        from . import nonlinear_model as nl
+        from .truth import true_values as linearized
+
+        names = nl.Parameters.__dataclass_fields__
+        return linearized(xp, nl.Parameters(**{k: v for k, v in plant_start.items() if k in names}))
     names = lm.Parameters.__dataclass_fields__
     p = lm.Parameters(**{k: v for k, v in plant_start.items() if k in names})
     w0, z0 = lm.resonance(p)
@@ -51,8 +59,17 @@ def run(out_dir: Path, plant_start: dict = NONLINEAR, controller_start: dict = C
     master.write_csv(r, out_dir / "closed_loop.csv")
     t = r["time"]
     c = lambda n: r["controller." + n]  # noqa: E731
-    truth = true_values(plant_start)
-    ones = np.ones_like(t)
+    nonlinear = plant_start.get("model") == 2
+    # The true values at the position each reference level holds (the
+    # nonlinear plant's resonance depends on it), and at the final one.
+    xr = r["controller.xr"]
+    truth_t = {k: np.empty_like(t) for k in ("w0", "z0", "Kx", "Kp1", "Kp2")}
+    for level in np.unique(xr):
+        tv = true_values(plant_start, level)
+        for k in truth_t:
+            truth_t[k][xr == level] = tv[k]
+    truth = true_values(plant_start, r["plant.xp"][-1])
+    label = "linearized at xr" if nonlinear else "linear model"
 
     fig, ax = plt.subplots(figsize=(8, 4))
     ax.plot(t, r["controller.xr"], "k--", label="xr")
@@ -71,11 +88,11 @@ def run(out_dir: Path, plant_start: dict = NONLINEAR, controller_start: dict = C
     _plot(out_dir / "fig15_command.png", t, [(c("u"), "u", "C0")], "u [1]", "Fig. 15: valve command")
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
     a1.plot(t, c("w0_hat"), label="w0_hat")
-    a1.plot(t, truth["w0"] * ones, "k--", label="w0 (linear model)")
+    a1.plot(t, truth_t["w0"], "k--", label=f"w0 ({label})")
     a1.set_ylabel("w0 [rad/s]")
     a1.legend()
     a2.plot(t, c("Kx_hat"), label="Kx_hat")
-    a2.plot(t, truth["Kx"] * ones, "k--", label="Kx (linear model)")
+    a2.plot(t, truth_t["Kx"], "k--", label=f"Kx ({label})")
     a2.set_ylabel("Kx [m/s]")
     a2.set_xlabel("time [s]")
     a2.legend()
@@ -88,8 +105,8 @@ def run(out_dir: Path, plant_start: dict = NONLINEAR, controller_start: dict = C
     _plot(out_dir / "fig18_forgetting.png", t, [(c("lambda_p"), "lambda_p", "C0"), (c("lambda_x"), "lambda_x", "C1")],
           "lambda", "Fig. 18: forgetting factors")
     _plot(out_dir / "fig19_pressure_gains.png", t,
-          [(c("Kp1_hat") * 1e-6, "Kp1_hat", "C0"), (truth["Kp1"] * 1e-6 * ones, "Kp1 (linear model)", "C0--"),
-           (c("Kp2_hat") * 1e-6, "Kp2_hat", "C1"), (truth["Kp2"] * 1e-6 * ones, "Kp2 (linear model)", "C1--")],
+          [(c("Kp1_hat") * 1e-6, "Kp1_hat", "C0"), (truth_t["Kp1"] * 1e-6, f"Kp1 ({label})", "C0--"),
+           (c("Kp2_hat") * 1e-6, "Kp2_hat", "C1"), (truth_t["Kp2"] * 1e-6, f"Kp2 ({label})", "C1--")],
           "[MPa.s], [MPa]", "Fig. 19: estimated pressure gains")
 
     lines = [f"Closed loop, adaptive mode (P control until t_adapt = 10 s), plant {plant_start or 'linear'}, "
@@ -99,7 +116,8 @@ def run(out_dir: Path, plant_start: dict = NONLINEAR, controller_start: dict = C
         m = step_metrics(r, k0, k1)
         lines.append(f"  step at {m['t']:4.1f} s of {m['step'] * 1e3:+6.1f} mm: settling (1 mm) {m['settling_time']:.2f} s, "
                      f"overshoot {100 * m['overshoot']:.2f} %, final error {m['final_error'] * 1e3:+.3f} mm")
-    lines.append("  final estimates vs the linear model's values:")
+    where = f"the nonlinear plant linearized at xp = {r['plant.xp'][-1]:.3f}" if nonlinear else "the linear model"
+    lines.append(f"  final estimates vs {where}:")
     for name, key, scale, unit in [("Kx_hat", "Kx", 1, "m/s"), ("w0_hat", "w0", 1, "rad/s"), ("z0_hat", "z0", 1, ""),
                                    ("Kp1_hat", "Kp1", 1e-6, "MPa.s"), ("Kp2_hat", "Kp2", 1e-6, "MPa")]:
         v = c(name)[-1]
