@@ -15,8 +15,10 @@
 use crate::lqg::PlantParameters;
 use crate::state_variable_filter::StateVariableFilter;
 
-/// Default of `impact_threshold` (m/s²): see the demo's normal operation.
-pub const DEFAULT_THRESHOLD: f64 = 5.0;
+/// Default of `impact_threshold` (m/s²): the demo scenarios (steps of
+/// 0.2 m, adaptive and LQG, linear and nonlinear plant) peak at 0.78 m/s²
+/// in normal operation; 2.0 leaves a margin of 2.5.
+pub const DEFAULT_THRESHOLD: f64 = 2.0;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ImpactSettings {

@@ -382,7 +382,7 @@ pub fn variables() -> Vec<V> {
         V::boolean(vr!(impact_detection), Causality::Parameter, Some(true), "Impact detection (7): high-passed aL above impact_threshold closes the valve"),
         V::parameter(vr!(w_impact), 60.0, "rad/s", "High-pass corner on aL for the impact detection (7)").positive(),
         V::parameter(vr!(impact_threshold), crate::impact::DEFAULT_THRESHOLD, "m/s2", "Impact detection threshold on the high-passed aL").positive(),
-        V::parameter(vr!(w_force), 20.0, "rad/s", "Low-pass corner of the contact-force estimate from (1)+(2)").positive(),
+        V::parameter(vr!(w_force), 100.0, "rad/s", "Low-pass corner of the contact-force estimate from (1)+(2)").positive(),
         V::parameter(vr!(w_static), 0.5, "rad/s", "Corner of the tracker of the static force before a contact").positive(),
         V::boolean(vr!(impact_reset), Causality::Input, Some(false), "True clears the impact latch (and disarms the detection while true)"),
         V::boolean(vr!(impact), out, None, "True from an impact detection until impact_reset: the valve is closed"),
