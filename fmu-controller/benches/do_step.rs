@@ -4,7 +4,10 @@
 //!   20th step, T = 0.02 s, so this is the average over both kinds of step);
 //! - `fmi2SetReal(xr, xp, pLe, aL)` + `fmi2DoStep` + `fmi2GetReal(u)`, the cycle of a master;
 //! - one identification sample (`Identification::update`, both RLS and four filters);
-//! - `Rls<4>::update` alone.
+//! - `Rls<4>::update` alone;
+//! - `fmi2DoStep` of 1 ms in LQG mode (observer, integrator, impact detector);
+//! - one LQG design (two Riccati equations (37)(40) and the gains), the
+//!   cost of redoing it on-line when identified parameters change.
 //!
 //! Each figure is the median of 11 repetitions of a timed loop, in ns per operation.
 
@@ -17,6 +20,7 @@ use fmi2::Model;
 use fmi2::ffi::*;
 use fmi2::types::*;
 use fmu_controller::identification::{CraneModel, FilterCorners, Identification};
+use fmu_controller::lqg::{Design, PlantParameters, Structure, Weights};
 use fmu_controller::rls::{Rls, RlsSettings};
 use fmu_controller::{CraneController, vr};
 use nalgebra::SVector;
@@ -46,6 +50,10 @@ struct Instance {
 
 impl Instance {
     fn new() -> Instance {
+        Self::with_mode(3)
+    }
+
+    fn with_mode(mode: i32) -> Instance {
         let guid = CString::new(CraneController::description().guid()).unwrap();
         let functions = Box::new(fmi2CallbackFunctions {
             logger: None,
@@ -69,6 +77,7 @@ impl Instance {
             assert!(!c.is_null());
             // Adaptive from the start, so the PID type with F2, F3 runs.
             assert_eq!(fmi2SetReal(c, &vr::t_adapt, 1, &0.0), 0);
+            assert_eq!(fmi2SetInteger(c, &vr::mode, 1, &mode), 0);
             assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
             assert_eq!(fmi2EnterInitializationMode(c), 0);
             assert_eq!(fmi2ExitInitializationMode(c), 0);
@@ -178,6 +187,40 @@ fn main() {
             let x = k as f64;
             let phi = SVector::<f64, 4>::new(x.sin(), (1.3 * x).cos(), (0.7 * x).sin(), 1.0);
             black_box(rls.update(&phi, x.cos(), false));
+        }),
+    ));
+    let mut q = Instance::with_mode(4);
+    let mut k = 0;
+    rows.push((
+        "fmi2SetReal(4) + fmi2DoStep (LQG) + fmi2GetReal(u)",
+        median_ns(200_000, || {
+            k += 1;
+            black_box(q.cycle(k, h, true));
+        }),
+    ));
+    let plant = PlantParameters {
+        a1: 1.2272e-2,
+        a2: 8.4234e-3,
+        l: 0.8,
+        beta: 1e9,
+        m1: 100.0,
+        m2: 6e4,
+        k: 5e7,
+        b: 1e5,
+        bp: 5e3,
+        kq: 1.667e-3,
+        kc: 2e-11,
+        wv: 100.0,
+        zv: 0.7,
+    };
+    let structure = Structure {
+        use_al: false,
+        disturbance: false,
+    };
+    rows.push((
+        "LQG design (CARE (37) + (40), gains)",
+        median_ns(200, || {
+            black_box(Design::new(&plant, &Weights::REPORT, structure).unwrap());
         }),
     ));
     println!(
