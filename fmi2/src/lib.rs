@@ -5,6 +5,7 @@
 //! It never knows what a crane is.
 
 pub mod ffi;
+pub mod harness;
 pub mod header;
 pub mod instance;
 pub mod logger;

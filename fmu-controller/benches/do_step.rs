@@ -9,16 +9,12 @@
 //! - one LQG design (two Riccati equations (37)(40) and the gains), the
 //!   cost of redoing it on-line when identified parameters change.
 //!
-//! Each figure is the median of 11 repetitions of a timed loop, in ns per operation.
+//! The benches run round robin; each figure is the median of 11 repetitions
+//! of a timed loop, in ns per operation.
 
-use std::ffi::CString;
 use std::hint::black_box;
-use std::ptr;
-use std::time::Instant;
 
-use fmi2::Model;
-use fmi2::ffi::*;
-use fmi2::types::*;
+use fmi2::harness::{Bench, Fmu, run_benches};
 use fmu_controller::identification::{CraneModel, FilterCorners, Identification};
 use fmu_controller::lqg::{Design, PlantParameters, Structure, Weights};
 use fmu_controller::rls::{Rls, RlsSettings};
@@ -27,123 +23,41 @@ use nalgebra::SVector;
 
 const REPETITIONS: usize = 11;
 
-fn median_ns(n: usize, mut op: impl FnMut()) -> (f64, f64, f64) {
-    let mut ns: Vec<f64> = (0..=REPETITIONS)
-        .map(|_| {
-            let start = Instant::now();
-            for _ in 0..n {
-                op();
-            }
-            start.elapsed().as_secs_f64() * 1e9 / n as f64
-        })
-        .skip(1) // warm-up
-        .collect();
-    ns.sort_by(f64::total_cmp);
-    (ns[0], ns[REPETITIONS / 2], ns[REPETITIONS - 1])
+/// An initialized controller in `mode`, adaptive from the start so the PID
+/// type with F2, F3 runs.
+fn controller(mode: i32) -> Fmu {
+    let fmu = Fmu::of::<CraneController>();
+    assert_eq!(fmu.set(&[vr::t_adapt], &[0.0]), 0);
+    assert_eq!(fmu.set_integer(&[vr::mode], &[mode]), 0);
+    fmu.initialize();
+    fmu
 }
 
-struct Instance {
-    c: fmi2Component,
-    _functions: Box<fmi2CallbackFunctions>,
-    t: f64,
-}
-
-impl Instance {
-    fn new() -> Instance {
-        Self::with_mode(3)
+/// Step k of a master's cycle: (set the measurements,) step, (get u).
+fn cycle(fmu: &Fmu, k: usize, h: f64, set_get: bool) -> f64 {
+    let t = k as f64 * h;
+    let values = [
+        0.4,
+        0.4 + 0.01 * (3.0 * t).sin(),
+        1e5 * (20.0 * t).sin(),
+        0.1 * (20.0 * t).cos(),
+    ];
+    let mut u = [0.0];
+    if set_get {
+        fmu.set(&[vr::xr, vr::xp, vr::pLe, vr::aL], &values);
     }
-
-    fn with_mode(mode: i32) -> Instance {
-        let guid = CString::new(CraneController::description().guid()).unwrap();
-        let functions = Box::new(fmi2CallbackFunctions {
-            logger: None,
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: ptr::null_mut(),
-        });
-        // SAFETY: valid NUL-terminated strings and callbacks that outlive the
-        // instance; the returned handle is checked and used only by `Instance`.
-        let c = unsafe {
-            let c = fmi2Instantiate(
-                c"bench".as_ptr(),
-                FMI2_CO_SIMULATION,
-                guid.as_ptr(),
-                ptr::null(),
-                &*functions,
-                0,
-                0,
-            );
-            assert!(!c.is_null());
-            // Adaptive from the start, so the PID type with F2, F3 runs.
-            assert_eq!(fmi2SetReal(c, &vr::t_adapt, 1, &0.0), 0);
-            assert_eq!(fmi2SetInteger(c, &vr::mode, 1, &mode), 0);
-            assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
-            assert_eq!(fmi2EnterInitializationMode(c), 0);
-            assert_eq!(fmi2ExitInitializationMode(c), 0);
-            c
-        };
-        Instance {
-            c,
-            _functions: functions,
-            t: 0.0,
-        }
+    assert_eq!(fmu.step(t, h), 0, "step from {t}");
+    if set_get {
+        fmu.get_into(&[vr::u], &mut u);
     }
-
-    fn cycle(&mut self, k: usize, h: f64, set_get: bool) -> f64 {
-        let t = k as f64 * h;
-        let inputs = [vr::xr, vr::xp, vr::pLe, vr::aL];
-        let values = [
-            0.4,
-            0.4 + 0.01 * (3.0 * t).sin(),
-            1e5 * (20.0 * t).sin(),
-            0.1 * (20.0 * t).cos(),
-        ];
-        let mut u = 0.0;
-        // SAFETY: `self.c` is a live, initialized instance; arrays have the lengths passed.
-        unsafe {
-            if set_get {
-                fmi2SetReal(self.c, inputs.as_ptr(), 4, values.as_ptr());
-            }
-            let s = fmi2DoStep(self.c, self.t, h, 1);
-            debug_assert_eq!(s, 0);
-            if set_get {
-                fmi2GetReal(self.c, &vr::u, 1, &mut u);
-            }
-        }
-        self.t += h;
-        u
-    }
-}
-
-impl Drop for Instance {
-    fn drop(&mut self) {
-        // SAFETY: live, freed once.
-        unsafe { fmi2FreeInstance(self.c) }
-    }
+    u[0]
 }
 
 fn main() {
     let h = 1e-3;
-    let mut rows = Vec::new();
-    let mut a = Instance::new();
-    let mut k = 0;
-    rows.push((
-        "fmi2DoStep (adaptive, h = 1 ms, T = 20 ms)",
-        median_ns(200_000, || {
-            k += 1;
-            black_box(a.cycle(k, h, false));
-        }),
-    ));
-    let mut b = Instance::new();
-    let mut k = 0;
-    rows.push((
-        "fmi2SetReal(4) + fmi2DoStep + fmi2GetReal(u)",
-        median_ns(200_000, || {
-            k += 1;
-            black_box(b.cycle(k, h, true));
-        }),
-    ));
+    let adaptive = controller(3);
+    let master = controller(3);
+    let lqg = controller(4);
     let settings = RlsSettings {
         sampling_interval: 0.02,
         tau_id0: 1.0,
@@ -163,41 +77,7 @@ fn main() {
         kp2: 0.0,
     };
     let mut id = Identification::new(settings, corners, model);
-    let mut k = 0;
-    rows.push((
-        "Identification::update (one sample, T = 20 ms)",
-        median_ns(100_000, || {
-            k += 1;
-            let t = k as f64 * 0.02;
-            id.update(
-                0.1 * (2.0 * t).sin(),
-                0.4 + 0.01 * t.sin(),
-                1e5 * (20.0 * t).sin(),
-                false,
-            );
-            black_box(&id.model);
-        }),
-    ));
     let mut rls = Rls::<4>::new(&settings, SVector::zeros());
-    let mut k = 0;
-    rows.push((
-        "Rls<4>::update",
-        median_ns(200_000, || {
-            k += 1;
-            let x = k as f64;
-            let phi = SVector::<f64, 4>::new(x.sin(), (1.3 * x).cos(), (0.7 * x).sin(), 1.0);
-            black_box(rls.update(&phi, x.cos(), false));
-        }),
-    ));
-    let mut q = Instance::with_mode(4);
-    let mut k = 0;
-    rows.push((
-        "fmi2SetReal(4) + fmi2DoStep (LQG) + fmi2GetReal(u)",
-        median_ns(200_000, || {
-            k += 1;
-            black_box(q.cycle(k, h, true));
-        }),
-    ));
     let plant = PlantParameters {
         a1: 1.2272e-2,
         a2: 8.4234e-3,
@@ -217,17 +97,56 @@ fn main() {
         use_al: false,
         disturbance: false,
     };
-    rows.push((
-        "LQG design (CARE (37) + (40), gains)",
-        median_ns(200, || {
+    let (mut k1, mut k2, mut k3, mut k4, mut k5) = (0, 0, 0, 0, 0);
+    let mut benches = [
+        Bench::new(
+            "fmi2DoStep (adaptive, h = 1 ms, T = 20 ms)",
+            200_000,
+            || {
+                k1 += 1;
+                black_box(cycle(&adaptive, k1, h, false));
+            },
+        ),
+        Bench::new(
+            "fmi2SetReal(4) + fmi2DoStep + fmi2GetReal(u)",
+            200_000,
+            || {
+                k2 += 1;
+                black_box(cycle(&master, k2, h, true));
+            },
+        ),
+        Bench::new(
+            "Identification::update (one sample, T = 20 ms)",
+            100_000,
+            || {
+                k3 += 1;
+                let t = k3 as f64 * 0.02;
+                id.update(
+                    0.1 * (2.0 * t).sin(),
+                    0.4 + 0.01 * t.sin(),
+                    1e5 * (20.0 * t).sin(),
+                    false,
+                );
+                black_box(&id.model);
+            },
+        ),
+        Bench::new("Rls<4>::update", 200_000, || {
+            k4 += 1;
+            let x = k4 as f64;
+            let phi = SVector::<f64, 4>::new(x.sin(), (1.3 * x).cos(), (0.7 * x).sin(), 1.0);
+            black_box(rls.update(&phi, x.cos(), false));
+        }),
+        Bench::new(
+            "fmi2SetReal(4) + fmi2DoStep (LQG) + fmi2GetReal(u)",
+            200_000,
+            || {
+                k5 += 1;
+                black_box(cycle(&lqg, k5, h, true));
+            },
+        ),
+        Bench::new("LQG design (CARE (37) + (40), gains)", 200, || {
             black_box(Design::new(&plant, &Weights::REPORT, structure).unwrap());
         }),
-    ));
-    println!(
-        "{:<50} {:>10} {:>10} {:>10}",
-        "ns per operation", "min", "median", "max"
-    );
-    for (name, (lo, mid, hi)) in rows {
-        println!("{name:<50} {lo:>10.1} {mid:>10.1} {hi:>10.1}");
-    }
+    ];
+    run_benches("CraneController step costs", &mut benches, REPETITIONS, 0);
 }

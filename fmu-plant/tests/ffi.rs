@@ -8,13 +8,14 @@
 //! behaviour. These tests check statuses; the messages are checked by the C
 //! test (`tests/c/run`) and by pytest through fmpy's logger.
 //!
-//! All `unsafe` is in the `Fmu` wrapper and the two raw-call helpers below.
+//! All `unsafe` is in `fmi2::harness::Fmu` and the two raw-call helpers below.
 
 use std::ffi::{CStr, CString};
 use std::ptr;
 
 use fmi2::Model;
 use fmi2::ffi::*;
+use fmi2::harness::{Fmu, callbacks};
 use fmi2::types::*;
 use fmu_plant::{CranePlant, vr};
 
@@ -35,288 +36,20 @@ const OUTPUTS: [u32; 9] = [
     vr::xv,
 ];
 
+fn new() -> Fmu {
+    Fmu::of::<CranePlant>()
+}
+
+fn running() -> Fmu {
+    Fmu::running::<CranePlant>()
+}
+
 fn guid() -> CString {
     CString::new(CranePlant::description().guid()).expect("no NUL in a GUID")
 }
 
-fn callbacks() -> Box<fmi2CallbackFunctions> {
-    Box::new(fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: ptr::null_mut(),
-    })
-}
-
-/// An instance, freed on drop; each method is one C call.
-struct Fmu {
-    c: fmi2Component,
-    /// The standard asks the callbacks to outlive the instance.
-    _callbacks: Box<fmi2CallbackFunctions>,
-}
-
-// SAFETY: FMI 2.0 lets an instance move between threads as long as one thread
-// at a time uses it; `Fmu` is not `Sync`, so that holds.
-unsafe impl Send for Fmu {}
-
-impl Fmu {
-    fn instantiate(name: &CStr, ty: fmi2Type, guid: &CStr) -> Option<Fmu> {
-        let callbacks = callbacks();
-        // SAFETY: the strings are NUL-terminated and the callbacks valid; they
-        // live as long as the instance (the Box moves into it).
-        let c = unsafe {
-            fmi2Instantiate(
-                name.as_ptr(),
-                ty,
-                guid.as_ptr(),
-                ptr::null(),
-                &*callbacks,
-                0,
-                0,
-            )
-        };
-        (!c.is_null()).then_some(Fmu {
-            c,
-            _callbacks: callbacks,
-        })
-    }
-
-    /// Instantiated.
-    fn new() -> Fmu {
-        Fmu::instantiate(c"plant", FMI2_CO_SIMULATION, &guid()).expect("instantiated")
-    }
-
-    /// Initialized, at t = 0, no stop time.
-    fn running() -> Fmu {
-        let fmu = Fmu::new();
-        assert_eq!(fmu.setup(0.0, None), OK);
-        assert_eq!(fmu.enter(), OK);
-        assert_eq!(fmu.exit(), OK);
-        fmu
-    }
-
-    /// Run `f` with the raw handle. Every method below calls one function of
-    /// the C API with `self.c`, a live instance from `fmi2Instantiate`, and
-    /// pointers from Rust references or slices with their true lengths.
-    fn with<R>(&self, f: impl FnOnce(fmi2Component) -> R) -> R {
-        f(self.c)
-    }
-
-    fn setup(&self, start: f64, stop: Option<f64>) -> fmi2Status {
-        // SAFETY: see `with`.
-        self.with(|c| unsafe {
-            fmi2SetupExperiment(c, 0, 0.0, start, stop.is_some() as _, stop.unwrap_or(0.0))
-        })
-    }
-
-    fn enter(&self) -> fmi2Status {
-        // SAFETY: see `with`.
-        self.with(|c| unsafe { fmi2EnterInitializationMode(c) })
-    }
-
-    fn exit(&self) -> fmi2Status {
-        // SAFETY: see `with`.
-        self.with(|c| unsafe { fmi2ExitInitializationMode(c) })
-    }
-
-    fn terminate(&self) -> fmi2Status {
-        // SAFETY: see `with`.
-        self.with(|c| unsafe { fmi2Terminate(c) })
-    }
-
-    fn reset(&self) -> fmi2Status {
-        // SAFETY: see `with`.
-        self.with(|c| unsafe { fmi2Reset(c) })
-    }
-
-    fn get_into(&self, vrs: &[u32], out: &mut [f64]) -> fmi2Status {
-        assert_eq!(vrs.len(), out.len());
-        // SAFETY: see `with`.
-        self.with(|c| unsafe { fmi2GetReal(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) })
-    }
-
-    fn get(&self, vrs: &[u32]) -> Result<Vec<f64>, fmi2Status> {
-        let mut out = vec![f64::NAN; vrs.len()];
-        match self.get_into(vrs, &mut out) {
-            OK => Ok(out),
-            s => Err(s),
-        }
-    }
-
-    fn get1(&self, vr: u32) -> f64 {
-        self.get(&[vr]).expect("fmi2GetReal")[0]
-    }
-
-    fn set(&self, vrs: &[u32], values: &[f64]) -> fmi2Status {
-        assert_eq!(vrs.len(), values.len());
-        // SAFETY: see `with`.
-        self.with(|c| unsafe { fmi2SetReal(c, vrs.as_ptr(), vrs.len(), values.as_ptr()) })
-    }
-
-    fn set_integer(&self, vrs: &[u32], values: &[i32]) -> fmi2Status {
-        // SAFETY: see `with`.
-        self.with(|c| unsafe { fmi2SetInteger(c, vrs.as_ptr(), vrs.len(), values.as_ptr()) })
-    }
-
-    fn get_integer(&self, vrs: &[u32]) -> fmi2Status {
-        let mut out = vec![0; vrs.len()];
-        // SAFETY: see `with`.
-        self.with(|c| unsafe { fmi2GetInteger(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) })
-    }
-
-    fn set_boolean(&self, vrs: &[u32], values: &[i32]) -> fmi2Status {
-        // SAFETY: see `with`.
-        self.with(|c| unsafe { fmi2SetBoolean(c, vrs.as_ptr(), vrs.len(), values.as_ptr()) })
-    }
-
-    fn get_boolean(&self, vrs: &[u32]) -> fmi2Status {
-        let mut out = vec![0; vrs.len()];
-        // SAFETY: see `with`.
-        self.with(|c| unsafe { fmi2GetBoolean(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) })
-    }
-
-    fn set_string(&self, vrs: &[u32]) -> fmi2Status {
-        let values = vec![c"x".as_ptr(); vrs.len()];
-        // SAFETY: see `with`.
-        self.with(|c| unsafe { fmi2SetString(c, vrs.as_ptr(), vrs.len(), values.as_ptr()) })
-    }
-
-    fn get_string(&self, vrs: &[u32]) -> fmi2Status {
-        let mut out = vec![ptr::null(); vrs.len()];
-        // SAFETY: see `with`.
-        self.with(|c| unsafe { fmi2GetString(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) })
-    }
-
-    fn step(&self, t: f64, h: f64) -> fmi2Status {
-        // SAFETY: see `with`.
-        self.with(|c| unsafe { fmi2DoStep(c, t, h, 0) })
-    }
-
-    /// `n` steps of `h` from `t`; returns the time reached.
-    fn steps(&self, mut t: f64, n: usize, h: f64) -> f64 {
-        for _ in 0..n {
-            assert_eq!(self.step(t, h), OK, "step from {t}");
-            t += h;
-        }
-        t
-    }
-
-    fn outputs(&self) -> Vec<f64> {
-        self.get(&OUTPUTS).expect("outputs")
-    }
-
-    fn debug_logging(&self, on: bool, categories: &[&CStr]) -> fmi2Status {
-        let names: Vec<_> = categories.iter().map(|c| c.as_ptr()).collect();
-        // SAFETY: see `with`.
-        self.with(|c| unsafe { fmi2SetDebugLogging(c, on as _, names.len(), names.as_ptr()) })
-    }
-
-    fn last_time(&self) -> Result<f64, fmi2Status> {
-        let mut t = f64::NAN;
-        // SAFETY: see `with`.
-        match self.with(|c| unsafe { fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) }) {
-            OK => Ok(t),
-            s => Err(s),
-        }
-    }
-
-    fn status(&self) -> fmi2Status {
-        let mut s = -1;
-        // SAFETY: see `with`.
-        self.with(|c| unsafe { fmi2GetStatus(c, FMI2_DO_STEP_STATUS, &mut s) })
-    }
-
-    fn boolean_status(&self) -> fmi2Status {
-        let mut b = -1;
-        // SAFETY: see `with`.
-        self.with(|c| unsafe { fmi2GetBooleanStatus(c, FMI2_TERMINATED, &mut b) })
-    }
-
-    fn cancel(&self) -> fmi2Status {
-        // SAFETY: see `with`.
-        self.with(|c| unsafe { fmi2CancelStep(c) })
-    }
-
-    fn directional_derivative(&self) -> fmi2Status {
-        let (known, unknown, dv) = ([vr::u], [vr::xp], [1.0]);
-        let mut out = [0.0];
-        // SAFETY: see `with`.
-        self.with(|c| unsafe {
-            fmi2GetDirectionalDerivative(
-                c,
-                unknown.as_ptr(),
-                1,
-                known.as_ptr(),
-                1,
-                dv.as_ptr(),
-                out.as_mut_ptr(),
-            )
-        })
-    }
-
-    fn input_derivatives(&self) -> fmi2Status {
-        let (vrs, order, value) = ([vr::u], [1], [0.0]);
-        // SAFETY: see `with`.
-        self.with(|c| unsafe {
-            fmi2SetRealInputDerivatives(c, vrs.as_ptr(), 1, order.as_ptr(), value.as_ptr())
-        })
-    }
-
-    fn output_derivatives(&self) -> fmi2Status {
-        let (vrs, order) = ([vr::xp], [1]);
-        let mut value = [0.0];
-        // SAFETY: see `with`.
-        self.with(|c| unsafe {
-            fmi2GetRealOutputDerivatives(c, vrs.as_ptr(), 1, order.as_ptr(), value.as_mut_ptr())
-        })
-    }
-
-    /// `fmi2GetFMUstate` into `slot` (NULL: a new state object).
-    fn get_state(&self, slot: &mut fmi2FMUstate) -> fmi2Status {
-        // SAFETY: see `with`; `*slot` is NULL or a live state of this library.
-        self.with(|c| unsafe { fmi2GetFMUstate(c, slot) })
-    }
-
-    fn set_state(&self, s: fmi2FMUstate) -> fmi2Status {
-        // SAFETY: see `with`; `s` is NULL or a live state of this library.
-        self.with(|c| unsafe { fmi2SetFMUstate(c, s) })
-    }
-
-    fn free_state(&self, slot: &mut fmi2FMUstate) -> fmi2Status {
-        // SAFETY: see `with`; `*slot` is NULL or a live state of this library.
-        self.with(|c| unsafe { fmi2FreeFMUstate(c, slot) })
-    }
-
-    fn serialize(&self, s: fmi2FMUstate) -> Result<Vec<u8>, fmi2Status> {
-        let mut n = 0;
-        // SAFETY: see `with`; `s` is NULL or a live state of this library.
-        let status = self.with(|c| unsafe { fmi2SerializedFMUstateSize(c, s, &mut n) });
-        if status != OK {
-            return Err(status);
-        }
-        let mut bytes = vec![0u8; n];
-        // SAFETY: see `with`; the buffer holds `n` bytes.
-        match self.with(|c| unsafe { fmi2SerializeFMUstate(c, s, bytes.as_mut_ptr().cast(), n) }) {
-            OK => Ok(bytes),
-            s => Err(s),
-        }
-    }
-
-    /// `fmi2DeSerializeFMUstate` of `bytes` into `slot`.
-    fn deserialize(&self, bytes: &[u8], slot: &mut fmi2FMUstate) -> fmi2Status {
-        // SAFETY: see `with`; `*slot` is NULL or a live state of this library.
-        self.with(|c| unsafe {
-            fmi2DeSerializeFMUstate(c, bytes.as_ptr().cast(), bytes.len(), slot)
-        })
-    }
-}
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        // SAFETY: `self.c` is live and freed exactly once, here.
-        unsafe { fmi2FreeInstance(self.c) }
-    }
+fn outputs(fmu: &Fmu) -> Vec<f64> {
+    fmu.get(&OUTPUTS).expect("outputs")
 }
 
 fn bits(xs: &[f64]) -> Vec<u64> {
@@ -423,7 +156,7 @@ const STATES: [S; 4] = [
 ];
 
 fn in_state(s: S) -> Fmu {
-    let fmu = Fmu::new();
+    let fmu = new();
     if s == S::Instantiated {
         return fmu;
     }
@@ -572,19 +305,19 @@ fn every_call_in_every_state() {
         // Not offered (capability flags false): an error wherever they are called.
         (
             "fmi2GetDirectionalDerivative",
-            Fmu::directional_derivative,
+            |f| f.directional_derivative(vr::xp, vr::u),
             &[],
             OK,
         ),
         (
             "fmi2SetRealInputDerivatives",
-            Fmu::input_derivatives,
+            |f| f.input_derivatives(vr::u),
             &[],
             OK,
         ),
         (
             "fmi2GetRealOutputDerivatives",
-            Fmu::output_derivatives,
+            |f| f.output_derivatives(vr::xp),
             &[],
             OK,
         ),
@@ -824,7 +557,7 @@ fn parameters() -> Vec<(u32, f64)> {
 #[test]
 fn set_and_get_round_trip_bit_for_bit() {
     let (vrs, values): (Vec<u32>, Vec<f64>) = parameters().into_iter().unzip();
-    let fmu = Fmu::new();
+    let fmu = new();
     assert_eq!(fmu.set(&vrs, &values), OK);
     assert_eq!(fmu.set(&[vr::u, vr::f], &[-0.375, 1234.5]), OK);
     assert_eq!(fmu.setup(0.0, None), OK);
@@ -891,7 +624,7 @@ fn bad_value_references_and_values_are_refused_and_change_nothing() {
 
 #[test]
 fn parameters_are_checked_in_instantiated_mode_and_together_at_exit() {
-    let fmu = Fmu::new();
+    let fmu = new();
     for (v, bad) in [
         (vr::A1, 0.0),
         (vr::beta, -1e9),
@@ -917,16 +650,16 @@ fn parameters_are_checked_in_instantiated_mode_and_together_at_exit() {
 
 #[test]
 fn a_tunable_parameter_changes_the_dynamics_and_keeps_the_state() {
-    let (a, b) = (Fmu::running(), Fmu::running());
+    let (a, b) = (running(), running());
     for f in [&a, &b] {
         assert_eq!(f.set(&[vr::u], &[1.0]), OK);
         f.steps(0.0, 100, 1e-3);
     }
-    assert_eq!(bits(&a.outputs()), bits(&b.outputs()));
+    assert_eq!(bits(&outputs(&a)), bits(&outputs(&b)));
     assert_eq!(b.set(&[vr::M2], &[2e4]), OK);
     assert_eq!(
-        bits(&a.outputs()[..1]),
-        bits(&b.outputs()[..1]),
+        bits(&outputs(&a)[..1]),
+        bits(&outputs(&b)[..1]),
         "the state is kept"
     );
     a.steps(0.1, 100, 1e-3);
@@ -973,7 +706,7 @@ fn step_arguments_are_checked() {
 /// two of h end in the same state (up to rounding).
 #[test]
 fn step_size_does_not_change_the_result() {
-    let (one, two) = (Fmu::running(), Fmu::running());
+    let (one, two) = (running(), running());
     for f in [&one, &two] {
         assert_eq!(f.set(&[vr::u, vr::f], &[0.6, 2e3]), OK);
     }
@@ -982,7 +715,7 @@ fn step_size_does_not_change_the_result() {
         assert_eq!(one.step(t, 4e-3), OK);
         t = two.steps(t, 4, 1e-3);
     }
-    for (k, (a, b)) in one.outputs().iter().zip(two.outputs()).enumerate() {
+    for (k, (a, b)) in outputs(&one).iter().zip(outputs(&two)).enumerate() {
         let scale = a.abs().max(b.abs()).max(1e-12);
         assert!((a - b).abs() <= 1e-9 * scale, "output {k}: {a} vs {b}");
     }
@@ -990,7 +723,7 @@ fn step_size_does_not_change_the_result() {
 
 #[test]
 fn step_from_start_time_other_than_zero() {
-    let fmu = Fmu::new();
+    let fmu = new();
     assert_eq!(fmu.setup(100.0, Some(101.0)), OK);
     assert_eq!(fmu.enter(), OK);
     assert_eq!(fmu.exit(), OK);
@@ -1013,14 +746,14 @@ fn run(fmu: &Fmu, t: f64, n: usize) -> Vec<u64> {
         let u = [0.3, -0.8, 1.0, 0.0][k % 4];
         assert_eq!(fmu.set(&[vr::u], &[u]), OK);
         assert_eq!(fmu.step(t + k as f64 * 1e-3, 1e-3), OK);
-        out.extend(bits(&fmu.outputs()));
+        out.extend(bits(&outputs(fmu)));
     }
     out
 }
 
 #[test]
 fn fmu_state_round_trips_bit_identical() {
-    let fmu = Fmu::running();
+    let fmu = running();
     assert_eq!(fmu.set(&[vr::M2], &[4e4]), OK);
     run(&fmu, 0.0, 123);
     let t0 = fmu.last_time().unwrap();
@@ -1046,7 +779,7 @@ fn fmu_state_round_trips_bit_identical() {
 
     // Back from the bytes, in this instance and in a fresh one (its tunable
     // M2 still at the start value: the state carries it).
-    let other = Fmu::new();
+    let other = new();
     for f in [&fmu, &other] {
         let mut restored = ptr::null_mut();
         assert_eq!(f.deserialize(&bytes, &mut restored), OK);
@@ -1084,7 +817,7 @@ fn corrupted_or_foreign_serialized_state_is_refused() {
     let mut saved = ptr::null_mut();
     assert_eq!(fmu.get_state(&mut saved), OK);
     let bytes = fmu.serialize(saved).unwrap();
-    let before = bits(&fmu.outputs());
+    let before = bits(&outputs(&fmu));
     let mut bad_inputs: Vec<Vec<u8>> = vec![
         Vec::new(),
         vec![0; bytes.len()],
@@ -1111,7 +844,7 @@ fn corrupted_or_foreign_serialized_state_is_refused() {
         assert_eq!(fmu.deserialize(bad, &mut saved), ERROR);
     }
     assert_eq!(fmu.serialize(saved).unwrap(), bytes);
-    assert_eq!(bits(&fmu.outputs()), before, "the instance did not change");
+    assert_eq!(bits(&outputs(&fmu)), before, "the instance did not change");
     // A state of another model (the same bytes sealed under another GUID).
     let payload = fmi2::snapshot::open(&CranePlant::description().guid(), &bytes).unwrap();
     let foreign = fmi2::snapshot::seal("{another-model}", payload);
@@ -1184,7 +917,7 @@ fn hand_made_inconsistent_state_is_refused_not_a_panic() {
 /// An FMU state object belongs to the library, not to one instance.
 #[test]
 fn a_state_object_can_be_used_by_another_instance() {
-    let (a, b) = (Fmu::running(), Fmu::running());
+    let (a, b) = (running(), running());
     run(&a, 0.0, 50);
     let mut s = ptr::null_mut();
     assert_eq!(a.get_state(&mut s), OK);
@@ -1198,10 +931,10 @@ fn a_state_object_can_be_used_by_another_instance() {
 
 #[test]
 fn two_instances_interleaved_are_independent() {
-    let solo = Fmu::running();
+    let solo = running();
     let reference = run(&solo, 0.0, 300);
     drop(solo);
-    let (a, b) = (Fmu::running(), Fmu::running());
+    let (a, b) = (running(), running());
     assert_eq!(b.set(&[vr::M2, vr::f], &[2e4, -5e3]), OK);
     let mut got = Vec::new();
     for k in 0..300 {
@@ -1211,8 +944,8 @@ fn two_instances_interleaved_are_independent() {
         assert_eq!(b.set(&[vr::u], &[-u]), OK);
         assert_eq!(b.step(t, 1e-3), OK);
         assert_eq!(a.step(t, 1e-3), OK);
-        got.extend(bits(&a.outputs()));
-        b.outputs();
+        got.extend(bits(&outputs(&a)));
+        outputs(&b);
     }
     assert_eq!(got, reference, "b did not disturb a");
     assert_eq!(b.reset(), OK);
@@ -1221,10 +954,10 @@ fn two_instances_interleaved_are_independent() {
 
 #[test]
 fn instances_on_threads_give_the_serial_result() {
-    let reference = run(&Fmu::running(), 0.0, 500);
+    let reference = run(&running(), 0.0, 500);
     let handles: Vec<_> = (0..4)
         .map(|_| {
-            let fmu = Fmu::running();
+            let fmu = running();
             std::thread::spawn(move || run(&fmu, 0.0, 500))
         })
         .collect();
@@ -1235,7 +968,7 @@ fn instances_on_threads_give_the_serial_result() {
 
 #[test]
 fn debug_logging_categories_are_checked() {
-    let fmu = Fmu::new();
+    let fmu = new();
     assert_eq!(fmu.debug_logging(true, &[]), OK);
     assert_eq!(fmu.debug_logging(true, &[c"logStatusError", c"logAll"]), OK);
     assert_eq!(fmu.debug_logging(true, &[c"noSuchCategory"]), ERROR);
@@ -1248,6 +981,6 @@ fn debug_logging_categories_are_checked() {
 /// A step that leaves the state non-finite is an error, never fmi2OK with NaN.
 #[test]
 fn a_step_that_makes_the_state_non_finite_is_an_error() {
-    let fmu = Fmu::running();
+    let fmu = running();
     assert_eq!(fmu.step(0.0, 1e300), ERROR);
 }
