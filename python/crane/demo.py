@@ -3,7 +3,7 @@ summary under out/. Run through scripts/demo."""
 import sys
 import time
 
-from . import demo_closed_loop, demo_nonlinear, demo_plant
+from . import demo_closed_loop, demo_impact, demo_nonlinear, demo_plant, regulator_plots
 from .paths import CONTROLLER_FMU, OUT_DIR, PLANT_FMU
 
 
@@ -18,6 +18,8 @@ def main() -> int:
         ("open-loop plant, nonlinear model: dead band and end stop", demo_nonlinear.run),
         ("closed loop on the nonlinear plant: adaptive control from t = 10 s (Figures 14-19)",
          demo_closed_loop.run),
+        ("LQG regulator: F1, F2, F3 of (44)-(47) from the FMU's gains (Figures 8-10)", regulator_plots.run),
+        ("impact stop on the obstacle and deformation compensation on/off", demo_impact.run),
     ]
     summary = []
     for title, run in parts:
