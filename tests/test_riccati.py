@@ -6,9 +6,18 @@ scipy.linalg.solve_continuous_are in the same design units (cm, MPa), and
 the closed-loop eigenvalues against python-control's lqr/lqe.
 
 L = Q2^-1 B^T S depends on S only through the row of the valve velocity
-state, K = P C^T R2^-1 on P's columns along C; so these checks compare
-those parts of S and P. The Riccati residual, symmetry and stability on
-randomized systems are Rust unit tests (care.rs)."""
+state, K = P C^T R2^-1 on P's columns along C; so S and P themselves are
+compared too, through the example binary fmu-controller/examples/care.rs
+(the crate's solve_care and lqg::Design as a text filter): S of (37) and P
+of (40) of the report's example, and the stabilizing solutions of 50
+seeded random stabilizable systems (n = 1..10), against
+solve_continuous_are at 1e-8 relative (Frobenius norm), with residual,
+symmetry and the closed-loop eigenvalues against python-control's
+lqr/lqe."""
+import subprocess
+from functools import lru_cache
+from pathlib import Path
+
 import numpy as np
 import pytest
 import scipy.linalg as sl
@@ -22,6 +31,58 @@ Q1 = np.diag([0, 0, 0.4, 0.04, 0, 0, 0, 0, 1.0])
 R1 = np.diag([0.01, 0, 0.01, 1, 0, 0, 0, 0])
 STATES = range(1, 10)
 YS = ("xp", "pLe", "aL")
+R2 = np.array([1e-4, 10.0, 1.0])
+R1_F = 1e-2
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@lru_cache(maxsize=None)
+def care_binary():
+    subprocess.run(["cargo", "build", "--release", "--quiet", "-p", "fmu-controller", "--example", "care"],
+                   cwd=ROOT, check=True)
+    return ROOT / "target" / "release" / "examples" / "care"
+
+
+def parse_matrices(text):
+    """The example's output: per matrix its dimension n and n rows."""
+    lines = text.split("\n")
+    out, k = [], 0
+    while k < len(lines) and lines[k].strip():
+        if lines[k].startswith("error"):
+            out.append(lines[k])
+            k += 1
+            continue
+        n = int(lines[k])
+        out.append(np.array([[float(v) for v in lines[k + 1 + i].split()] for i in range(n)]))
+        k += 1 + n
+    return out
+
+
+def rust_care(problems):
+    """solve_care on [(A, B, Q, R), ...] through the example binary."""
+    text = []
+    for A, B, Q, R in problems:
+        text.append(f"{A.shape[0]} {B.shape[1]}")
+        for M in (A, B, Q, R):
+            text.extend(" ".join(repr(float(v)) for v in row) for row in M)
+    r = subprocess.run([care_binary()], input="\n".join(text), capture_output=True, text=True, check=True)
+    return parse_matrices(r.stdout)
+
+
+def rust_design(use_al, disturbance):
+    """S and P of lqg::Design for the default plant and the report's weights."""
+    p = lm.Parameters()
+    numbers = [p.A1, p.A2, p.l, p.beta, p.M1, p.M2, p.K, p.B, p.Bp, p.Kq, p.Kc, p.wv, p.zv]
+    numbers += list(np.diag(Q1)) + [1.0] + list(np.diag(R1)) + list(R2) + [R1_F]
+    numbers += [float(use_al), float(disturbance)]
+    r = subprocess.run([care_binary(), "design"], input=" ".join(repr(float(v)) for v in numbers),
+                       capture_output=True, text=True, check=True)
+    S, P = parse_matrices(r.stdout)
+    return S, P
+
+
+def rel(X, Y):
+    return np.linalg.norm(X - Y) / np.linalg.norm(Y)
 
 
 def fmu_gains(controller_start):
@@ -88,3 +149,177 @@ def test_closed_loop_eigenvalues_agree_with_python_control():
     ev = np.linalg.eigvals(As - K_s @ Cs[:2])
     assert np.allclose(np.sort_complex(ev), np.sort_complex(e_lqe), rtol=1e-8)
     print("LQ poles (|s|, zeta):", [(round(abs(e), 2), round(-e.real / abs(e), 3)) for e in e_lqr if e.imag >= 0])
+
+
+def observer_model(use_al, disturbance):
+    """The observer's model of lqg.rs from linear_model: the plant's 8
+    states, with the disturbance force (kN) as a constant 9th state (6.2)."""
+    A, B, C, D = lm.state_space()
+    As, Cs, _, _ = scaled_model()
+    if disturbance:
+        Ao = np.zeros((9, 9))
+        Ao[:8, :8] = As
+        Ao[:8, 8] = B[:, 1] * T_STATE / 1e-3
+        Co = np.hstack([Cs, (D[:, 1] * T_OUT / 1e-3)[:, None]])
+        r1 = np.append(np.diag(R1), R1_F)
+    else:
+        Ao, Co, r1 = As, Cs, np.diag(R1)
+    used = [0, 1, 2] if use_al else [0, 1]
+    return Ao, Co[used], np.diag(r1), np.diag(R2[used])
+
+
+@pytest.mark.parametrize("use_al,disturbance", [(False, False), (True, False), (False, True), (True, True)])
+def test_design_s_and_p_agree_with_scipy(use_al, disturbance):
+    _, _, Ab, Bb = scaled_model()
+    S, P = rust_design(use_al, disturbance)
+    S_s = sl.solve_continuous_are(Ab, Bb, Q1, np.eye(1))
+    Ao, Cu, r1, r2 = observer_model(use_al, disturbance)
+    P_s = sl.solve_continuous_are(Ao.T, Cu.T, r1, r2)
+    eS, eP = rel(S, S_s), rel(P, P_s)
+    print(f"aL {use_al}, f state {disturbance}: S rel. error {eS:.2e}, P rel. error {eP:.2e}")
+    assert eS < 1e-8 and eP < 1e-8
+    assert np.array_equal(S, S.T) and np.array_equal(P, P.T)
+
+
+def random_system(g, n, m):
+    """A stabilizable (B random: controllable with probability 1) and
+    detectable (Q positive definite, or rank 1 with a random direction:
+    observable with probability 1) problem; A random, often unstable."""
+    A = g.standard_normal((n, n))
+    B = g.standard_normal((n, m))
+    if g.random() < 0.3:
+        c = g.standard_normal((1, n))
+        Q = c.T @ c
+    else:
+        M = g.standard_normal((n, n))
+        Q = M @ M.T + 0.1 * np.eye(n)
+    N = g.standard_normal((m, m))
+    R = N @ N.T + 0.5 * np.eye(m)
+    return A, B, Q, R
+
+
+def _solve_ld(M, b):
+    """Gaussian elimination with partial pivoting in long double."""
+    M, b = M.copy(), b.copy()
+    N = len(b)
+    for c in range(N):
+        p = c + np.argmax(np.abs(M[c:, c]))
+        M[[c, p]], b[[c, p]] = M[[p, c]], b[[p, c]]
+        f = M[c + 1:, c] / M[c, c]
+        M[c + 1:] -= f[:, None] * M[c]
+        b[c + 1:] -= f * b[c]
+    x = np.zeros(N, dtype=np.longdouble)
+    for c in range(N - 1, -1, -1):
+        x[c] = (b[c] - M[c, c + 1:] @ x[c + 1:]) / M[c, c]
+    return x
+
+
+def refined(A, G, Q, X0, steps=4):
+    """Newton (Kleinman) steps in long double (64-bit mantissa) from X0: a
+    reference more accurate than either double-precision solver."""
+    A, G, Q, X = (M.astype(np.longdouble) for M in (A, G, Q, X0))
+    n = len(A)
+    eye = np.eye(n, dtype=np.longdouble)
+    for _ in range(steps):
+        F = A - G @ X
+        res = A.T @ X + X @ A + Q - X @ G @ X
+        D = _solve_ld(np.kron(F.T, eye) + np.kron(eye, F.T), -res.reshape(-1)).reshape(n, n)
+        X = X + (D + D.T) / 2
+    return X
+
+
+COND_LIMIT = 1e7
+
+
+def pole_error(a, b):
+    """max |a_i - b_j| / max |b| over the best one-to-one pairing (sorting
+    complex numbers splits conjugate pairs whose real parts differ in the
+    last bits)."""
+    from scipy.optimize import linear_sum_assignment
+
+    d = np.abs(a[:, None] - b[None, :])
+    i, j = linear_sum_assignment(d)
+    return d[i, j].max() / np.abs(b).max()
+
+
+def poles_agree(M, b, rtol=1e-8):
+    """The eigenvalues of M against b: each within the first-order bound of
+    a relative perturbation rtol of M, |d lambda_i| <= rtol ||M|| kappa_i
+    (kappa_i = ||y_i|| ||x_i|| / |y_i^H x_i|, the eigenvalue's condition
+    number; the random closed loops are far from normal, kappa up to ~1e2).
+    Returns the largest |d lambda_i| / (||M|| kappa_i)."""
+    from scipy.optimize import linear_sum_assignment
+
+    w, vl, vr = sl.eig(M, left=True, right=True)
+    kappa = np.linalg.norm(vl, axis=0) * np.linalg.norm(vr, axis=0) / np.abs(np.sum(vl.conj() * vr, axis=0))
+    d = np.abs(w[:, None] - b[None, :])
+    i, j = linear_sum_assignment(d)
+    worst = (d[i, j] / (np.linalg.norm(M, 2) * kappa[i])).max()
+    assert worst < rtol, worst
+    return worst
+
+
+def check_against_scipy(A, B, Q, R, X, closed_loop_poles):
+    """X from the Rust solver for 0 = A'X + XA + Q - X B R^-1 B' X against
+    scipy (1e-8 relative) and the poles of A - G X against python-control's
+    (closed_loop_poles()). Returns (relative difference, ill-conditioned
+    record or None)."""
+    X_s = sl.solve_continuous_are(A, B, Q, R)
+    G = B @ np.linalg.solve(R, B.T)
+    e = rel(X, X_s)
+    xn = np.linalg.norm(X)
+    res = A.T @ X + X @ A + Q - X @ G @ X
+    assert np.linalg.norm(res) / (np.linalg.norm(Q) + 2 * np.linalg.norm(A) * xn + np.linalg.norm(G) * xn**2) < 1e-12
+    assert np.linalg.norm(X - X.T) <= 1e-12 * xn
+    assert np.linalg.eigvalsh((X + X.T) / 2).min() > -1e-10 * xn
+    ev = np.linalg.eigvals(A - G @ X)
+    assert ev.real.max() < 0
+    e_c = np.asarray(closed_loop_poles())
+    if np.linalg.cond(X_s) < COND_LIMIT:
+        assert e < 1e-8, (A.shape, e)
+        poles_agree(A - G @ X, e_c)
+        return e, None
+    # Ill-conditioned: two double-precision solvers differ by about
+    # cond(X) * eps; judge both against a long-double refinement.
+    X_t = refined(A, G, Q, X_s)
+    e_r, e_s = (float(np.linalg.norm(Y - X_t) / np.linalg.norm(X_t)) for Y in (X, X_s))
+    assert e_r < max(1e-8, 2 * e_s), (A.shape, e_r, e_s)
+    d_r = poles_agree(A - G @ X, e_c)
+    d_c = poles_agree((A - G @ X_t).astype(float), e_c)
+    return e, (A.shape[0], float(np.linalg.cond(X_s)), e, e_r, e_s, d_r, d_c)
+
+
+def test_random_systems_agree_with_scipy_and_python_control():
+    """50 seeded random problems (n = 1..10, m = 1..3) as LQ problems (vs
+    lqr) and, transposed, as Kalman problems (vs lqe). Where cond(X) >=
+    1e7, 1e-8 relative between two double-precision solvers is below the
+    problem's conditioning; there the Rust solution must be at least as
+    close as scipy's (within 2x, or 1e-8) to a long-double refinement."""
+    import control
+
+    g = np.random.default_rng(20261213)
+    problems = []
+    for k in range(50):
+        n = 1 + k % 10
+        problems.append(random_system(g, n, int(g.integers(1, min(n, 3) + 1))))
+    duals = [(A.T, B, Q, R) for A, B, Q, R in problems]
+    worst, ill = 0.0, []
+    for (A, B, Q, R), X in zip(problems, rust_care(problems)):
+        assert not isinstance(X, str), X
+        e, bad = check_against_scipy(A, B, Q, R, X, lambda: control.lqr(A, B, Q, R)[2])
+        worst = max(worst, e) if bad is None else worst
+        ill += [("LQ",) + bad] if bad else []
+    # Kalman: P of (A', C', R1, R2) through the same solver; A - P C' R2^-1 C
+    # has the poles of (A' - C' R2^-1 C P)', python-control's lqe(A, I, C, R1, R2).
+    for (At, Ct, R1r, R2r), P in zip(duals, rust_care(duals)):
+        assert not isinstance(P, str), P
+        e, bad = check_against_scipy(At, Ct, R1r, R2r, P,
+                                     lambda: control.lqe(At.T, np.eye(len(At)), Ct.T, R1r, R2r)[2])
+        worst = max(worst, e) if bad is None else worst
+        ill += [("Kalman",) + bad] if bad else []
+    print(f"50 random systems as LQ and Kalman problems, n = 1..10: max rel. difference to scipy "
+          f"{worst:.2e} where cond(X) < {COND_LIMIT:.0e}")
+    for c in ill:
+        print("  ill-conditioned %s n %d cond %.1e: vs scipy %.1e, rust vs refined %.1e, scipy vs refined %.1e; "
+              "poles rust %.1e, python-control %.1e" % c)
+
