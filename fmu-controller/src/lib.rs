@@ -258,7 +258,7 @@ impl Model for CraneController {
                 let c = state.step(d, &s.plant, xr, [xp, ple, al], applied, u_max, h, impact);
                 if s.lqg_structure.disturbance {
                     self.deformation_hat = c.deformation;
-                    self.f_hat = state.force();
+                    self.f_hat = state.force(&s.plant);
                 }
                 if impact {
                     Command {

@@ -356,6 +356,15 @@ pub struct Lqg {
     pub x_hat: DVector<f64>,
     /// The integrator x9 = ∫(xr − xP) dt (28), design units (cm·s).
     pub integral: f64,
+    /// The operating point's load pressure pLe0 (Pa), the first sample:
+    /// the linear model (12)–(21) works in deviations from the point about
+    /// which it is linearized. For the nonlinear plant (absolute pressures)
+    /// that is its rest under the static load F0: pLe0 = F0/A1, reached
+    /// with the valve closed — its leakage Kc acts on the pressures'
+    /// deviations from there, not on the absolute pressures (fed to (12)
+    /// as they are, a pressure that the model would let leak away at
+    /// xV = 0 biases f̂). For the linear plant pLe0 = 0.
+    pub ple0: f64,
     started: bool,
     /// Work buffers (no allocation per step).
     next: DVector<f64>,
@@ -377,32 +386,34 @@ impl Lqg {
         Lqg {
             x_hat: DVector::zeros(n_observer),
             integral: 0.0,
+            ple0: 0.0,
             started: false,
             next: DVector::zeros(n_observer),
             inputs: DVector::zeros(4),
         }
     }
 
-    /// f̂ (N) of the §6.2 observer; 0 without the disturbance state.
-    pub fn force(&self) -> f64 {
-        if self.x_hat.len() > 8 {
+    /// f̂ (N) of the §6.2 observer, the total static force on the load:
+    /// the operating point's A1 pLe0 plus the observer's deviation state;
+    /// A1 pLe0 without the disturbance state.
+    pub fn force(&self, p: &PlantParameters) -> f64 {
+        let deviation = if self.x_hat.len() > 8 {
             self.x_hat[8] / FORCE_SCALE
         } else {
             0.0
-        }
+        };
+        p.a1 * self.ple0 + deviation
     }
 
-    /// Starts the observer at rest at the measurements: xP = xL + A1 pLe/K
-    /// (the spring carries the load pressure) and f̂ = A1 pLe.
-    fn start(&mut self, p: &PlantParameters, xp: f64, ple: f64) {
+    /// Starts the observer at rest at the operating point given by the
+    /// measurements: pLe0 = pLe (the spring carries the load force A1 pLe0,
+    /// deflected by A1 pLe0/K, which the deviation model does not see: its
+    /// xL is xP at rest) and all deviations zero.
+    fn start(&mut self, xp: f64, ple: f64) {
         self.x_hat.fill(0.0);
-        let force = p.a1 * ple;
+        self.ple0 = ple;
         self.x_hat[0] = xp * LENGTH_SCALE;
-        self.x_hat[2] = (xp - force / p.k) * LENGTH_SCALE;
-        self.x_hat[4] = ple * PRESSURE_SCALE;
-        if self.x_hat.len() > 8 {
-            self.x_hat[8] = force * FORCE_SCALE;
-        }
+        self.x_hat[2] = xp * LENGTH_SCALE;
         self.started = true;
     }
 
@@ -424,12 +435,12 @@ impl Lqg {
         hold: bool,
     ) -> LqgCommand {
         if !self.started {
-            self.start(p, y[0], y[1]);
+            self.start(y[0], y[1]);
         }
         let compensate = d.structure.disturbance;
-        // Δx̂ = f̂/K added to the reference (115)–(118).
+        // Δx̂ = f̂/K added to the reference (115)–(118), f̂ the total force.
         let deformation = if compensate {
-            self.force() * d.compliance
+            self.force(p) * d.compliance
         } else {
             0.0
         };
@@ -439,6 +450,7 @@ impl Lqg {
         for (j, yj) in y.iter().enumerate() {
             self.inputs[j + 1] = yj * Design::output_scale(j);
         }
+        self.inputs[2] -= self.ple0 * PRESSURE_SCALE;
         self.next.gemv(1.0, phi, &self.x_hat, 0.0);
         self.next.gemv(1.0, gamma, &self.inputs, 1.0);
         std::mem::swap(&mut self.x_hat, &mut self.next);
@@ -486,18 +498,20 @@ impl Lqg {
     pub fn save(&self) -> Vec<f64> {
         let mut v = self.x_hat.as_slice().to_vec();
         v.push(self.integral);
+        v.push(self.ple0);
         v.push(self.started as u8 as f64);
         v
     }
 
     pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
         let n = self.x_hat.len();
-        if s.len() != n + 2 {
+        if s.len() != n + 3 {
             return Err("LQG state has the wrong length".into());
         }
         self.x_hat.copy_from_slice(&s[..n]);
         self.integral = s[n];
-        self.started = s[n + 1] != 0.0;
+        self.ple0 = s[n + 1];
+        self.started = s[n + 2] != 0.0;
         Ok(())
     }
 }
