@@ -61,3 +61,67 @@ def test_no_windup_under_saturation():
     print(f"saturated for {r['controller.limited'].sum() * H:.2f} s, overshoot {1e3 * over:.2f} mm")
     assert over < 0.01 * 0.3
     assert abs(r["plant.xp"][-1] - 0.7) < 1e-5
+
+
+# ----- FMU state in LQG mode ---------------------------------------------------
+
+def lqg_instance(u, name):
+    """CraneController alone in LQG mode with the §6.2 deformation
+    compensation (observer with the force state) and impact detection."""
+    fmu = u.slave(name=name)
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.setInteger([u.vr["mode"]], [4])
+    fmu.setBoolean([u.vr["deformation_compensation"], u.vr["lqg_aL"]], [True, True])
+    fmu.exitInitializationMode()
+    return fmu
+
+
+LQG_OUTPUTS = ("u", "u_limited", "f_hat", "deformation_hat", "f_impact_hat", "aL_hp", "Lbar_1", "Kbar_f_pLe")
+
+
+def lqg_run(u, fmu, n, k0=0):
+    """Inputs like a plant near rest under load: xr steps, xp follows, pLe
+    around 4 MPa, aL small; the outputs after each step."""
+    outs = [u.vr[o] for o in LQG_OUTPUTS]
+    ins = [u.vr[i] for i in ("xr", "xp", "pLe", "aL")]
+    ys = np.empty((n, len(outs)))
+    for k in range(n):
+        t = (k0 + k) * H
+        fmu.setReal(ins, [0.4 + 0.05 * (t > 0.1), 0.4 + 0.04 * np.sin(3 * t),
+                          4e6 + 3e5 * np.sin(7 * t), 0.2 * np.sin(11 * t)])
+        fmu.doStep(t, H)
+        ys[k] = fmu.getReal(outs)
+    return ys
+
+
+def test_fmu_state_round_trip_in_lqg_mode(unpacked):
+    from conftest import FMI_FMUS
+
+    u = unpacked(next(c for c in FMI_FMUS if c.id == "CraneController"))
+    n = 400
+    fmu = lqg_instance(u, "original")
+    lqg_run(u, fmu, n)
+    state = fmu.getFMUstate()
+    first = lqg_run(u, fmu, n, k0=n)
+    fmu.setFMUstate(state)
+    again = lqg_run(u, fmu, n, k0=n)
+    data = fmu.serializeFMUstate(state)
+    fmu.freeFMUstate(state)
+    fmu.terminate()
+    fmu.freeInstance()
+    assert np.array_equal(first, again)
+    assert np.ptp(first[:, 0]) > 0 and np.ptp(first[:, 2]) > 0  # the LQG law and f_hat move
+    # Into a fresh instance with the same parameters.
+    other = lqg_instance(u, "fresh")
+    s2 = other.deSerializeFMUstate(data)
+    other.setFMUstate(s2)
+    other.freeFMUstate(s2)
+    assert np.array_equal(lqg_run(u, other, n, k0=n), first)
+    other.terminate()
+    other.freeInstance()
+    # The same from an uninterrupted run.
+    ref = lqg_instance(u, "reference")
+    assert np.array_equal(lqg_run(u, ref, 2 * n)[n:], first)
+    ref.terminate()
+    ref.freeInstance()
