@@ -265,6 +265,16 @@
 #define CraneController_vr_zv_id 201
 
 /**
+ * Identification frozen while |u| exceeds this (1); 0 = off.
+ */
+#define CraneController_vr_u_id 250
+
+/**
+ * Identification frozen this long after |u| was above u_id (s).
+ */
+#define CraneController_vr_t_id_hold 251
+
+/**
  * Piston area, bore side (m2).
  */
 #define CraneController_vr_A1 300

@@ -121,7 +121,7 @@ def test_resonance_decays_faster_after_reference_steps():
     assert min(rates["adaptive"]) / max(rates["P"]) > 10.0
 
 
-def _python_control_loop(kx, w0, z0, kp1):
+def _python_control_loop(kx, w0, z0, kp1, wa=WA):
     """xr -> xP of the oracle's linear plant closed by
     u = F1 (xr - F2 xP - F3 pLe) with the gains of (63)(69), in python-control:
     U = F1/(1 + F1 Y) Xr with Y = F2 Pxp + F3 Pp, then XP = Pxp U."""
@@ -130,10 +130,10 @@ def _python_control_loop(kx, w0, z0, kp1):
     A, B, C, _ = lm.state_space()
     s = control.tf("s")
     z0e, r = 0.5, 8.0  # the controller defaults
-    k1 = WA / kx
+    k1 = wa / kx
     k3 = 2 * (z0e - z0) / (w0 * k1 * kp1)
-    f1 = k1 * (WA / s + 1)
-    f2 = (s / (WA / (2 * ZA)) + 1) / (s / WA + 1)
+    f1 = k1 * (wa / s + 1)
+    f2 = (s / (wa / (2 * ZA)) + 1) / (s / wa + 1)
     w31, w32 = w0 / r, w0 * r
     f3 = k3 * s * (1 / w31 + 1 / w32) / ((s / w31 + 1) * (s / w32 + 1))
     pxp = control.ss(A, B[:, [0]], C[[0]], 0)
@@ -164,6 +164,56 @@ def test_position_loop_matches_58_from_python_control():
     print(f"max |xp - python-control loop| = {err_full:.4f}, max |xp - (58)| = {err58:.4f} of the step")
     assert err_full < 0.02
     assert err58 < 0.25
+
+
+def test_position_loop_is_58_when_slow_against_the_resonance():
+    """(58) is the position loop on the integrator Kx/s. The crane adds the
+    valve's lag and the load resonance, and the pressure feedback F3 takes
+    part of the command in the position band (F1 F3 pLe ≈ (2ζ0e/ω0)(s + ωa)
+    F1 U): python-control (full plant + F1 F2 F3, closed-loop poles) gives
+    max |y - y58| ≈ 0.036 ωa (rad/s) of the step with F3 off and ≈ 0.04 ωa
+    with the defaults (ζ0e 0.5, r 8), at every load (3e4..1.2e5 kg) and every
+    ζ0e/r tried (0.3..1, 1.5..8, ω32 kept or omitted): at ωa = 4 the
+    deviation is 11-14 % even at ζ0e = 0.3, and the defaults are kept for
+    their damping (least-damped closed-loop pole ζ 0.42, 0.82, 0.73 at M2 =
+    3e4, 6e4, 1.2e5; ζ0e = 0.3 would give 0.33/0.30/0.24). With ωa = 0.5
+    rad/s (ωa/ω0 = 1/40) the simulated loop is (58) within 3 % of the step
+    (python-control: 2.9 %)."""
+    import control
+
+    wa = 0.5
+    w0, z0 = lm.resonance()
+    kx = lm.velocity_gain()
+    kp1 = (lm.frequency_response([0.5])[0][1] / 0.5j).real
+    cs = dict(mode=2, Kx=kx, w0=w0, z0=z0, Kp1=kp1, u_max=1.0, wa=wa)
+    r = run({}, cs, stop=30.0, xr=master.reference_steps((0.41,), period=100.0))
+    t = r["time"]
+    xp = (r["plant.xp"] - 0.4) / 0.01
+    _, y58 = control.step_response(control.tf([1 / wa, 1], [1 / wa**2, 2 * ZA / wa, 1]), t)
+    _, y_full = control.step_response(_python_control_loop(kx, w0, z0, kp1, wa), t)
+    err58, err_full = np.abs(xp - y58).max(), np.abs(xp - y_full).max()
+    print(f"wa = {wa}: max |xp - (58)| = {err58:.4f}, max |xp - python-control loop| = {err_full:.4f} of the step")
+    assert err_full < 0.01
+    assert err58 < 0.035
+
+
+def test_adaptive_estimates_on_the_nonlinear_plant():
+    """The report's experiment (crane.demo_closed_loop: steps 0.5/0.3 m
+    every 10 s, adaptive from 10 s, u_db = 0.05, identification frozen while
+    |u| > 0.3 and 1 s after): the final ω0_hat, Kx_hat, Kp1_hat within 5 % of
+    the nonlinear plant linearized at rest at the final position
+    (crane.truth). Measured: ω0 -4.4 %, Kx +3.4 %, Kp1 -2.8 %, ζ0 +8 %;
+    without the freeze ω0 -14 %, ζ0 +128 %."""
+    from crane import demo_closed_loop as demo
+    from crane import truth
+
+    r = run(demo.NONLINEAR, demo.CONTROLLER, stop=demo.STOP)
+    tv = truth.true_values(r["plant.xp"][-1])
+    errs = {n: r[f"controller.{n}_hat"][-1] / tv[n] - 1 for n in ("w0", "z0", "Kx", "Kp1")}
+    print("final estimates vs crane.truth: " + ", ".join(f"{n} {100 * e:+.1f} %" for n, e in errs.items()))
+    for n in ("w0", "Kx", "Kp1"):
+        assert abs(errs[n]) < 0.05, (n, errs)
+    assert abs(errs["z0"]) < 0.25, errs
 
 
 @pytest.mark.parametrize("z0e", [0.3, 0.5])

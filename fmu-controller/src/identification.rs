@@ -156,6 +156,16 @@ impl ValveModel {
         self.x[0]
     }
 
+    /// The metering opening of the model's spool with an overlap (dead
+    /// band) `overlap` on each side: sign(xV) max(|xV| − overlap, 0). With
+    /// the dead-band compensation u_db = overlap, a command |u| ≥ the
+    /// compensation's ramp width opens the valve by u at rest, but a sign
+    /// change makes the spool travel through the dead band first.
+    pub fn opening(&self, overlap: f64) -> f64 {
+        let x = self.x[0];
+        x.signum() * (x.abs() - overlap).max(0.0)
+    }
+
     /// Advance the model over one communication step h, in which the plant
     /// receives the command computed one step before; `u` is the command
     /// computed in this step (the plant's input during the next one).
@@ -214,6 +224,17 @@ pub struct Identification {
     /// The valve model whose spool position the pressure identifier sees
     /// (None: it sees the command).
     valve: Option<ValveModel>,
+    /// The same valve model driven by the limited command: the opening
+    /// the command would give without the dead band and its compensation.
+    valve_without_dead_band: Option<ValveModel>,
+    /// The valve's overlap the valve model removes (the dead-band
+    /// compensation's u_db, set with every step).
+    overlap: f64,
+    /// Freeze while |u| > `large` and for `hold` s after (see `advance_valve`).
+    large: f64,
+    hold: f64,
+    /// Time left of the current hold (s).
+    pub hold_left: f64,
 }
 
 impl Identification {
@@ -229,20 +250,53 @@ impl Identification {
             pressure: Rls::new(&settings, initial.pressure_theta(t)),
             model: initial,
             valve: None,
+            valve_without_dead_band: None,
+            overlap: 0.0,
+            large: f64::INFINITY,
+            hold: 0.0,
+            hold_left: 0.0,
         }
     }
 
     /// Identify through a model of the valve (see the module notes).
     pub fn with_valve(mut self, valve: Option<ValveModel>) -> Self {
+        self.valve_without_dead_band = valve.clone();
         self.valve = valve;
         self
     }
 
-    /// Once per communication step h, after the command `u` of the step is
-    /// known (the limited command, as the identifiers see it).
-    pub fn advance_valve(&mut self, u: f64, h: f64) {
+    /// Freeze the identification while the limited command is larger than
+    /// `large` in magnitude and for `hold` seconds after. With the valve far
+    /// open the nonlinear plant in motion is another linear system than at
+    /// rest (the orifice law at the pressure drop of the flow: measured ζ
+    /// 0.14–0.22 and ω0 19.8–21.3 rad/s along the report's 0.2 m steps
+    /// against 0.069 and 20.98 at rest); the hold lets the filters forget
+    /// that segment (the high-pass at ωhp = 3 rad/s: ~1 s) before the
+    /// identifiers learn again.
+    pub fn with_large_command_freeze(mut self, large: f64, hold: f64) -> Self {
+        self.large = if large > 0.0 { large } else { f64::INFINITY };
+        self.hold = hold.max(0.0);
+        self
+    }
+
+    /// Once per communication step h, after the command of the step is
+    /// known: `u` the limited command (what the control law asked for),
+    /// `applied` the command the plant receives (dead-band compensated),
+    /// `overlap` the dead band the compensation assumes (u_db). The valve
+    /// model is driven by `applied` and its opening without the overlap is
+    /// the identifiers' input; for u_db = 0 that is the spool position.
+    pub fn advance_valve(&mut self, u: f64, applied: f64, overlap: f64, h: f64) {
+        self.overlap = overlap;
         if let Some(v) = &mut self.valve {
+            v.advance(applied, h);
+        }
+        if let Some(v) = &mut self.valve_without_dead_band {
             v.advance(u, h);
+        }
+        if u.abs() > self.large {
+            self.hold_left = self.hold;
+        } else {
+            self.hold_left = (self.hold_left - h).max(0.0);
         }
     }
 
@@ -251,10 +305,15 @@ impl Identification {
     /// both identifiers (the filters keep running). With a valve model its
     /// spool position replaces `u` in the pressure identifier.
     pub fn update(&mut self, u: f64, xp: f64, ple: f64, frozen: bool) {
-        // (23) is a model below ~3 rad/s, where the valve is a unit gain:
-        // the position identifier keeps the command itself.
-        let uv = self.valve.as_ref().map_or(u, ValveModel::position);
-        let ux = *self.u_x.update(u);
+        let frozen = frozen || self.hold_left > 0.0;
+        let uv = self.valve.as_ref().map_or(u, |v| v.opening(self.overlap));
+        // (23) is a model below ~3 rad/s: the position identifier keeps the
+        // command itself. (Open: on the dead-band plant with small commands
+        // Kx_hat is ~45 % low on the raw command, -1.5 % on the valve
+        // model's opening, but the opening puts Kx_hat 5.2 % high at
+        // M2 = 3e4 on the linear plant.)
+        let ux_in = u;
+        let ux = *self.u_x.update(ux_in);
         let x = *self.xp.update(xp);
         // (23): ẋP,f = Kx u_f.
         self.position
@@ -305,6 +364,12 @@ impl Identification {
         let m = self.model;
         s.extend([m.kx, m.w0, m.z0, m.kp1, m.kp2]);
         s.extend(self.valve.as_ref().map_or([0.0; 3], ValveModel::save));
+        s.extend(
+            self.valve_without_dead_band
+                .as_ref()
+                .map_or([0.0; 3], ValveModel::save),
+        );
+        s.extend([self.overlap, self.hold_left]);
         s
     }
 
@@ -351,10 +416,16 @@ impl Identification {
         if let Some(valve) = &mut self.valve {
             valve.load(v);
         }
+        let w = take(3);
+        if let Some(valve) = &mut self.valve_without_dead_band {
+            valve.load(w);
+        }
+        let h = take(2);
+        (self.overlap, self.hold_left) = (h[0], h[1]);
         Ok(())
     }
 
-    const SAVED_LEN: usize = 5 + 5 + 6 + 6 + 1 + 1 + 2 + 4 + 16 + 2 + 5 + 3;
+    const SAVED_LEN: usize = 5 + 5 + 6 + 6 + 1 + 1 + 2 + 4 + 16 + 2 + 5 + 3 + 3 + 2;
 }
 
 #[cfg(test)]

@@ -144,7 +144,8 @@ impl Model for CraneController {
         })?;
         let (wv, zv) = settings.valve_id;
         let identification = Identification::new(settings.rls, settings.corners, settings.model)
-            .with_valve(identification::ValveModel::new(wv, zv));
+            .with_valve(identification::ValveModel::new(wv, zv))
+            .with_large_command_freeze(settings.large_command.0, settings.large_command.1);
         let lqg = match lqg::Design::new(&settings.plant, &settings.weights, settings.lqg_structure)
         {
             Ok(d) => {
@@ -299,8 +300,9 @@ impl Model for CraneController {
             self.limited_since_sample = false;
             self.samples += 1;
         }
-        self.identification.advance_valve(self.command.limited, h);
         self.u = deadband_compensation(self.command.limited, self.settings.u_db);
+        self.identification
+            .advance_valve(self.command.limited, self.u, self.settings.u_db, h);
         // The gain outputs follow the estimates just updated.
         self.update_gains();
         Ok(())

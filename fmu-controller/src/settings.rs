@@ -35,6 +35,8 @@ pub struct Settings {
     pub corners: FilterCorners,
     /// The identifiers' valve model (10): (ωv, ζv); ωv = 0 is off.
     pub valve_id: (f64, f64),
+    /// Freeze the identification while |u| > u_id and t_id_hold after.
+    pub large_command: (f64, f64),
     /// The given model: used in fixed mode, the identification's start.
     pub model: CraneModel,
     /// The plant's parameters (LQG design, force estimate, Kpx start).
@@ -116,6 +118,7 @@ impl Settings {
                 w_lx: v.real(vr::w_lx),
             },
             valve_id: (v.real(vr::wv_id), v.real(vr::zv_id)),
+            large_command: (v.real(vr::u_id), v.real(vr::t_id_hold)),
             model: CraneModel {
                 kx: v.real(vr::Kx),
                 w0: v.real(vr::w0),

@@ -304,6 +304,24 @@ pub fn variables() -> Vec<V> {
         )
         .positive(),
         V::parameter(
+            vr!(u_id),
+            0.0,
+            "1",
+            "Identification frozen while the limited command |u| is above this (the valve far \
+             open: the nonlinear plant in motion differs from the plant at rest; 0.3 on the \
+             report's experiment); 0 = off (a linear plant, or reference steps too frequent \
+             to leave time to learn)",
+        )
+        .non_negative(),
+        V::parameter(
+            vr!(t_id_hold),
+            1.0,
+            "s",
+            "Identification stays frozen this long after |u| was above u_id, so the \
+             identifiers' filters forget that segment",
+        )
+        .non_negative(),
+        V::parameter(
             vr!(Kx),
             0.15,
             "m/s",

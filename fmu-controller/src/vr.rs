@@ -117,6 +117,12 @@ pub const wv_id: u32 = 200;
 /// Valve damping of the pressure identifier's valve model (1), (10).
 pub const zv_id: u32 = 201;
 
+// Parameters: when the identifiers learn (250-299)
+/// Identification frozen while |u| exceeds this (1); 0 = off.
+pub const u_id: u32 = 250;
+/// Identification frozen this long after |u| was above u_id (s).
+pub const t_id_hold: u32 = 251;
+
 // Issue 5 (300+): LQG, deformation compensation, impact detection.
 // Parameters: the plant's, same names as CranePlant's (MODEL.md §1.4), for the LQG design.
 /// Piston area, bore side (m2).
