@@ -224,9 +224,6 @@ pub struct Identification {
     /// The valve model whose spool position the pressure identifier sees
     /// (None: it sees the command).
     valve: Option<ValveModel>,
-    /// The same valve model driven by the limited command: the opening
-    /// the command would give without the dead band and its compensation.
-    valve_without_dead_band: Option<ValveModel>,
     /// The valve's overlap the valve model removes (the dead-band
     /// compensation's u_db, set with every step).
     overlap: f64,
@@ -250,7 +247,6 @@ impl Identification {
             pressure: Rls::new(&settings, initial.pressure_theta(t)),
             model: initial,
             valve: None,
-            valve_without_dead_band: None,
             overlap: 0.0,
             large: f64::INFINITY,
             hold: 0.0,
@@ -260,7 +256,6 @@ impl Identification {
 
     /// Identify through a model of the valve (see the module notes).
     pub fn with_valve(mut self, valve: Option<ValveModel>) -> Self {
-        self.valve_without_dead_band = valve.clone();
         self.valve = valve;
         self
     }
@@ -289,9 +284,6 @@ impl Identification {
         self.overlap = overlap;
         if let Some(v) = &mut self.valve {
             v.advance(applied, h);
-        }
-        if let Some(v) = &mut self.valve_without_dead_band {
-            v.advance(u, h);
         }
         if u.abs() > self.large {
             self.hold_left = self.hold;
@@ -364,11 +356,6 @@ impl Identification {
         let m = self.model;
         s.extend([m.kx, m.w0, m.z0, m.kp1, m.kp2]);
         s.extend(self.valve.as_ref().map_or([0.0; 3], ValveModel::save));
-        s.extend(
-            self.valve_without_dead_band
-                .as_ref()
-                .map_or([0.0; 3], ValveModel::save),
-        );
         s.extend([self.overlap, self.hold_left]);
         s
     }
@@ -416,16 +403,12 @@ impl Identification {
         if let Some(valve) = &mut self.valve {
             valve.load(v);
         }
-        let w = take(3);
-        if let Some(valve) = &mut self.valve_without_dead_band {
-            valve.load(w);
-        }
         let h = take(2);
         (self.overlap, self.hold_left) = (h[0], h[1]);
         Ok(())
     }
 
-    const SAVED_LEN: usize = 5 + 5 + 6 + 6 + 1 + 1 + 2 + 4 + 16 + 2 + 5 + 3 + 3 + 2;
+    const SAVED_LEN: usize = 5 + 5 + 6 + 6 + 1 + 1 + 2 + 4 + 16 + 2 + 5 + 3 + 2;
 }
 
 #[cfg(test)]
