@@ -275,6 +275,16 @@
 #define CraneController_vr_t_id_hold 251
 
 /**
+ * `mode` as a number: 1 proportional, 2 fixed, 3 adaptive, 4 lqg.
+ */
+#define CraneController_vr_mode_code 252
+
+/**
+ * `feedback` as a number: 1 pressure, 2 acceleration.
+ */
+#define CraneController_vr_feedback_code 253
+
+/**
  * Piston area, bore side (m2).
  */
 #define CraneController_vr_A1 300

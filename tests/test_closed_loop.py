@@ -258,15 +258,26 @@ def test_saturation_no_windup_and_estimates_hold():
         assert jumps.max() <= 1e-12 * np.abs(v).max(), name
 
 
-def test_fmpy_and_libcosim_agree():
+@pytest.mark.parametrize(
+    "plant_start, controller_start, active",
+    [
+        ({}, {"t_adapt": 1.0}, 2),  # adaptive, PID type from 1 s
+        ({"model": 2}, {"mode": 4}, 3),  # nonlinear plant, LQG (Enumerations through their aliases)
+    ],
+    ids=["linear-adaptive", "nonlinear-lqg"],
+)
+def test_fmpy_and_libcosim_agree(plant_start, controller_start, active):
     system = master.closed_loop(
-        controller_start={"t_adapt": 1.0},
+        plant_start=plant_start,
+        controller_start=controller_start,
         xr=master.reference_steps((0.5, 0.45, 0.5), period=1.0),
         events=[(1.5, "plant.M2", 1.2e5)],
     )
     a = master.run_fmpy(system, 3.0, H)
     b = master.run_libcosim(system, 3.0, H)
     assert a.dtype.names == b.dtype.names
+    # Both importers really ran the mode asked for (libcosim ignores Enumerations).
+    assert a["controller.active_mode"][-1] == b["controller.active_mode"][-1] == active
     for n in a.dtype.names:
         scale = max(1.0, np.abs(a[n]).max())
         d = np.abs(a[n][1:] - b[n][1:]).max()

@@ -128,6 +128,16 @@ impl Values {
         self.data[vr as usize] as i32
     }
 
+    /// An enumeration that also has an Integer alias (`<name>_code`, 0 =
+    /// "as the enumeration says") for importers that ignore Enumeration
+    /// variables, such as libcosim: a non-zero alias wins.
+    pub fn enumeration(&self, vr: u32, alias: u32) -> i32 {
+        match self.integer(alias) {
+            0 => self.integer(vr),
+            code => code,
+        }
+    }
+
     pub fn boolean(&self, vr: u32) -> bool {
         self.data[vr as usize] != 0.0
     }

@@ -80,13 +80,13 @@ fn weights(v: &Values) -> Weights {
 
 impl Settings {
     pub fn from_values(v: &Values) -> Result<Self, String> {
-        let mode = match v.integer(vr::mode) {
+        let mode = match v.enumeration(vr::mode, vr::mode_code) {
             1 => Mode::Proportional,
             2 => Mode::Fixed,
             4 => Mode::Lqg,
             _ => Mode::Adaptive,
         };
-        let feedback = match v.integer(vr::feedback) {
+        let feedback = match v.enumeration(vr::feedback, vr::feedback_code) {
             2 => Feedback::Acceleration,
             _ => Feedback::Pressure,
         };

@@ -321,6 +321,22 @@ pub fn variables() -> Vec<V> {
              identifiers' filters forget that segment",
         )
         .non_negative(),
+        V::integer(
+            vr!(mode_code),
+            Causality::Parameter,
+            Some(0),
+            "mode as a number, for importers that ignore Enumeration variables (libcosim): \
+             0 = as mode says, 1 proportional, 2 fixed, 3 adaptive, 4 lqg",
+        )
+        .range(0.0, 4.0),
+        V::integer(
+            vr!(feedback_code),
+            Causality::Parameter,
+            Some(0),
+            "feedback as a number, for importers that ignore Enumeration variables \
+             (libcosim): 0 = as feedback says, 1 pressure, 2 acceleration",
+        )
+        .range(0.0, 2.0),
         V::parameter(
             vr!(Kx),
             0.15,

@@ -123,6 +123,13 @@ pub const u_id: u32 = 250;
 /// Identification frozen this long after |u| was above u_id (s).
 pub const t_id_hold: u32 = 251;
 
+// Integer aliases of the enumerations, for importers that ignore
+// Enumeration variables (libcosim); 0 = as the enumeration says.
+/// `mode` as a number: 1 proportional, 2 fixed, 3 adaptive, 4 lqg.
+pub const mode_code: u32 = 252;
+/// `feedback` as a number: 1 pressure, 2 acceleration.
+pub const feedback_code: u32 = 253;
+
 // Issue 5 (300+): LQG, deformation compensation, impact detection.
 // Parameters: the plant's, same names as CranePlant's (MODEL.md §1.4), for the LQG design.
 /// Piston area, bore side (m2).

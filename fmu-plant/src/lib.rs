@@ -49,13 +49,7 @@ impl Model for CranePlant {
     }
 
     fn new(values: &Values, experiment: &Experiment) -> Result<Self, String> {
-        let code = values.integer(vr::model_code);
-        let variant = if code == 0 {
-            values.integer(vr::model)
-        } else {
-            code
-        };
-        if variant == NONLINEAR {
+        if values.enumeration(vr::model, vr::model_code) == NONLINEAR {
             Ok(CranePlant::Nonlinear(NonlinearPlant::new(
                 &NonlinearParameters::from_values(values)?,
                 values.real(vr::f),

@@ -273,12 +273,20 @@ def run_libcosim(system: System, stop_time: float, step: float = 1e-3, start_tim
         _, variables[name] = _variables(path)
         for k, v in start.items():
             var = variables[name][k]
+            if var.type == "Enumeration":
+                # libcosim ignores Enumeration variables; the FMUs give each
+                # one an Integer alias <name>_code for such importers.
+                if k + "_code" not in variables[name]:
+                    raise ValueError(f"libcosim cannot set the Enumeration {name}.{k}")
+                var = variables[name][k + "_code"]
             if var.type == "Real":
-                ex.real_initial_value(index[name], var.valueReference, float(v))
-            elif var.type in ("Integer", "Enumeration"):
-                ex.integer_initial_value(index[name], var.valueReference, int(v))
+                ok = ex.real_initial_value(index[name], var.valueReference, float(v))
+            elif var.type == "Integer":
+                ok = ex.integer_initial_value(index[name], var.valueReference, int(v))
             else:
-                ex.boolean_initial_value(index[name], var.valueReference, bool(v))
+                ok = ex.boolean_initial_value(index[name], var.valueReference, bool(v))
+            if not ok:
+                raise ValueError(f"libcosim refused the start value {name}.{var.name} = {v}")
     for src, dst in system.connections:
         (sf, sv), (df, dv) = _split(src), _split(dst)
         ex.connect_real_variables(
