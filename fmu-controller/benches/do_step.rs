@@ -33,9 +33,10 @@ fn controller(mode: i32) -> Fmu {
     fmu
 }
 
-/// Step k of a master's cycle: (set the measurements,) step, (get u).
+/// Step k = 1, 2, ... of a master's cycle, from t = (k - 1) h: (set the
+/// measurements,) step, (get u).
 fn cycle(fmu: &Fmu, k: usize, h: f64, set_get: bool) -> f64 {
-    let t = k as f64 * h;
+    let t = (k - 1) as f64 * h;
     let values = [
         0.4,
         0.4 + 0.01 * (3.0 * t).sin(),
