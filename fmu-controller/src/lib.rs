@@ -42,6 +42,9 @@ pub enum Active {
     Lqg = 3,
 }
 
+/// The most identification samples one communication step may take.
+const MAX_SAMPLES_PER_STEP: usize = 1000;
+
 pub struct CraneController {
     settings: Settings,
     identification: Identification,
@@ -199,6 +202,16 @@ impl Model for CraneController {
 
     fn do_step(&mut self, values: &Values, t: f64, h: f64) -> Result<(), StepFailure> {
         let s = &self.settings;
+        // A step takes every identification sample due in it: bound the work.
+        let longest = MAX_SAMPLES_PER_STEP as f64 * s.rls.sampling_interval;
+        if h > longest {
+            return Err(StepFailure::Discard(format!(
+                "communicationStepSize = {h} s is longer than the controller samples in one step \
+                 ({MAX_SAMPLES_PER_STEP} identification samples of T = {} s, i.e. {longest} s); \
+                 the controller is meant for steps up to about T",
+                s.rls.sampling_interval
+            )));
+        }
         let (xr, xp) = (values.real(vr::xr), values.real(vr::xp));
         let ple = values.real(vr::pLe);
         let y3 = match s.design.feedback {
