@@ -1,26 +1,30 @@
-//! The plant's physical parameters (MODEL.md §1.4), read from the values
-//! and checked together.
+//! The plant's parameters: the physical ones (MODEL.md §1.4, `crane_model`)
+//! and the initial piston position, read from the values and checked
+//! together.
 
+use std::ops::Deref;
+
+use crane_model::{Physical, PhysicalVrs};
 use fmi2::Values;
 
 use crate::vr;
 
+/// The value references of the plant's physical parameters.
+pub const PHYSICAL_VRS: PhysicalVrs = crane_model::physical_vrs!();
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Parameters {
-    pub a1: f64,
-    pub a2: f64,
-    pub l: f64,
-    pub beta: f64,
-    pub m1: f64,
-    pub m2: f64,
-    pub k: f64,
-    pub b: f64,
-    pub bp: f64,
-    pub kq: f64,
-    pub kc: f64,
-    pub wv: f64,
-    pub zv: f64,
+    pub physical: Physical,
     pub xp0: f64,
+}
+
+/// `p.a1`, `p.capacitances()`, … of the physical parameters.
+impl Deref for Parameters {
+    type Target = Physical;
+
+    fn deref(&self) -> &Physical {
+        &self.physical
+    }
 }
 
 impl Parameters {
@@ -28,19 +32,7 @@ impl Parameters {
     /// names what is wrong across them.
     pub fn from_values(v: &Values) -> Result<Self, String> {
         let p = Parameters {
-            a1: v.real(vr::A1),
-            a2: v.real(vr::A2),
-            l: v.real(vr::l),
-            beta: v.real(vr::beta),
-            m1: v.real(vr::M1),
-            m2: v.real(vr::M2),
-            k: v.real(vr::K),
-            b: v.real(vr::B),
-            bp: v.real(vr::Bp),
-            kq: v.real(vr::Kq),
-            kc: v.real(vr::Kc),
-            wv: v.real(vr::wv),
-            zv: v.real(vr::zv),
+            physical: Physical::from_values(|r| v.real(r), &PHYSICAL_VRS),
             xp0: v.real(vr::xp0),
         };
         if p.xp0 > p.l {
@@ -50,13 +42,5 @@ impl Parameters {
             ));
         }
         Ok(p)
-    }
-
-    /// Chamber capacitances C1, C2 (6).
-    pub fn capacitances(&self) -> (f64, f64) {
-        (
-            self.a1 * self.l / (2.0 * self.beta),
-            self.a2 * self.l / (2.0 * self.beta),
-        )
     }
 }

@@ -1,0 +1,17 @@
+//! The physics of the flexible hydraulic crane written once, for every model
+//! crate that needs it: the physical parameters (MODEL.md §1.4), the chamber
+//! capacitances (6), the linear state space of report §2.2, eqs. (12)–(21),
+//! and the variable-table rows of the parameters.
+//!
+//! Pure physics: no FFI and no `fmi2` (a model crate defines the link-time
+//! hook of `fmi2::export_model!`, so one model crate cannot link another;
+//! both link this one). Each model crate gives the value references of the
+//! parameters (its own `vr.rs` constants, which the C header shows).
+
+mod physical;
+mod state_space;
+mod variables;
+
+pub use physical::{Physical, PhysicalVrs};
+pub use state_space::StateSpace;
+pub use variables::{LoadMass, parameter_variables};
