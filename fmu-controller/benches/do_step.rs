@@ -14,9 +14,10 @@
 
 use std::hint::black_box;
 
+use crane_model::Physical;
 use fmi2::harness::{Bench, Fmu, run_benches};
 use fmu_controller::identification::{CraneModel, FilterCorners, Identification};
-use fmu_controller::lqg::{Design, PlantParameters, Structure, Weights};
+use fmu_controller::lqg::{Design, Structure, Weights};
 use fmu_controller::rls::{Rls, RlsSettings};
 use fmu_controller::{CraneController, vr};
 use nalgebra::SVector;
@@ -79,21 +80,7 @@ fn main() {
     };
     let mut id = Identification::new(settings, corners, model);
     let mut rls = Rls::<4>::new(&settings, SVector::zeros());
-    let plant = PlantParameters {
-        a1: 1.2272e-2,
-        a2: 8.4234e-3,
-        l: 0.8,
-        beta: 1e9,
-        m1: 100.0,
-        m2: 6e4,
-        k: 5e7,
-        b: 1e5,
-        bp: 5e3,
-        kq: 1.667e-3,
-        kc: 2e-11,
-        wv: 100.0,
-        zv: 0.7,
-    };
+    let plant = Physical::DEFAULT;
     let structure = Structure {
         use_al: false,
         disturbance: false,

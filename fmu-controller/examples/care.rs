@@ -20,8 +20,9 @@
 
 use std::io::Read;
 
+use crane_model::{Physical, PhysicalVrs};
 use fmu_controller::care::solve_care;
-use fmu_controller::lqg::{Design, PlantParameters, Structure, Weights};
+use fmu_controller::lqg::{Design, Structure, Weights};
 use nalgebra::DMatrix;
 
 fn print_matrix(x: &DMatrix<f64>) {
@@ -59,21 +60,7 @@ fn main() {
         let v: Vec<f64> = (0..13 + 9 + 1 + 8 + 3 + 1 + 2)
             .map(|_| next().expect("design input"))
             .collect();
-        let p = PlantParameters {
-            a1: v[0],
-            a2: v[1],
-            l: v[2],
-            beta: v[3],
-            m1: v[4],
-            m2: v[5],
-            k: v[6],
-            b: v[7],
-            bp: v[8],
-            kq: v[9],
-            kc: v[10],
-            wv: v[11],
-            zv: v[12],
-        };
+        let p = Physical::from_values(|i| v[i as usize], &PhysicalVrs::consecutive(0));
         let w = Weights {
             q1: std::array::from_fn(|i| v[13 + i]),
             q2: v[22],

@@ -28,9 +28,9 @@
 
 use nalgebra::SVector;
 
-use crate::lqg::PlantParameters;
 use crate::rls::{Rls, RlsSettings};
 use crate::state_variable_filter::StateVariableFilter;
+use crane_model::Physical;
 
 const MPA: f64 = 1e-6;
 
@@ -61,7 +61,7 @@ pub struct Deformation {
 impl Deformation {
     /// θ0 from the given plant parameters: ωmt² = K/(M1 + M2) (111),
     /// 2ζmt ωmt = B/M2, Kpx = K/A1 (114), Kb ≈ Bp/A1.
-    pub fn new(s: &DeformationSettings, rls: &RlsSettings, p: &PlantParameters) -> Self {
+    pub fn new(s: &DeformationSettings, rls: &RlsSettings, p: &Physical) -> Self {
         let t = rls.sampling_interval;
         let w2 = p.k / (p.m1 + p.m2);
         let kpx = p.k / p.a1;
@@ -162,7 +162,7 @@ mod tests {
         let mut wrong = p;
         wrong.k *= 2.0;
         let mut d = Deformation::new(&s, &rls, &wrong);
-        let (a, bu, _, c, _) = p.scaled_state_space();
+        let (a, bu, _, c, _) = crate::lqg::scaled_state_space(&p);
         let h = 1e-3;
         let mut m = nalgebra::DMatrix::zeros(9, 9);
         m.view_mut((0, 0), (8, 8)).copy_from(&(&a * h));

@@ -12,8 +12,8 @@
 //! from a state-variable filter (the report's §4.5 building block), and pLe
 //! and aL pass the same filter, so the combination is consistent.
 
-use crate::lqg::PlantParameters;
 use crate::state_variable_filter::StateVariableFilter;
+use crane_model::Physical;
 
 /// Default of `impact_threshold` (m/s²): the demo scenarios (steps of
 /// 0.2 m, adaptive and LQG, linear and nonlinear plant) peak at 0.78 m/s²
@@ -79,7 +79,7 @@ impl ImpactDetector {
     pub fn step(
         &mut self,
         s: &ImpactSettings,
-        p: &PlantParameters,
+        p: &Physical,
         xp: f64,
         ple: f64,
         al: f64,

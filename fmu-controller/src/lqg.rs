@@ -31,6 +31,7 @@
 //! (34) u = −L̄ X̂ + l0 xr becomes the output — this compensates the
 //! controller's one-step delay.
 
+use crane_model::{Physical, StateSpace};
 use nalgebra::{DMatrix, DVector};
 
 use crate::care::{CareError, solve_care};
@@ -45,70 +46,29 @@ pub const LENGTH_SCALE: f64 = 100.0;
 pub const PRESSURE_SCALE: f64 = 1e-6;
 pub const FORCE_SCALE: f64 = 1e-3;
 
-/// The plant's physical parameters (MODEL.md §1.4), SI units.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PlantParameters {
-    pub a1: f64,
-    pub a2: f64,
-    pub l: f64,
-    pub beta: f64,
-    pub m1: f64,
-    pub m2: f64,
-    pub k: f64,
-    pub b: f64,
-    pub bp: f64,
-    pub kq: f64,
-    pub kc: f64,
-    pub wv: f64,
-    pub zv: f64,
-}
-
-impl PlantParameters {
-    /// (12)–(21) in the design units (lengths in cm, pressures in MPa, f in
-    /// kN): A (8×8), B (8), Bf (8), C (3×8), Df (3); y = (xP, pLe, aL).
-    /// The scaling is the similarity T A T⁻¹ with T = diag(state_scale).
-    #[allow(clippy::type_complexity)]
-    pub fn scaled_state_space(
-        &self,
-    ) -> (
-        DMatrix<f64>,
-        DVector<f64>,
-        DVector<f64>,
-        DMatrix<f64>,
-        DVector<f64>,
-    ) {
-        let p = self;
-        let c1 = p.a1 * p.l / (2.0 * p.beta); // (6)
-        let c2 = p.a2 * p.l / (2.0 * p.beta);
-        let (m1, m2, k, b) = (p.m1, p.m2, p.k, p.b);
-        #[rustfmt::skip]
-        let a = DMatrix::from_row_slice(8, 8, &[
-            0.0,     1.0,              0.0,     0.0,     0.0,         0.0,         0.0,          0.0,
-            -k / m1, -(b + p.bp) / m1, k / m1,  b / m1,  p.a1 / m1,   -p.a2 / m1,  0.0,          0.0,
-            0.0,     0.0,              0.0,     1.0,     0.0,         0.0,         0.0,          0.0,
-            k / m2,  b / m2,           -k / m2, -b / m2, 0.0,         0.0,         0.0,          0.0,
-            0.0,     -p.a1 / c1,       0.0,     0.0,     -p.kc / c1,  0.0,         p.kq / c1,    0.0,
-            0.0,     p.a2 / c2,        0.0,     0.0,     0.0,         -p.kc / c2,  -p.kq / c2,   0.0,
-            0.0,     0.0,              0.0,     0.0,     0.0,         0.0,         0.0,          1.0,
-            0.0,     0.0,              0.0,     0.0,     0.0,         0.0,         -p.wv * p.wv, -2.0 * p.zv * p.wv,
-        ]);
-        #[rustfmt::skip]
-        let c = DMatrix::from_row_slice(3, 8, &[
-            1.0,    0.0,    0.0,     0.0,     0.0, 0.0,          0.0, 0.0, // (16)
-            0.0,    0.0,    0.0,     0.0,     1.0, -p.a2 / p.a1, 0.0, 0.0, // (17)
-            k / m2, b / m2, -k / m2, -b / m2, 0.0, 0.0,          0.0, 0.0, // (18)
-        ]);
-        let t = Design::state_scale;
-        let ty = Design::output_scale;
-        let a = DMatrix::from_fn(8, 8, |i, j| a[(i, j)] * t(i) / t(j));
-        let c = DMatrix::from_fn(3, 8, |i, j| c[(i, j)] * ty(i) / t(j));
-        let mut bu = DVector::zeros(8);
-        bu[7] = p.wv * p.wv; // (14)
-        let mut bf = DVector::zeros(8);
-        bf[3] = -1.0 / m2 * t(3) / FORCE_SCALE; // (15)
-        let df = DVector::from_column_slice(&[0.0, 0.0, -1.0 / m2 * ty(2) / FORCE_SCALE]); // (21)
-        (a, bu, bf, c, df)
-    }
+/// (12)–(21) of `crane_model::StateSpace` in the design units (lengths in
+/// cm, pressures in MPa, f in kN): A (8×8), B (8), Bf (8), C (3×8), Df (3);
+/// y = (xP, pLe, aL). The scaling is the similarity T A T⁻¹ with
+/// T = diag(state_scale).
+#[allow(clippy::type_complexity)]
+pub fn scaled_state_space(
+    p: &Physical,
+) -> (
+    DMatrix<f64>,
+    DVector<f64>,
+    DVector<f64>,
+    DMatrix<f64>,
+    DVector<f64>,
+) {
+    let ss = StateSpace::new(p);
+    let t = Design::state_scale;
+    let ty = Design::output_scale;
+    let a = DMatrix::from_fn(8, 8, |i, j| ss.a[(i, j)] * t(i) / t(j));
+    let c = DMatrix::from_fn(3, 8, |i, j| ss.c[(i, j)] * ty(i) / t(j));
+    let bu = DVector::from_fn(8, |i, _| ss.b[(i, 0)]); // (14), xV unscaled
+    let bf = DVector::from_fn(8, |i, _| ss.b[(i, 1)] * t(i) / FORCE_SCALE); // (15)
+    let df = DVector::from_fn(3, |j, _| ss.df[j] * ty(j) / FORCE_SCALE); // (21)
+    (a, bu, bf, c, df)
 }
 
 /// Design weights of (35) and noise intensities of (39)(40), diagonal,
@@ -178,12 +138,8 @@ impl Design {
         self.a_o.nrows()
     }
 
-    pub fn new(
-        p: &PlantParameters,
-        w: &Weights,
-        structure: Structure,
-    ) -> Result<Design, CareError> {
-        let (a, bu, bf, c, df) = p.scaled_state_space();
+    pub fn new(p: &Physical, w: &Weights, structure: Structure) -> Result<Design, CareError> {
+        let (a, bu, bf, c, df) = scaled_state_space(p);
         // (30)–(33): Ā = [[A, 0], [−C1, 0]], B̄ = [B; 0].
         let mut ab = DMatrix::zeros(9, 9);
         ab.view_mut((0, 0), (8, 8)).copy_from(&a);
@@ -396,7 +352,7 @@ impl Lqg {
     /// f̂ (N) of the §6.2 observer, the total static force on the load:
     /// the operating point's A1 pLe0 plus the observer's deviation state;
     /// A1 pLe0 without the disturbance state.
-    pub fn force(&self, p: &PlantParameters) -> f64 {
+    pub fn force(&self, p: &Physical) -> f64 {
         let deviation = if self.x_hat.len() > 8 {
             self.x_hat[8] / FORCE_SCALE
         } else {
@@ -426,7 +382,7 @@ impl Lqg {
     pub fn step(
         &mut self,
         d: &mut Design,
-        p: &PlantParameters,
+        p: &Physical,
         xr: f64,
         y: [f64; 3],
         u_applied: f64,
@@ -520,21 +476,7 @@ impl Lqg {
 pub(crate) mod tests {
     use super::*;
 
-    pub const DEFAULT: PlantParameters = PlantParameters {
-        a1: 1.2272e-2,
-        a2: 8.4234e-3,
-        l: 0.8,
-        beta: 1e9,
-        m1: 100.0,
-        m2: 6e4,
-        k: 5e7,
-        b: 1e5,
-        bp: 5e3,
-        kq: 1.667e-3,
-        kc: 2e-11,
-        wv: 100.0,
-        zv: 0.7,
-    };
+    pub const DEFAULT: Physical = Physical::DEFAULT;
 
     fn design(structure: Structure) -> Design {
         Design::new(&DEFAULT, &Weights::REPORT, structure).unwrap()
@@ -575,7 +517,7 @@ pub(crate) mod tests {
             use_al: false,
             disturbance: false,
         });
-        let (a, bu, _, c, _) = DEFAULT.scaled_state_space();
+        let (a, bu, _, c, _) = scaled_state_space(&DEFAULT);
         let h = 1e-3;
         // Plant ZOH for h.
         let mut m = DMatrix::zeros(9, 9);

@@ -1,11 +1,12 @@
 //! The controller's parameters, read from the values and checked together.
 
+use crane_model::{Physical, PhysicalVrs};
 use fmi2::Values;
 
 use crate::deformation::DeformationSettings;
 use crate::identification::{CraneModel, FilterCorners};
 use crate::impact::ImpactSettings;
-use crate::lqg::{PlantParameters, Structure, Weights};
+use crate::lqg::{Structure, Weights};
 use crate::pid_type::{Design, Feedback};
 use crate::rls::RlsSettings;
 use crate::vr;
@@ -40,30 +41,15 @@ pub struct Settings {
     /// The given model: used in fixed mode, the identification's start.
     pub model: CraneModel,
     /// The plant's parameters (LQG design, force estimate, Kpx start).
-    pub plant: PlantParameters,
+    pub plant: Physical,
     pub weights: Weights,
     pub lqg_structure: Structure,
     pub deformation: DeformationSettings,
     pub impact: ImpactSettings,
 }
 
-fn plant_parameters(v: &Values) -> PlantParameters {
-    PlantParameters {
-        a1: v.real(vr::A1),
-        a2: v.real(vr::A2),
-        l: v.real(vr::l),
-        beta: v.real(vr::beta),
-        m1: v.real(vr::M1),
-        m2: v.real(vr::M2),
-        k: v.real(vr::K),
-        b: v.real(vr::B),
-        bp: v.real(vr::Bp),
-        kq: v.real(vr::Kq),
-        kc: v.real(vr::Kc),
-        wv: v.real(vr::wv),
-        zv: v.real(vr::zv),
-    }
-}
+/// The value references of the controller's copy of the plant's parameters.
+pub const PHYSICAL_VRS: PhysicalVrs = crane_model::physical_vrs!();
 
 fn weights(v: &Values) -> Weights {
     use vr::*;
@@ -126,7 +112,7 @@ impl Settings {
                 kp1: v.real(vr::Kp1),
                 kp2: v.real(vr::Kp2),
             },
-            plant: plant_parameters(v),
+            plant: Physical::from_values(|r| v.real(r), &PHYSICAL_VRS),
             weights: weights(v),
             lqg_structure: Structure {
                 use_al: v.boolean(vr::lqg_aL),

@@ -1,8 +1,10 @@
 //! The variable table of CraneController: the one place each variable is
 //! described. The XML, the run-time checks and the header derive from it.
 
+use crane_model::{LoadMass, parameter_variables};
 use modeldesc::{Causality, Variable as V, vr};
 
+use crate::settings::PHYSICAL_VRS;
 use crate::vr;
 
 pub const MODES: &[(&str, &str)] = &[
@@ -37,7 +39,7 @@ pub const FEEDBACKS: &[(&str, &str)] = &[
 
 pub fn variables() -> Vec<V> {
     let out = Causality::Output;
-    vec![
+    let mut v = vec![
         V::input(vr!(xr), 0.4, "m", "Piston position reference").display("mm"),
         V::input(
             vr!(xp),
@@ -373,19 +375,11 @@ pub fn variables() -> Vec<V> {
             "Model: pressure gain Kp2 per unit u (fixed mode; start of the identification)",
         )
         .display("MPa"),
-        V::parameter(vr!(A1), 0.012272, "m2", "Plant: piston area, chamber 1 (LQG design)").positive(),
-        V::parameter(vr!(A2), 0.0084234, "m2", "Plant: annulus area, chamber 2 (LQG design)").positive(),
-        V::parameter(vr!(l), 0.8, "m", "Plant: chamber length (6) (LQG design)").positive(),
-        V::parameter(vr!(beta), 1000000000.0, "Pa", "Plant: bulk modulus (6) (LQG design)").positive().display("MPa"),
-        V::parameter(vr!(M1), 100.0, "kg", "Plant: piston mass (1) (LQG design, force estimate)").positive(),
-        V::parameter(vr!(M2), 60000.0, "kg", "Plant: load mass referred to the cylinder (2) (LQG design, force estimate)").positive(),
-        V::parameter(vr!(K), 50000000.0, "N/m", "Plant: structural stiffness (1)(2) (LQG design; start of the Kpx identification)").positive(),
-        V::parameter(vr!(B), 100000.0, "N.s/m", "Plant: structural damping (1)(2) (LQG design)").non_negative(),
-        V::parameter(vr!(Bp), 5000.0, "N.s/m", "Plant: piston friction (1) (LQG design, force estimate)").non_negative(),
-        V::parameter(vr!(Kq), 0.001667, "m3/s", "Plant: valve flow gain per unit u (8)(9) (LQG design)").positive().display("l/min"),
-        V::parameter(vr!(Kc), 2e-11, "m3/(s.Pa)", "Plant: valve flow-pressure coefficient (8)(9) (LQG design)").non_negative(),
-        V::parameter(vr!(wv), 100.0, "rad/s", "Plant: valve bandwidth (10) (LQG design)").positive(),
-        V::parameter(vr!(zv), 0.7, "1", "Plant: valve damping (10) (LQG design)").positive(),
+    ];
+    // The plant's parameters, for the LQG design, the force estimate and
+    // the start of the Kpx identification; fixed (the design is made once).
+    v.extend(parameter_variables(&PHYSICAL_VRS, LoadMass::Fixed));
+    v.extend([
         V::parameter(vr!(Q1_1), 0.0, "1", "LQG: weight Q1 on xp, design units cm, MPa (35)(48)").non_negative(),
         V::parameter(vr!(Q1_2), 0.0, "1", "LQG: weight Q1 on vp, design units cm, MPa (35)(48)").non_negative(),
         V::parameter(vr!(Q1_3), 0.4, "1", "LQG: weight Q1 on xL, design units cm, MPa (35)(48)").non_negative(),
@@ -465,5 +459,6 @@ pub fn variables() -> Vec<V> {
         V::output(vr!(Kbar_f_xp), "1", "Kalman gain K (39), SI: row f (6.2; 0 without deformation compensation in LQG mode), column xp"),
         V::output(vr!(Kbar_f_pLe), "1", "Kalman gain K (39), SI: row f (6.2; 0 without deformation compensation in LQG mode), column pLe"),
         V::output(vr!(Kbar_f_aL), "1", "Kalman gain K (39), SI: row f (6.2; 0 without deformation compensation in LQG mode), column aL"),
-    ]
+    ]);
+    v
 }
