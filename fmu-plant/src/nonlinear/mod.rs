@@ -10,6 +10,8 @@ pub mod parameters;
 pub mod valve;
 
 use crate::integrator::{DormandPrince, IntegrationError, System};
+use crane_model::Physical;
+
 use contact::{Contact, end_stop_force};
 use noise::Noise;
 use parameters::NonlinearParameters;
@@ -38,17 +40,8 @@ pub mod ix {
 /// The constants of the right-hand side, derived from the parameters.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Dynamics {
-    pub a1: f64,
-    pub a2: f64,
-    pub l: f64,
-    pub beta: f64,
-    pub m1: f64,
-    pub m2: f64,
-    pub k: f64,
-    pub b: f64,
-    pub bp: f64,
-    pub wv: f64,
-    pub zv: f64,
+    /// The physical parameters (MODEL.md §1.4); Kq and Kc act through `valve`.
+    pub physical: Physical,
     pub v01: f64,
     pub v02: f64,
     pub f0: f64,
@@ -70,17 +63,7 @@ impl Dynamics {
     pub fn new(p: &NonlinearParameters) -> Self {
         let b = &p.base;
         Dynamics {
-            a1: b.a1,
-            a2: b.a2,
-            l: b.l,
-            beta: b.beta,
-            m1: b.m1,
-            m2: b.m2,
-            k: b.k,
-            b: b.b,
-            bp: b.bp,
-            wv: b.wv,
-            zv: b.zv,
+            physical: b.physical,
             v01: p.v01,
             v02: p.v02,
             f0: p.f0,
@@ -103,7 +86,7 @@ impl Dynamics {
     pub fn forces(&self, s: &State) -> Forces {
         let xl = s[ix::XP] + s[ix::DL];
         Forces {
-            stop: end_stop_force(&self.stop, self.l, s[ix::XP], s[ix::VP]),
+            stop: end_stop_force(&self.stop, self.physical.l, s[ix::XP], s[ix::VP]),
             contact: self
                 .obstacle
                 .map_or(0.0, |(x0, c)| c.force(x0 - xl, -s[ix::VL])),
@@ -112,45 +95,48 @@ impl Dynamics {
 
     /// Load acceleration ẍL from (2) with the static load and the contact.
     pub fn load_acceleration(&self, s: &State, f: f64, fc: &Forces) -> f64 {
-        let spring = self.k * s[ix::DL] + self.b * (s[ix::VL] - s[ix::VP]);
-        (-spring - f - self.f0 + fc.contact) / self.m2
+        let ph = &self.physical;
+        let spring = ph.k * s[ix::DL] + ph.b * (s[ix::VL] - s[ix::VP]);
+        (-spring - f - self.f0 + fc.contact) / ph.m2
     }
 
     /// ṡ for command `u` and external force `f`, written into `ds`.
     pub fn rhs(&self, s: &State, u: f64, f: f64, ds: &mut State) {
+        let ph = &self.physical;
         let (xp, vp, dl, vl) = (s[ix::XP], s[ix::VP], s[ix::DL], s[ix::VL]);
         let (p1, p2, xv, vv) = (s[ix::P1], s[ix::P2], s[ix::XV], s[ix::VV]);
         let fc = self.forces(s);
-        let spring = self.k * dl + self.b * (vl - vp); // K (xL − xP) + B (ẋL − ẋP)
+        let spring = ph.k * dl + ph.b * (vl - vp); // K (xL − xP) + B (ẋL − ẋP)
         // (1) with the end stops.
         ds[ix::XP] = vp;
-        ds[ix::VP] = (self.a1 * p1 - self.a2 * p2 - self.bp * vp + spring + fc.stop) / self.m1;
+        ds[ix::VP] = (ph.a1 * p1 - ph.a2 * p2 - ph.bp * vp + spring + fc.stop) / ph.m1;
         // (2) with the static load F0 and the obstacle.
         ds[ix::DL] = vl - vp;
-        ds[ix::VL] = (-spring - f - self.f0 + fc.contact) / self.m2;
+        ds[ix::VL] = (-spring - f - self.f0 + fc.contact) / ph.m2;
         // (4)(5) with volumes that change with the piston (MODEL.md §1.5);
         // the stroke is clamped so a stop's penetration cannot empty a chamber.
-        let x = xp.clamp(0.0, self.l);
-        let v1 = self.v01 + self.a1 * x;
-        let v2 = self.v02 + self.a2 * (self.l - x);
+        let x = xp.clamp(0.0, ph.l);
+        let v1 = self.v01 + ph.a1 * x;
+        let v2 = self.v02 + ph.a2 * (ph.l - x);
         let q = self.valve.flows(xv, p1, p2);
-        ds[ix::P1] = self.beta / v1 * (q.q1 - self.a1 * vp);
-        ds[ix::P2] = self.beta / v2 * (self.a2 * vp - q.q2);
+        ds[ix::P1] = ph.beta / v1 * (q.q1 - ph.a1 * vp);
+        ds[ix::P2] = ph.beta / v2 * (ph.a2 * vp - q.q2);
         // (10), the command limited to the valve's range |u| <= 1.
         ds[ix::XV] = vv;
-        ds[ix::VV] = self.wv * self.wv * (u.clamp(-1.0, 1.0) - xv) - 2.0 * self.zv * self.wv * vv;
+        ds[ix::VV] = ph.wv * ph.wv * (u.clamp(-1.0, 1.0) - xv) - 2.0 * ph.zv * ph.wv * vv;
     }
 
     /// The state at rest at xP = xp0 carrying F0 + f: the spring deflected by
     /// (F0 + f)/K, and p1 + p2 = ps + pt with A1 p1 − A2 p2 = F0 + f (with
     /// the default F0 the rest point is also the leakage equilibrium).
     pub fn rest(&self, xp0: f64, f: f64) -> State {
+        let ph = &self.physical;
         let load = self.f0 + f;
         let sum = self.valve.ps + self.valve.pt;
-        let p1 = (load + self.a2 * sum) / (self.a1 + self.a2);
+        let p1 = (load + ph.a2 * sum) / (ph.a1 + ph.a2);
         let mut s = [0.0; N];
         s[ix::XP] = xp0;
-        s[ix::DL] = -load / self.k;
+        s[ix::DL] = -load / ph.k;
         s[ix::P1] = p1;
         s[ix::P2] = sum - p1;
         s
@@ -260,7 +246,7 @@ impl NonlinearPlant {
         let fc = d.forces(s);
         let y = [
             s[ix::XP],
-            s[ix::P1] - d.a2 / d.a1 * s[ix::P2],
+            s[ix::P1] - d.physical.a2 / d.physical.a1 * s[ix::P2],
             d.load_acceleration(s, f, &fc),
         ];
         let mut out = [0.0; 3];
