@@ -508,7 +508,7 @@
 #define CraneController_vr_l0 399
 
 /**
- * Kalman gain K (39), SI units: Kbar_<state>_<measurement>.
+ * Kalman gain K (39), SI units: `Kbar_<state>_<measurement>`.
  */
 #define CraneController_vr_Kbar_1_xp 400
 

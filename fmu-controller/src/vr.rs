@@ -232,7 +232,7 @@ pub const Lbar_8: u32 = 397;
 pub const Lbar_9: u32 = 398;
 /// Reference gain l0 of (34) (1/m).
 pub const l0: u32 = 399;
-/// Kalman gain K (39), SI units: Kbar_<state>_<measurement>.
+/// Kalman gain K (39), SI units: `Kbar_<state>_<measurement>`.
 pub const Kbar_1_xp: u32 = 400;
 pub const Kbar_1_pLe: u32 = 401;
 pub const Kbar_1_aL: u32 = 402;

@@ -10,7 +10,7 @@ use crate::parameters::Parameters;
 
 pub type State = SVector<f64, 8>;
 
-/// x[k+1] = Ad x[k] + Bd (u, f)[k] for inputs held over a step of length h.
+/// `x[k+1] = Ad x[k] + Bd (u, f)[k]` for inputs held over a step of length h.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Zoh {
     pub h: f64,
