@@ -20,11 +20,22 @@ def run(plant, controller, stop, xr):
 def test_steps_settle_with_zero_error(plant):
     cs = {"mode": 4, **({"u_db": 0.05} if plant else {})}
     r = run(plant, cs, 40.0, master.reference_steps((0.45, 0.40, 0.48, 0.42), period=10.0))
+    e = r["plant.xp"] - r["controller.xr"]
     for k in range(1, 5):
         i = int(round(k * 10.0 / H)) - 1
-        err = r["plant.xp"][i] - r["controller.xr"][i]
+        err = e[i]
         print(f"{'nonlinear' if plant else 'linear'}: error 10 s after step {k}: {err:.2e} m")
-        assert abs(err) < (1e-6 if not plant else 2e-4)
+        # Nonlinear (dead band u_db = 0.05, leakage): ~1.3e-8 m. The observer
+        # fed the command instead of the valve opening gave a limit cycle of
+        # ±0.05…0.25 mm (up to 1.7e-4 m here).
+        assert abs(err) < (1e-6 if not plant else 1e-7)
+        if plant:
+            # No limit cycle: over the last 5 s the error creeps to zero from
+            # one side (|e| ≤ 2.5e-5 m at 5 s, monotone), it does not cross.
+            last = e[i + 1 - int(round(5.0 / H)):i + 1]
+            assert np.all(np.sign(last) == np.sign(err)), (last.min(), last.max())
+            assert np.max(np.abs(last)) < 5e-5
+            assert np.all(np.diff(np.abs(last)) <= 1e-12)
 
 
 def decay_ratio(x, t, t0):

@@ -256,7 +256,6 @@ impl Model for CraneController {
             self.pid.take_over(&g, self.command.limited, u_max);
         }
         self.active = wanted;
-        let applied = self.command.limited;
         self.command = match self.active {
             _ if impact && self.active != Active::Lqg => Command {
                 unlimited: 0.0,
@@ -269,7 +268,8 @@ impl Model for CraneController {
                     .as_mut()
                     .expect("LQG mode has a design (checked in new)");
                 let s = &self.settings;
-                let c = state.step(d, &s.plant, xr, [xp, ple, al], applied, u_max, h, impact);
+                let opening = lqg::effective_opening(self.u, s.u_db);
+                let c = state.step(d, &s.plant, xr, [xp, ple, al], opening, u_max, h, impact);
                 if s.lqg_structure.disturbance {
                     self.deformation_hat = c.deformation;
                     self.f_hat = state.force(&s.plant);

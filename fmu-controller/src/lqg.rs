@@ -18,10 +18,22 @@
 //!   the model is off). K̄ = [K; (−1, 0, 0)].
 //!
 //! Implementation (Fig. 7's structure): the integrator is the one state
-//! that integrates the error; the observer runs on the command actually
-//! applied (the limited one), so only the integrator can wind up, and it
-//! is held while the limit is active in the direction the error pushes
-//! (conditional integration) — the integrator "handles saturation".
+//! that integrates the error; the observer runs on the input actually
+//! applied, so only the integrator can wind up, and it is held while the
+//! limit is active in the direction the error pushes (conditional
+//! integration) — the integrator "handles saturation".
+//!
+//! "Applied" is the valve opening: the limited command after the
+//! dead-band compensation, less the dead band u_db (`effective_opening`),
+//! which is what the linear model's xV stands for. Fed the limited command
+//! itself, the observer sees a command inside the dead band move the spool
+//! and the piston while the real piston stands still; its correction then
+//! settles to an x̂ that follows the command, and −L̄x̂ cancels most of
+//! what the integrator adds, so the command crawls through the dead band
+//! (on the nonlinear plant with u_db = 0.05, ~0.0006/s at 0.05 mm error)
+//! and overshoots: a limit cycle of ±0.05…0.25 mm. With the opening the
+//! observer is consistent at rest and the integrator acts at its design
+//! rate: the error settles one-sided to ~1e-8 m within 10 s.
 //!
 //! Discretization: the observer (38) with u, xr and y held over the
 //! communication step h is exact: exp([[F, G], [0, 0]] h) with
@@ -305,6 +317,14 @@ impl Design {
     }
 }
 
+/// The valve opening beyond the dead band u_db that the compensated
+/// command u (`pid_type::deadband_compensation`) gives: the observer's
+/// input, the linear model's xV (12)–(21). For |u_limited| ≥
+/// DEADBAND_WIDTH it is u_limited; inside the dead band it is 0.
+pub fn effective_opening(u: f64, u_db: f64) -> f64 {
+    u.signum() * (u.abs() - u_db).max(0.0)
+}
+
 /// The LQG controller's dynamic state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Lqg {
@@ -374,7 +394,7 @@ impl Lqg {
     }
 
     /// One communication step: the observer (38) from t to t + h with the
-    /// command `u_applied` applied over the step and the measurements
+    /// valve opening `u_applied` (`effective_opening`) applied over the step and the measurements
     /// y = (xP, pLe, aL) at t; the integrator (28) with anti-windup; then
     /// the command (34) for t + h, limited to ±u_max. `hold` stops the
     /// integrator (valve closed after an impact).
