@@ -60,17 +60,8 @@ fn main() {
     let adaptive = controller(3);
     let master = controller(3);
     let lqg = controller(4);
-    let settings = RlsSettings {
-        sampling_interval: 0.02,
-        tau_id0: 1.0,
-        x_min: 0.03,
-    };
-    let corners = FilterCorners {
-        w_hp: 3.0,
-        w_lp: 20.0,
-        w_hx: 3.0,
-        w_lx: 3.0,
-    };
+    let settings = RlsSettings::REPORT;
+    let corners = FilterCorners::REPORT;
     let model = CraneModel {
         kx: 0.15,
         w0: 20.0,

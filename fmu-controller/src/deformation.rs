@@ -153,11 +153,7 @@ mod tests {
             w_hd: 3.0,
             w_ld: 20.0,
         };
-        let rls = RlsSettings {
-            sampling_interval: 0.02,
-            tau_id0: 1.0,
-            x_min: 0.03,
-        };
+        let rls = RlsSettings::REPORT;
         // Start far off: Kpx and ω twice the truth.
         let mut wrong = p;
         wrong.k *= 2.0;

@@ -207,6 +207,17 @@ pub struct FilterCorners {
     pub w_lx: f64,
 }
 
+impl FilterCorners {
+    /// The report's real-crane corners (§4.6): pressure identifier ωhp = 3,
+    /// ωlp = 20; position identifier ωhx = ωlx = 3 rad/s (the FMU's defaults).
+    pub const REPORT: FilterCorners = FilterCorners {
+        w_hp: 3.0,
+        w_lp: 20.0,
+        w_hx: 3.0,
+        w_lx: 3.0,
+    };
+}
+
 /// The two RLS identifiers with their state-variable filters.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Identification {
@@ -475,17 +486,8 @@ mod tests {
     /// trapezoidal integration, sampled at T; the identifiers recover them.
     #[test]
     fn identifies_the_low_frequency_models() {
-        let settings = RlsSettings {
-            sampling_interval: 0.02,
-            tau_id0: 1.0,
-            x_min: 0.03,
-        };
-        let corners = FilterCorners {
-            w_hp: 3.0,
-            w_lp: 20.0,
-            w_hx: 3.0,
-            w_lx: 3.0,
-        };
+        let settings = RlsSettings::REPORT;
+        let corners = FilterCorners::REPORT;
         let start = CraneModel {
             kx: 0.1,
             w0: 12.0,

@@ -16,6 +16,14 @@ pub struct RlsSettings {
 }
 
 impl RlsSettings {
+    /// The report's real-crane settings (§4.6): T = 0.02 s, τid0 = 1 s,
+    /// x_min = 0.03 (the FMU's defaults).
+    pub const REPORT: RlsSettings = RlsSettings {
+        sampling_interval: 0.02,
+        tau_id0: 1.0,
+        x_min: 0.03,
+    };
+
     /// λ0 = 1 − T/τid0 (90).
     pub fn lambda0(&self) -> f64 {
         1.0 - self.sampling_interval / self.tau_id0

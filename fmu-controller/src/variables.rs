@@ -4,6 +4,8 @@
 use crane_model::{LoadMass, parameter_variables};
 use modeldesc::{Causality, Variable as V, vr};
 
+use crate::identification::FilterCorners;
+use crate::rls::RlsSettings;
 use crate::settings::PHYSICAL_VRS;
 use crate::vr;
 
@@ -247,45 +249,51 @@ pub fn variables() -> Vec<V> {
             Some(true),
             "False freezes the identification for the whole run",
         ),
-        V::parameter(vr!(T), 0.02, "s", "Identification sampling interval T").positive(),
+        V::parameter(
+            vr!(T),
+            RlsSettings::REPORT.sampling_interval,
+            "s",
+            "Identification sampling interval T",
+        )
+        .positive(),
         V::parameter(
             vr!(tau_id0),
-            1.0,
+            RlsSettings::REPORT.tau_id0,
             "s",
             "Lower limit of the identification time constant; lambda0 = 1 - T/tau_id0 (90)",
         )
         .positive(),
         V::parameter(
             vr!(x_min),
-            0.03,
+            RlsSettings::REPORT.x_min,
             "1",
             "Small signal amplitude (command units; pressure in MPa); Gamma_max (89)",
         )
         .positive(),
         V::parameter(
             vr!(w_hp),
-            3.0,
+            FilterCorners::REPORT.w_hp,
             "rad/s",
             "High-pass corner, pressure identifier",
         )
         .non_negative(),
         V::parameter(
             vr!(w_lp),
-            20.0,
+            FilterCorners::REPORT.w_lp,
             "rad/s",
             "Low-pass corner (order 3), pressure identifier",
         )
         .positive(),
         V::parameter(
             vr!(w_hx),
-            3.0,
+            FilterCorners::REPORT.w_hx,
             "rad/s",
             "High-pass corner, position identifier",
         )
         .non_negative(),
         V::parameter(
             vr!(w_lx),
-            3.0,
+            FilterCorners::REPORT.w_lx,
             "rad/s",
             "Low-pass corner (order 2), position identifier",
         )
