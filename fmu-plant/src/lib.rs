@@ -18,6 +18,22 @@ use crate::nonlinear::NonlinearPlant;
 use crate::nonlinear::parameters::NonlinearParameters;
 use crate::parameters::Parameters;
 
+/// The outputs, in the order `Model::outputs` computes them.
+pub const OUTPUTS: [u32; 12] = [
+    vr::xp,
+    vr::pLe,
+    vr::aL,
+    vr::xL,
+    vr::vp,
+    vr::vL,
+    vr::p1,
+    vr::p2,
+    vr::xv,
+    vr::f_contact,
+    vr::f_stop,
+    vr::n_steps,
+];
+
 /// The variant the `model` parameter selects (one per instance, so the
 /// variants' size difference does not matter).
 #[allow(clippy::large_enum_variant)]
@@ -111,21 +127,7 @@ impl Model for CranePlant {
                 ]
             }
         };
-        let refs = [
-            vr::xp,
-            vr::pLe,
-            vr::aL,
-            vr::xL,
-            vr::vp,
-            vr::vL,
-            vr::p1,
-            vr::p2,
-            vr::xv,
-            vr::f_contact,
-            vr::f_stop,
-            vr::n_steps,
-        ];
-        for (r, value) in refs.into_iter().zip(out) {
+        for (r, value) in OUTPUTS.into_iter().zip(out) {
             values.set(r, value);
         }
     }

@@ -23,19 +23,6 @@ const OK: fmi2Status = 0;
 const DISCARD: fmi2Status = 2;
 const ERROR: fmi2Status = 3;
 
-/// The measurements and the other outputs, in the order of `outputs()`.
-const OUTPUTS: [u32; 9] = [
-    vr::xp,
-    vr::pLe,
-    vr::aL,
-    vr::xL,
-    vr::vp,
-    vr::vL,
-    vr::p1,
-    vr::p2,
-    vr::xv,
-];
-
 fn new() -> Fmu {
     Fmu::of::<CranePlant>()
 }
@@ -49,7 +36,8 @@ fn guid() -> CString {
 }
 
 fn outputs(fmu: &Fmu) -> Vec<f64> {
-    fmu.get(&OUTPUTS).expect("outputs")
+    // The Real outputs of both variants (without f_contact, f_stop, n_steps).
+    fmu.get(&fmu_plant::OUTPUTS[..9]).expect("outputs")
 }
 
 fn bits(xs: &[f64]) -> Vec<u64> {

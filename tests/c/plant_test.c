@@ -10,6 +10,7 @@
 
 #include "CranePlant.h"
 #include "fmi2Functions.h"
+#include "fmi2_test.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -17,44 +18,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Every function of the standard, through the standard's function types: a
- * missing or differently typed declaration in CranePlant.h fails to compile. */
-#define FMI2_FUNCTIONS(X) \
-    X(fmi2GetTypesPlatform) \
-    X(fmi2GetVersion) \
-    X(fmi2SetDebugLogging) \
-    X(fmi2Instantiate) \
-    X(fmi2FreeInstance) \
-    X(fmi2SetupExperiment) \
-    X(fmi2EnterInitializationMode) \
-    X(fmi2ExitInitializationMode) \
-    X(fmi2Terminate) \
-    X(fmi2Reset) \
-    X(fmi2GetReal) \
-    X(fmi2GetInteger) \
-    X(fmi2GetBoolean) \
-    X(fmi2GetString) \
-    X(fmi2SetReal) \
-    X(fmi2SetInteger) \
-    X(fmi2SetBoolean) \
-    X(fmi2SetString) \
-    X(fmi2GetFMUstate) \
-    X(fmi2SetFMUstate) \
-    X(fmi2FreeFMUstate) \
-    X(fmi2SerializedFMUstateSize) \
-    X(fmi2SerializeFMUstate) \
-    X(fmi2DeSerializeFMUstate) \
-    X(fmi2GetDirectionalDerivative) \
-    X(fmi2SetRealInputDerivatives) \
-    X(fmi2GetRealOutputDerivatives) \
-    X(fmi2DoStep) \
-    X(fmi2CancelStep) \
-    X(fmi2GetStatus) \
-    X(fmi2GetRealStatus) \
-    X(fmi2GetIntegerStatus) \
-    X(fmi2GetBooleanStatus) \
-    X(fmi2GetStringStatus)
-
+/* Every function of the standard (fmi2_test.h's list), through the
+ * standard's function types: a missing or differently typed declaration in
+ * CranePlant.h fails to compile. */
 /* A struct of typed pointers: each initializer converts without a cast, so
  * -Werror turns any mismatch into a compile error. */
 #define FIELD(name) name##TYPE *name;
@@ -66,18 +32,6 @@ static const struct {
 };
 #define COUNT(name) +1
 enum { N_FUNCTIONS = 0 FMI2_FUNCTIONS(COUNT) };
-
-static int failures = 0;
-static int checks = 0;
-
-#define CHECK(cond)                                                            \
-    do {                                                                       \
-        checks++;                                                              \
-        if (!(cond)) {                                                         \
-            failures++;                                                        \
-            fprintf(stderr, "FAILED %s:%d: %s\n", __FILE__, __LINE__, #cond); \
-        }                                                                      \
-    } while (0)
 
 #define CHECK_STATUS(call, want)                                               \
     do {                                                                       \
