@@ -86,8 +86,11 @@ def scenario(h):
 
 @pytest.fixture(scope="module")
 def radau_reference():
+    # rtol 1e-12, not the 1e-10 the accuracy goal was first stated with: at
+    # 1e-10 Radau's own vp is off by 2e-6 of max |vp| (t = 0.116 s, measured
+    # against 1e-12), so it could not judge the FMU to 1e-6.
     _, u, f = scenario(1e-3)
-    return nm.simulate(u, f, 1e-3, nm.Parameters(**SCENARIO), rtol=1e-10)
+    return nm.simulate(u, f, 1e-3, nm.Parameters(**SCENARIO), rtol=1e-12)
 
 
 def relative_errors(ys, ref):
