@@ -15,6 +15,7 @@ from crane import master
 H = 1e-3
 OBSTACLE = {"model": 2, "obstacle": True, "x_obstacle": 0.33, "k_obstacle": 1e8, "d_obstacle": 2e6}
 RECORD = ["controller.impact", "controller.u", "controller.aL_hp", "controller.f_impact_hat",
+          "controller.Kx_hat", "controller.w0_hat", "controller.Kp1_hat",
           "plant.vp", "plant.f_contact", "plant.xp", "plant.xL", "plant.vL", "plant.p1", "plant.p2", "plant.xv"]
 
 
@@ -72,6 +73,10 @@ def test_impact_is_detected_the_valve_closed_and_the_force_estimated(mode):
     # Latched and the valve closed from the detection on.
     assert (r["controller.impact"][kd:] == 1).all()
     assert (r["controller.u"][kd + 1:] == 0).all()
+    # The identification is frozen while in contact (the crane on an
+    # obstacle is not the model being identified).
+    for name in ("Kx_hat", "w0_hat", "Kp1_hat"):
+        assert np.ptp(r[f"controller.{name}"][kd + 1:]) == 0, name
     # The piston stops as far as a closed valve can stop it: the spool
     # closes (~50 ms), the load comes to rest on the obstacle, and what
     # remains is the creep of the valve's leakage (Kc/2 per land) restoring

@@ -256,12 +256,10 @@ impl Model for CraneController {
             self.pid.take_over(&g, self.command.limited, u_max);
         }
         self.active = wanted;
+        // A latched impact closes the valve.
+        let stop = Command::limit(0.0, u_max);
         self.command = match self.active {
-            _ if impact && self.active != Active::Lqg => Command {
-                unlimited: 0.0,
-                limited: 0.0,
-                is_limited: false,
-            },
+            _ if impact && self.active != Active::Lqg => stop,
             Active::Lqg => {
                 let (d, state) = self
                     .lqg
@@ -275,11 +273,7 @@ impl Model for CraneController {
                     self.f_hat = state.force(&s.plant);
                 }
                 if impact {
-                    Command {
-                        unlimited: 0.0,
-                        limited: 0.0,
-                        is_limited: false,
-                    }
+                    stop
                 } else {
                     Command {
                         unlimited: c.unlimited,
@@ -288,15 +282,7 @@ impl Model for CraneController {
                     }
                 }
             }
-            Active::Proportional => {
-                let unlimited = self.settings.kp * (xr_piston - xp);
-                let limited = unlimited.clamp(-u_max, u_max);
-                Command {
-                    unlimited,
-                    limited,
-                    is_limited: limited != unlimited,
-                }
-            }
+            Active::Proportional => Command::limit(self.settings.kp * (xr_piston - xp), u_max),
             Active::PidType => self.pid.command(&g, u_max, h),
         };
         self.limited_since_sample |= self.command.is_limited;
@@ -304,7 +290,9 @@ impl Model for CraneController {
         let s = &self.settings;
         let t_sample = s.rls.sampling_interval;
         let near_end = xp < s.end_margin || xp > s.stroke - s.end_margin;
-        let frozen_outside = values.boolean(vr::freeze) || !s.identify || near_end;
+        // In contact with an object the crane is not the model being
+        // identified (§7: detection decides whether to update).
+        let frozen_outside = values.boolean(vr::freeze) || !s.identify || near_end || impact;
         while self.start_time + self.samples as f64 * t_sample <= t + 0.5 * h {
             let frozen = frozen_outside || self.limited_since_sample;
             self.identification

@@ -84,6 +84,18 @@ pub struct Command {
     pub is_limited: bool,
 }
 
+impl Command {
+    /// `unlimited` limited to |u| ≤ u_max.
+    pub fn limit(unlimited: f64, u_max: f64) -> Command {
+        let limited = unlimited.clamp(-u_max, u_max);
+        Command {
+            unlimited,
+            limited,
+            is_limited: limited != unlimited,
+        }
+    }
+}
+
 /// The states of F1 (integrator), F2 and F3.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PidType {
@@ -155,17 +167,11 @@ impl PidType {
     pub fn command(&mut self, g: &Gains, u_max: f64, h: f64) -> Command {
         let w = self.error;
         let unlimited = g.k1 * w + self.integral;
-        let limited = unlimited.clamp(-u_max, u_max);
-        let is_limited = limited != unlimited;
         let pushes_out = (unlimited > u_max && w > 0.0) || (unlimited < -u_max && w < 0.0);
         if !pushes_out {
             self.integral = (self.integral + h * g.k1 * g.wa * w).clamp(-u_max, u_max);
         }
-        Command {
-            unlimited,
-            limited,
-            is_limited,
-        }
+        Command::limit(unlimited, u_max)
     }
 
     /// Bumpless transfer: sets the integral so that F1 continues from the
