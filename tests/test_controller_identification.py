@@ -116,8 +116,8 @@ def test_identification_finds_the_nonlinear_plant(centre):
     5 % of the resonance of the nonlinear oracle linearized at rest there
     (crane.truth; 20.98 rad/s at 0.3, 20.45 at 0.5: the chamber volumes),
     (Measured: within 0.6 %.) Kx_hat and Kp1_hat are printed, not asserted:
-    Kx_hat is ~45 % low here (an open issue of the position identifier on
-    the dead-band plant, which sees the raw command); for Kp1 the low-frequency expansion that defines the true Kp1 and the
+    Kx_hat is ~45 % low here (open: not the dead band, the position
+    identifier sees the valve model's opening beyond the overlap); for Kp1 the low-frequency expansion that defines the true Kp1 and the
     band 3-20 rad/s the identifier fits differ by ~3 % on the linear model
     already, and the open valve in motion adds more (+3..+7 % at 0.5).)"""
     from crane import truth

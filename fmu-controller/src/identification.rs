@@ -310,12 +310,12 @@ impl Identification {
     pub fn update(&mut self, u: f64, xp: f64, ple: f64, frozen: bool) {
         let frozen = frozen || self.hold_left > 0.0;
         let uv = self.valve.as_ref().map_or(u, |v| v.opening(self.overlap));
-        // (23) is a model below ~3 rad/s: the position identifier keeps the
-        // command itself. (Open: on the dead-band plant with small commands
-        // Kx_hat is ~45 % low on the raw command, -1.5 % on the valve
-        // model's opening, but the opening puts Kx_hat 5.2 % high at
-        // M2 = 3e4 on the linear plant.)
-        let ux_in = u;
+        // (23) is a model below ~3 rad/s: without a dead band the position
+        // identifier takes the command itself (the valve model's spool puts
+        // Kx_hat 5.2 % high at M2 = 3e4 on the linear plant). With one
+        // (u_db > 0) it takes the valve model's opening beyond the overlap,
+        // what moves the piston (the demo's final Kx_hat: +0.8 %, not +3.4 %).
+        let ux_in = if self.overlap > 0.0 { uv } else { u };
         let ux = *self.u_x.update(ux_in);
         let x = *self.xp.update(xp);
         // (23): ẋP,f = Kx u_f.
