@@ -112,18 +112,21 @@ def test_linearized_nonlinear_oracle_is_the_linear_model_at_its_assumptions():
 @pytest.mark.parametrize("centre", [0.3, 0.5])
 def test_identification_finds_the_nonlinear_plant(centre):
     """The nonlinear plant (dead band compensated, u_db = overlap) under P
-    control with small pseudo-random steps around `centre`: ω0_hat is within
-    5 % of the resonance of the nonlinear oracle linearized at rest there
-    (crane.truth; 20.98 rad/s at 0.3, 20.45 at 0.5: the chamber volumes),
-    (Measured: within 0.6 %.) Kx_hat and Kp1_hat are printed, not asserted:
-    Kx_hat is ~45 % low here (open: not the dead band, the position
-    identifier sees the valve model's opening beyond the overlap); for Kp1 the low-frequency expansion that defines the true Kp1 and the
-    band 3-20 rad/s the identifier fits differ by ~3 % on the linear model
-    already, and the open valve in motion adds more (+3..+7 % at 0.5).)"""
+    control with small pseudo-random steps around `centre`: ω0_hat and
+    Kx_hat are within 5 % of the nonlinear oracle linearized at rest there
+    (crane.truth; ω0 20.98 rad/s at 0.3, 20.45 at 0.5: the chamber volumes).
+    x_min is set to this small excitation (±1 cm steps under P control):
+    0.005 instead of the report's 0.03, and since Γmax (89) scales with
+    1/x_min² the default adapts ~36 times slower here (Kx_hat is still
+    ~45 % low after 20 s, 23 % after 150 s).
+    Kp1_hat is printed, not asserted: the low-frequency expansion that
+    defines the true Kp1 and the band 3-20 rad/s the identifier fits differ
+    by ~3 % on the linear model already, and the open valve in motion adds
+    more (+3..+7 % at 0.5)."""
     from crane import truth
 
     tv = truth.true_values(centre)
-    start = dict(OFF_START, mode=1, u_db=0.05)
+    start = dict(OFF_START, mode=1, u_db=0.05, x_min=0.005)
     r = master.run_fmpy(master.closed_loop({"model": 2}, start,
                                            xr=exciting_reference(1, amplitude=0.01, centre=centre)), 20.0, H)
     late = slice(int(15.0 / H), None)
@@ -131,4 +134,5 @@ def test_identification_finds_the_nonlinear_plant(centre):
     print(f"nonlinear plant at xp = {centre}: true w0 {tv['w0']:.3f} z0 {tv['z0']:.4f}; "
           f"w0_hat {r['controller.w0_hat'][-1]:.3f} z0_hat {r['controller.z0_hat'][-1]:.4f}; "
           + ", ".join(f"{n} {100 * e.min():+.2f}..{100 * e.max():+.2f} %" for n, e in errs.items()))
+    assert np.abs(errs["Kx"]).max() < 0.05, (errs["Kx"].min(), errs["Kx"].max())
     assert np.abs(errs["w0"]).max() < 0.05, (errs["w0"].min(), errs["w0"].max())
