@@ -267,7 +267,8 @@ pub fn variables() -> Vec<V> {
             vr!(x_min),
             RlsSettings::REPORT.x_min,
             "1",
-            "Small signal amplitude (command units; pressure in MPa); Gamma_max (89)",
+            "Small signal amplitude (command units; pressure in MPa); Gamma_max (89). \
+             Match it to the excitation: adaptation slows as (signal/x_min)^2",
         )
         .positive(),
         V::parameter(
