@@ -279,10 +279,12 @@ def check_against_scipy(A, B, Q, R, X, closed_loop_poles):
         assert e < 1e-8, (A.shape, e)
         poles_agree(A - G @ X, e_c)
         return e, None
-    # Ill-conditioned: two double-precision solvers differ by about
-    # cond(X) * eps; judge both against a long-double refinement.
+    # Ill-conditioned: two double-precision solvers may differ by about
+    # cond(X) * eps, so besides the 1e-8 against scipy (met on these seeds:
+    # 4.1e-9 at worst) both are judged against a long-double refinement.
     X_t = refined(A, G, Q, X_s)
     e_r, e_s = (float(np.linalg.norm(Y - X_t) / np.linalg.norm(X_t)) for Y in (X, X_s))
+    assert e < 1e-8, (A.shape, e)
     assert e_r < max(1e-8, 2 * e_s), (A.shape, e_r, e_s)
     d_r = poles_agree(A - G @ X, e_c)
     d_c = poles_agree((A - G @ X_t).astype(float), e_c)
@@ -291,10 +293,11 @@ def check_against_scipy(A, B, Q, R, X, closed_loop_poles):
 
 def test_random_systems_agree_with_scipy_and_python_control():
     """50 seeded random problems (n = 1..10, m = 1..3) as LQ problems (vs
-    lqr) and, transposed, as Kalman problems (vs lqe). Where cond(X) >=
-    1e7, 1e-8 relative between two double-precision solvers is below the
-    problem's conditioning; there the Rust solution must be at least as
-    close as scipy's (within 2x, or 1e-8) to a long-double refinement."""
+    lqr) and, transposed, as Kalman problems (vs lqe), all within 1e-8 of
+    scipy. Where cond(X) >= 1e7, 1e-8 between two double-precision solvers
+    is near the problem's conditioning; there the Rust solution must also
+    be at least as close as scipy's (within 2x, or 1e-8) to a long-double
+    refinement."""
     import control
 
     g = np.random.default_rng(20261213)
