@@ -61,6 +61,29 @@ def test_adaptive_steps_settle_without_excess_overshoot(plant, request):
     assert (r["controller.active_mode"][r["time"] >= 10.0 + H] == 2).all()
 
 
+@pytest.mark.parametrize("h", [5e-3, 1e-2])
+@pytest.mark.parametrize("mode", [3, 4])
+def test_longer_communication_steps_still_settle(mode, h):
+    """The same 60 s experiment on the nonlinear plant with 5 and 10 ms
+    communication steps (the controller samples its identification at
+    T = 20 ms whatever h is; the plant integrates to each point): adaptive
+    and LQG steps still settle to 1 mm within the PID-type design's overshoot
+    bound, and end
+    within 0.1 mm (measured: <= 0.047 mm, LQG at 10 ms)."""
+    r = master.run_fmpy(master.closed_loop({"model": 2}, {"u_db": 0.05, "mode": mode}), 60.0, h)
+    bound = design_overshoot(WA, ZA) + 0.03
+    checked = 0
+    for k0, k1 in windows(r):
+        if r["time"][k0] < 10.0:
+            continue
+        m = step_metrics(r, k0, k1)
+        assert m["settling_time"] < 8.0, m
+        assert abs(m["final_error"]) < 1e-4, m
+        assert m["overshoot"] <= bound, (m, bound)
+        checked += 1
+    assert checked == 5
+
+
 def _with_force_pulse(plant, controller, t_pulse=45.0):
     """The standard run plus a 0.05 s force pulse of 50 kN on the load at
     t_pulse (after the last reference step has settled): it rings the
