@@ -67,9 +67,9 @@ def test_longer_communication_steps_still_settle(mode, h):
     """The same 60 s experiment on the nonlinear plant with 5 and 10 ms
     communication steps (the controller samples its identification at
     T = 20 ms whatever h is; the plant integrates to each point): adaptive
-    and LQG steps still settle to 1 mm within the PID-type design's overshoot
-    bound, and end
-    within 0.1 mm (measured: <= 0.047 mm, LQG at 10 ms)."""
+    and LQG steps still settle to 1 mm within the PID-type design's
+    overshoot bound, and end within 0.1 mm (measured: <= 0.047 mm, LQG at
+    10 ms)."""
     r = master.run_fmpy(master.closed_loop({"model": 2}, {"u_db": 0.05, "mode": mode}), 60.0, h)
     bound = design_overshoot(WA, ZA) + 0.03
     checked = 0
