@@ -447,6 +447,11 @@
 #define CraneController_vr_w_static 364
 
 /**
+ * Threshold on the contact-force estimate (N); 0 = criterion off.
+ */
+#define CraneController_vr_impact_force_threshold 365
+
+/**
  * Boolean: clears the impact latch.
  */
 #define CraneController_vr_impact_reset 370

@@ -1,8 +1,9 @@
 """Impact detection (report §7) on the nonlinear plant: the load is
 lowered onto a stiff, damped obstacle (k_obstacle = 1e8 N/m, d_obstacle =
-2e6 N s/m; the plant's default soft obstacle decelerates the load so gently
-that its high-passed aL, 0.6 m/s², stays below normal operation's peaks of
-0.78 m/s² — the §7 criterion cannot tell it from a reference step).
+2e6 N s/m). The plant's default soft obstacle decelerates the load so
+gently that its high-passed aL, 0.3 m/s², stays below normal operation's
+peaks of 0.6-0.8 m/s² (the §7 criterion cannot tell it from a reference
+step); the optional contact-force criterion detects it.
 
 With the valve closed (u = 0) the piston creeps on the leakage's time
 scale: |vP| < 1 mm/s is reached 0.6 s after the detection, not 0.3 s; the
@@ -106,6 +107,36 @@ def test_impact_is_detected_the_valve_closed_and_the_force_estimated(mode):
     assert err.max() < 0.2
 
 
+SOFT = {"model": 2, "obstacle": True, "x_obstacle": 0.33}  # the plant's default obstacle: F0 / 1 cm
+
+
+@pytest.mark.parametrize("mode", [3, 4])
+def test_force_criterion_detects_the_plants_soft_obstacle(mode):
+    """The plant's default obstacle (k = F0 / 1 cm) decelerates the load too
+    gently for the aL criterion (its |aL_hp| stays below normal operation's);
+    the contact-force criterion (impact_force_threshold = 1 kN, where
+    f_impact_hat stays below 0.2 N in normal operation with the plant's
+    parameters) detects it within 20 ms of the first contact."""
+    runs = {}
+    for name, extra in (("aL only", {}), ("force", {"impact_force_threshold": 1e3})):
+        cs = {"u_db": 0.05, "mode": mode, "t_adapt": 0.0, **extra}
+        s = master.closed_loop(SOFT, cs, xr=lambda t: 0.4 if t < 1 else 0.25)
+        s.record = RECORD
+        runs[name] = master.run_fmpy(s, 3.0, H)
+    r = runs["aL only"]
+    k0 = np.argmax(r["plant.f_contact"] > 0)
+    assert k0 > 0 and r["plant.f_contact"].max() > 5e4
+    assert not r["controller.impact"].any()
+    r = runs["force"]
+    t = r["time"]
+    kd = np.argmax(r["controller.impact"] > 0)
+    assert r["controller.impact"][kd] == 1 and kd >= k0
+    print(f"mode {mode}: soft obstacle detected {1e3 * (t[kd] - t[k0]):.0f} ms after contact "
+          f"(f_impact_hat {r['controller.f_impact_hat'][kd]:.0f} N, contact force {r['plant.f_contact'][kd]:.0f} N)")
+    assert t[kd] - t[k0] <= 0.020
+    assert (r["controller.u"][kd + 1:] == 0).all()
+
+
 def test_reset_clears_the_latch_and_control_resumes():
     r = lower_onto_obstacle(3, stop=5.0, events=[(3.0, "controller.impact_reset", True),
                                                   (3.1, "controller.impact_reset", False)])
@@ -116,12 +147,14 @@ def test_reset_clears_the_latch_and_control_resumes():
     assert np.abs(r["controller.u"][after]).max() > 0
 
 
-@pytest.mark.parametrize("plant,mode", [({}, 3), ({"model": 2}, 3), ({"model": 2}, 4)])
-def test_no_false_detection_in_normal_operation(plant, mode):
-    cs = {"mode": mode, **({"u_db": 0.05} if plant else {})}
+@pytest.mark.parametrize("plant,mode,force", [({}, 3, 0.0), ({"model": 2}, 3, 0.0), ({"model": 2}, 4, 0.0),
+                                              ({"model": 2}, 3, 1e3), ({"model": 2}, 4, 1e3)])
+def test_no_false_detection_in_normal_operation(plant, mode, force):
+    cs = {"mode": mode, "impact_force_threshold": force, **({"u_db": 0.05} if plant else {})}
     s = master.closed_loop(plant, cs)
-    s.record = ["controller.impact", "controller.aL_hp"]
+    s.record = ["controller.impact", "controller.aL_hp", "controller.f_impact_hat"]
     r = master.run_fmpy(s, 60.0, H)
     peak = np.abs(r["controller.aL_hp"]).max()
-    print(f"plant {plant or 'linear'}, mode {mode}: peak |aL_hp| {peak:.3f} m/s2 (threshold 2.0)")
+    print(f"plant {plant or 'linear'}, mode {mode}: peak |aL_hp| {peak:.3f} m/s2 (threshold 2.0), "
+          f"peak |f_impact_hat| {np.abs(r['controller.f_impact_hat']).max():.3f} N (threshold {force:.0f})")
     assert not r["controller.impact"].any()

@@ -2,7 +2,9 @@
 //! high-frequency content in the load acceleration. aL is high-pass
 //! filtered (first order, corner 60 rad/s); when its magnitude exceeds a
 //! threshold an impact is detected, latched until `impact_reset`, and the
-//! controller closes the valve (u = 0).
+//! controller closes the valve (u = 0). Optionally the contact-force
+//! estimate below is a second criterion: it sees contacts too gentle for
+//! the acceleration (a soft obstacle), given the plant's parameters.
 //!
 //! Contact force: the sum of (1) and (2) is
 //! M1 ẍP + M2 ẍL = A1 p1 − A2 p2 − Bp ẋP − (f_static − f_contact), so
@@ -31,6 +33,8 @@ pub struct ImpactSettings {
     pub w_force: f64,
     /// Corner of the slow low-pass that tracks the static force (rad/s).
     pub w_static: f64,
+    /// Threshold on the contact-force estimate (N); 0 = criterion off.
+    pub force_threshold: f64,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -131,7 +135,10 @@ impl ImpactDetector {
         }
         if reset {
             self.impact = false;
-        } else if s.enabled && self.hp_out.abs() > s.threshold {
+        } else if s.enabled
+            && (self.hp_out.abs() > s.threshold
+                || (s.force_threshold > 0.0 && self.contact_force() > s.force_threshold))
+        {
             self.impact = true;
         }
         if !self.impact {
@@ -205,6 +212,7 @@ mod tests {
             threshold: 1.0,
             w_force: 20.0,
             w_static: 0.5,
+            force_threshold: 0.0,
         }
     }
 
@@ -246,6 +254,30 @@ mod tests {
             "{}",
             d.contact_force()
         );
+    }
+
+    #[test]
+    fn force_criterion_sees_a_slow_contact_the_acceleration_does_not() {
+        let h = 1e-3;
+        let p0 = 4e6;
+        // The load settles onto a soft obstacle: the contact takes up to
+        // 2e4 N over 0.2 s (pLe falls by that over A1), aL stays small.
+        let run = |s: &ImpactSettings| {
+            let mut d = ImpactDetector::default();
+            for _ in 0..5000 {
+                d.step(s, &DEFAULT, 0.4, p0, 0.0, false, h);
+            }
+            (0..400).any(|k| {
+                let fc = 2e4 * (k as f64 / 200.0).min(1.0);
+                d.step(s, &DEFAULT, 0.4, p0 - fc / DEFAULT.a1, 0.0, false, h)
+            })
+        };
+        let s = settings();
+        assert!(!run(&s));
+        assert!(run(&ImpactSettings {
+            force_threshold: 5e3,
+            ..s
+        }));
     }
 
     #[test]

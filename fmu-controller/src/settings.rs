@@ -130,6 +130,7 @@ impl Settings {
                 threshold: v.real(vr::impact_threshold),
                 w_force: v.real(vr::w_force),
                 w_static: v.real(vr::w_static),
+                force_threshold: v.real(vr::impact_force_threshold),
             },
         };
         let t = s.rls.sampling_interval;

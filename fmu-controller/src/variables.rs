@@ -421,6 +421,7 @@ pub fn variables() -> Vec<V> {
         V::parameter(vr!(impact_threshold), crate::impact::DEFAULT_THRESHOLD, "m/s2", "Impact detection threshold on the high-passed aL").positive(),
         V::parameter(vr!(w_force), 100.0, "rad/s", "Low-pass corner of the contact-force estimate from (1)+(2)").positive(),
         V::parameter(vr!(w_static), 0.5, "rad/s", "Corner of the tracker of the static force before a contact").positive(),
+        V::parameter(vr!(impact_force_threshold), 0.0, "N", "Impact also when f_impact_hat exceeds this (0 = off): sees gentle contacts the aL criterion cannot (the plant's default obstacle), but needs the plant's A1, Bp, M1, M2 (each 1 % error in M2 adds ~1.1 kN in the demo's steps) and takes any external force on the load for a contact").non_negative().display("kN"),
         V::boolean(vr!(impact_reset), Causality::Input, Some(false), "True clears the impact latch (and disarms the detection while true)"),
         V::boolean(vr!(impact), out, None, "True from an impact detection until impact_reset: the valve is closed"),
         V::output(vr!(f_impact_hat), "N", "Estimated contact force: the drop of A1 pLe - Bp vp - M1 ap - M2 aL ((1)+(2)) from its value before the contact").display("kN"),

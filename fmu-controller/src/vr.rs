@@ -204,6 +204,8 @@ pub const impact_threshold: u32 = 362;
 pub const w_force: u32 = 363;
 /// Corner of the static-force tracker (rad/s).
 pub const w_static: u32 = 364;
+/// Threshold on the contact-force estimate (N); 0 = criterion off.
+pub const impact_force_threshold: u32 = 365;
 // Inputs
 /// Boolean: clears the impact latch.
 pub const impact_reset: u32 = 370;
