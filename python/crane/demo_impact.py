@@ -4,6 +4,8 @@
    controller, xr 0.4 -> 0.25 m at t = 1 s) onto a stiff obstacle at
    xL = 0.33 m; the controller detects the impact from the high-passed aL,
    closes the valve, latches `impact` and estimates the contact force.
+   The same descent onto the plant's default soft obstacle, with the
+   acceleration criterion alone and with the contact-force criterion.
 2. Deformation compensation (report §6): the linear plant carries a static
    load force f = 50 kN (the arm deflects 1 mm); the load position error
    with the compensation off and on, PID type and LQG.
@@ -18,10 +20,13 @@ from crane import master
 
 H = 1e-3
 OBSTACLE = {"model": 2, "obstacle": True, "x_obstacle": 0.33, "k_obstacle": 1e8, "d_obstacle": 2e6}
+SOFT = {"model": 2, "obstacle": True, "x_obstacle": 0.33}  # the plant's default: F0 / 1 cm
+FORCE_THRESHOLD = 1e3  # N, impact_force_threshold of the soft-obstacle run
 
 
-def impact_stop():
-    s = master.closed_loop(OBSTACLE, {"u_db": 0.05, "t_adapt": 0.0}, xr=lambda t: 0.4 if t < 1 else 0.25)
+def impact_stop(plant=OBSTACLE, **controller):
+    cs = {"u_db": 0.05, "t_adapt": 0.0, **controller}
+    s = master.closed_loop(plant, cs, xr=lambda t: 0.4 if t < 1 else 0.25)
     s.record = ["controller.xr", "plant.xp", "plant.xL", "plant.vp", "controller.u", "controller.aL_hp",
                 "controller.impact", "plant.f_contact", "controller.f_impact_hat"]
     return master.run_fmpy(s, 4.0, H)
@@ -54,6 +59,15 @@ def run(out_dir) -> str:
                  f"max |vp| from +0.3 s {1e3 * abs(r['plant.vp'][t >= t[kd] + 0.3]).max():.2f} mm/s; "
                  f"contact force at +1 s {r['plant.f_contact'][late][0]:.0f} N, estimate "
                  f"{r['controller.f_impact_hat'][late][0]:.0f} N")
+    for extra in ({}, {"impact_force_threshold": FORCE_THRESHOLD}):
+        q = impact_stop(SOFT, **extra)
+        k0 = np.argmax(q["plant.f_contact"] > 0)
+        found = q["controller.impact"].any()
+        kd = np.argmax(q["controller.impact"] > 0)
+        how = "contact force > 1 kN" if extra else "aL_hp alone"
+        lines.append(f"Soft default obstacle, {how}: " + (
+            f"detected {1e3 * (q['time'][kd] - q['time'][k0]):.0f} ms after contact" if found else
+            f"not detected (max |aL_hp| after contact {abs(q['controller.aL_hp'][k0:]).max():.2f} m/s2 < 2.0)"))
     fig, ax = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
     ax[0].plot(t, r["controller.xr"], "--", t, r["plant.xp"], t, r["plant.xL"])
     ax[0].set_ylabel("m")
