@@ -43,10 +43,9 @@ def windows(r):
     return [(a, b) for a, b in zip(ks[:-1], ks[1:])]
 
 
-@pytest.mark.parametrize("plant", PLANTS)
-def test_adaptive_steps_settle_without_excess_overshoot(plant, request):
-    cs = CONTROLLER_FOR[request.node.callspec.id]
-    r = run(plant, cs)
+def assert_steps_settle(r, final_error=1e-3):
+    """Each reference step after t_adapt = 10 s settles to 1 mm within 8 s,
+    ends within final_error, and overshoots at most the design's (ζa) + 3 %."""
     bound = design_overshoot(WA, ZA) + 0.03
     checked = 0
     for k0, k1 in windows(r):
@@ -54,10 +53,17 @@ def test_adaptive_steps_settle_without_excess_overshoot(plant, request):
             continue
         m = step_metrics(r, k0, k1)
         assert m["settling_time"] < 8.0, m
-        assert abs(m["final_error"]) < 1e-3, m
+        assert abs(m["final_error"]) < final_error, m
         assert m["overshoot"] <= bound, (m, bound)
         checked += 1
     assert checked == 5
+
+
+@pytest.mark.parametrize("plant", PLANTS)
+def test_adaptive_steps_settle_without_excess_overshoot(plant, request):
+    cs = CONTROLLER_FOR[request.node.callspec.id]
+    r = run(plant, cs)
+    assert_steps_settle(r)
     assert (r["controller.active_mode"][r["time"] >= 10.0 + H] == 2).all()
 
 
@@ -71,17 +77,7 @@ def test_longer_communication_steps_still_settle(mode, h):
     overshoot bound, and end within 0.1 mm (measured: <= 0.047 mm, LQG at
     10 ms)."""
     r = master.run_fmpy(master.closed_loop({"model": 2}, {"u_db": 0.05, "mode": mode}), 60.0, h)
-    bound = design_overshoot(WA, ZA) + 0.03
-    checked = 0
-    for k0, k1 in windows(r):
-        if r["time"][k0] < 10.0:
-            continue
-        m = step_metrics(r, k0, k1)
-        assert m["settling_time"] < 8.0, m
-        assert abs(m["final_error"]) < 1e-4, m
-        assert m["overshoot"] <= bound, (m, bound)
-        checked += 1
-    assert checked == 5
+    assert_steps_settle(r, final_error=1e-4)
 
 
 def _with_force_pulse(plant, controller, t_pulse=45.0):
