@@ -250,6 +250,11 @@
  */
 #define CranePlant_vr_model_code 119
 
+/**
+ * Pressure below which the oil's effective bulk modulus falls (Pa).
+ */
+#define CranePlant_vr_p_cav 120
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus

@@ -219,6 +219,26 @@ def test_pump_saturation_limits_the_piston_speed(plant):
     assert free[-1, 0] > 1.5 * vp
 
 
+def test_cavitation_keeps_a_chamber_drawn_empty_near_zero_pressure(plant):
+    """A pulling load (F0 = -150 kN) with the valve fully open toward +x:
+    the load draws chamber 1 faster than the valve fills it. Without the
+    cavitation model p1 went to -10 MPa absolute; with it (p_cav = 1e5 Pa)
+    p1 stays within a few hundred Pa of 0 while the piston runs, and the
+    FMU agrees with the Radau oracle of the same equations."""
+    h, n = 1e-3, 2000
+    params = dict(F0=-1.5e5, xp0=0.3)
+    u = np.where(np.arange(n) * h >= 0.2, 1.0, 0.0)
+    f = np.zeros(n)
+    ys, _ = run(plant, u, f, h, params, tolerance=ACCURACY_TOLERANCE)
+    ref = nm.simulate(u, f, h, nm.Parameters(**params), rtol=1e-12)
+    p1 = ys[:, nm.OUTPUTS.index("p1")]
+    assert p1.min() > -1e3 and (p1 < 1e5).sum() > 100  # drawn down, and long
+    err = relative_errors(ys, ref)
+    print("cavitation scenario: min p1", p1.min(), "Pa; max relative error per output:",
+          dict(zip(nm.OUTPUTS, np.round(err, 10))))
+    assert np.all(err < 1e-6), dict(zip(nm.OUTPUTS, err))
+
+
 def test_obstacle_stops_the_tip_and_the_contact_force_balances(plant):
     h, n = 1e-3, 8000
     x_obstacle = 0.35
@@ -336,6 +356,7 @@ def test_step_that_cannot_meet_the_tolerance_is_discarded_without_nan(plant):
     ("F0", 1e6, {}),
     ("xp0", 0.9, {}),
     ("overlap", 1.0, {}),
+    ("p_cav", 0.0, {}),
 ])
 def test_bad_parameters_are_refused_with_a_message_naming_them(plant, name, value, extra):
     """Refused when set (the table's range) or at exitInitializationMode (the

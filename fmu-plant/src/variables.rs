@@ -132,6 +132,16 @@ pub fn variables() -> Vec<V> {
         .positive()
         .display("MPa"),
         V::parameter(
+            vr!(p_cav),
+            1e5,
+            "Pa",
+            "Nonlinear: cavitation; below this absolute pressure the oil's effective bulk \
+             modulus falls smoothly toward 0 (air and vapour come out of solution), so a \
+             chamber drawn empty stays near 0 instead of going negative",
+        )
+        .positive()
+        .display("MPa"),
+        V::parameter(
             vr!(q_pump),
             2.0e-3,
             "m3/s",

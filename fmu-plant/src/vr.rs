@@ -109,3 +109,5 @@ pub const seed: u32 = 118;
 /// Integer: the variant for importers that ignore Enumeration variables
 /// (libcosim): 0 = as `model` says, 1 = linear, 2 = nonlinear.
 pub const model_code: u32 = 119;
+/// Pressure below which the oil's effective bulk modulus falls (Pa).
+pub const p_cav: u32 = 120;

@@ -25,6 +25,7 @@ class Parameters(LinearParameters):
     F0: float = 48107.5
     overlap: float = 0.05
     dp_reg: float = 1e5
+    p_cav: float = 1e5
     q_pump: float = 2.0e-3
     k_stop: float = 1e9
     d_stop: float = 1e6
@@ -74,6 +75,13 @@ def valve_flows(p: Parameters, cv, xv, p1, p2):
     return q_pa - q_at + leak1, q_bt - q_pb + leak2
 
 
+def bulk_modulus_factor(pressure, p_cav):
+    """Cavitation: the effective bulk modulus is beta times this, smoothstep
+    3x^2 - 2x^3 of x = p/p_cav clamped to [0, 1], floored at 1e-6."""
+    x = min(max(pressure / p_cav, 0.0), 1.0)
+    return 1e-6 + (1.0 - 1e-6) * x * x * (3.0 - 2.0 * x)
+
+
 def forces(p: Parameters, x):
     """(end-stop force on the piston, contact force on the load)."""
     xp, vp, xl, vl = x[0], x[1], x[2], x[3]
@@ -98,8 +106,8 @@ def rhs(t, x, u, f, p: Parameters, cv):
     v1 = p.V01 + p.A1 * xc
     v2 = p.V02 + p.A2 * (p.l - xc)
     q1, q2 = valve_flows(p, cv, xv, p1, p2)
-    dp1 = p.beta / v1 * (q1 - p.A1 * vp)  # (4)
-    dp2 = p.beta / v2 * (p.A2 * vp - q2)  # (5)
+    dp1 = bulk_modulus_factor(p1, p.p_cav) * p.beta / v1 * (q1 - p.A1 * vp)  # (4)
+    dp2 = bulk_modulus_factor(p2, p.p_cav) * p.beta / v2 * (p.A2 * vp - q2)  # (5)
     uc = min(max(u, -1.0), 1.0)
     dvv = p.wv**2 * (uc - xv) - 2 * p.zv * p.wv * vv  # (10)
     return np.array([vp, dvp, vl, dvl, dp1, dp2, vv, dvv])

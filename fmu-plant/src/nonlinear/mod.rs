@@ -45,9 +45,21 @@ pub struct Dynamics {
     pub v01: f64,
     pub v02: f64,
     pub f0: f64,
+    /// Cavitation pressure (Pa): see `bulk_modulus_factor`.
+    pub p_cav: f64,
     pub valve: Valve,
     pub stop: Contact,
     pub obstacle: Option<(f64, Contact)>,
+}
+
+/// Cavitation: the oil's effective bulk modulus is beta · c(p) with
+/// c = ε + (1 − ε)(3x² − 2x³), x = clamp(p/p_cav, 0, 1), ε = 1e-6: full
+/// stiffness above p_cav, falling smoothly (C¹) toward 0 at p = 0, so a
+/// chamber drawn empty stays near zero absolute pressure.
+pub fn bulk_modulus_factor(p: f64, p_cav: f64) -> f64 {
+    const EPS: f64 = 1e-6;
+    let x = (p / p_cav).clamp(0.0, 1.0);
+    EPS + (1.0 - EPS) * x * x * (3.0 - 2.0 * x)
 }
 
 /// Everything the right-hand side computes besides the derivative.
@@ -67,6 +79,7 @@ impl Dynamics {
             v01: p.v01,
             v02: p.v02,
             f0: p.f0,
+            p_cav: p.p_cav,
             valve: Valve::new(p.ps, p.pt, b.kq, b.kc, p.overlap, p.dp_reg, p.q_pump),
             stop: Contact {
                 k: p.k_stop,
@@ -119,8 +132,12 @@ impl Dynamics {
         let v1 = self.v01 + ph.a1 * x;
         let v2 = self.v02 + ph.a2 * (ph.l - x);
         let q = self.valve.flows(xv, p1, p2);
-        ds[ix::P1] = ph.beta / v1 * (q.q1 - ph.a1 * vp);
-        ds[ix::P2] = ph.beta / v2 * (ph.a2 * vp - q.q2);
+        let (c1, c2) = (
+            bulk_modulus_factor(p1, self.p_cav),
+            bulk_modulus_factor(p2, self.p_cav),
+        );
+        ds[ix::P1] = c1 * ph.beta / v1 * (q.q1 - ph.a1 * vp);
+        ds[ix::P2] = c2 * ph.beta / v2 * (ph.a2 * vp - q.q2);
         // (10), the command limited to the valve's range |u| <= 1.
         ds[ix::XV] = vv;
         ds[ix::VV] = ph.wv * ph.wv * (u.clamp(-1.0, 1.0) - xv) - 2.0 * ph.zv * ph.wv * vv;
@@ -293,6 +310,25 @@ impl NonlinearPlant {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn bulk_modulus_factor_is_one_above_p_cav_and_falls_smoothly_to_a_floor() {
+        let pc = 1e5;
+        assert_eq!(bulk_modulus_factor(pc, pc), 1.0);
+        assert_eq!(bulk_modulus_factor(2e7, pc), 1.0);
+        assert_eq!(bulk_modulus_factor(0.0, pc), 1e-6);
+        assert_eq!(bulk_modulus_factor(-5e3, pc), 1e-6);
+        // Monotone, and C¹ at p_cav: the slope vanishes there.
+        let mut last = 0.0;
+        for k in 0..=1000 {
+            let c = bulk_modulus_factor(pc * k as f64 / 1000.0, pc);
+            assert!(c >= last);
+            last = c;
+        }
+        let slope =
+            (bulk_modulus_factor(pc, pc) - bulk_modulus_factor(pc * (1.0 - 1e-6), pc)) / 1e-6;
+        assert!(slope.abs() < 1e-5, "{slope}");
+    }
+
     use super::*;
     use crate::test_support::default_values;
     use crate::vr;

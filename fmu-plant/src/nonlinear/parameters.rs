@@ -16,6 +16,7 @@ pub struct NonlinearParameters {
     pub f0: f64,
     pub overlap: f64,
     pub dp_reg: f64,
+    pub p_cav: f64,
     pub q_pump: f64,
     pub k_stop: f64,
     pub d_stop: f64,
@@ -54,6 +55,7 @@ impl NonlinearParameters {
             f0: v.real(vr::F0),
             overlap: v.real(vr::overlap),
             dp_reg: v.real(vr::dp_reg),
+            p_cav: v.real(vr::p_cav),
             q_pump: v.real(vr::q_pump),
             k_stop: v.real(vr::k_stop),
             d_stop: v.real(vr::d_stop),
@@ -73,6 +75,7 @@ impl NonlinearParameters {
         positive("V01", p.v01)?;
         positive("V02", p.v02)?;
         positive("dp_reg", p.dp_reg)?;
+        positive("p_cav", p.p_cav)?;
         positive("q_pump", p.q_pump)?;
         positive("k_stop", p.k_stop)?;
         non_negative("d_stop", p.d_stop)?;
