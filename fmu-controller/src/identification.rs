@@ -34,6 +34,7 @@
 
 use nalgebra::{Complex, SMatrix, SVector};
 
+use crate::pid_type::effective_opening;
 use crate::rls::{Rls, RlsSettings};
 use crate::state_variable_filter::StateVariableFilter;
 
@@ -162,8 +163,7 @@ impl ValveModel {
     /// compensation's ramp width opens the valve by u at rest, but a sign
     /// change makes the spool travel through the dead band first.
     pub fn opening(&self, overlap: f64) -> f64 {
-        let x = self.x[0];
-        x.signum() * (x.abs() - overlap).max(0.0)
+        effective_opening(self.x[0], overlap)
     }
 
     /// Advance the model over one communication step h, in which the plant

@@ -31,7 +31,9 @@ use modeldesc::{DefaultExperiment, ModelDescription};
 use crate::deformation::Deformation;
 use crate::identification::Identification;
 use crate::impact::ImpactDetector;
-use crate::pid_type::{Command, Feedback, Gains, PidType, deadband_compensation};
+use crate::pid_type::{
+    Command, Feedback, Gains, PidType, deadband_compensation, effective_opening,
+};
 use crate::settings::{Mode, Settings};
 
 /// Which control law produced the command.
@@ -266,7 +268,7 @@ impl Model for CraneController {
                     .as_mut()
                     .expect("LQG mode has a design (checked in new)");
                 let s = &self.settings;
-                let opening = lqg::effective_opening(self.u, s.u_db);
+                let opening = effective_opening(self.u, s.u_db);
                 let c = state.step(d, &s.plant, xr, [xp, ple, al], opening, u_max, h, impact);
                 if s.lqg_structure.disturbance {
                     self.deformation_hat = c.deformation;

@@ -24,7 +24,7 @@
 //! integration) — the integrator "handles saturation".
 //!
 //! "Applied" is the valve opening: the limited command after the
-//! dead-band compensation, less the dead band u_db (`effective_opening`),
+//! dead-band compensation, less the dead band u_db (`pid_type::effective_opening`),
 //! which is what the linear model's xV stands for. Fed the limited command
 //! itself, the observer sees a command inside the dead band move the spool
 //! and the piston while the real piston stands still; its correction then
@@ -317,14 +317,6 @@ impl Design {
     }
 }
 
-/// The valve opening beyond the dead band u_db that the compensated
-/// command u (`pid_type::deadband_compensation`) gives: the observer's
-/// input, the linear model's xV (12)–(21). For |u_limited| ≥
-/// DEADBAND_WIDTH it is u_limited; inside the dead band it is 0.
-pub fn effective_opening(u: f64, u_db: f64) -> f64 {
-    u.signum() * (u.abs() - u_db).max(0.0)
-}
-
 /// The LQG controller's dynamic state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Lqg {
@@ -394,7 +386,7 @@ impl Lqg {
     }
 
     /// One communication step: the observer (38) from t to t + h with the
-    /// valve opening `u_applied` (`effective_opening`) applied over the step and the measurements
+    /// valve opening `u_applied` (`pid_type::effective_opening`) applied over the step and the measurements
     /// y = (xP, pLe, aL) at t; the integrator (28) with anti-windup; then
     /// the command (34) for t + h, limited to ±u_max. `hold` stops the
     /// integrator (valve closed after an impact).

@@ -123,6 +123,14 @@ pub fn deadband_compensation(u: f64, u_db: f64) -> f64 {
     (u + u_db * (u / DEADBAND_WIDTH).clamp(-1.0, 1.0)).clamp(-1.0, 1.0)
 }
 
+/// The valve opening beyond the dead band u_db that a compensated command
+/// (or spool position) u gives: sign(u) max(|u| − u_db, 0). For the
+/// compensation of a limited command |u_l| ≥ DEADBAND_WIDTH it is u_l;
+/// inside the dead band it is 0. The linear model's xV (12)–(21).
+pub fn effective_opening(u: f64, u_db: f64) -> f64 {
+    u.signum() * (u.abs() - u_db).max(0.0)
+}
+
 impl PidType {
     /// Advances F2 and F3 to the new samples (xP, y3 = pLe or aL) over h
     /// and returns w = xr − F2 xP − F3 y3. The first call starts at rest.
