@@ -314,7 +314,9 @@ impl Identification {
         // identifier takes the command itself (the valve model's spool puts
         // Kx_hat 5.2 % high at M2 = 3e4 on the linear plant). With one
         // (u_db > 0) it takes the valve model's opening beyond the overlap,
-        // what moves the piston (the demo's final Kx_hat: +0.8 %, not +3.4 %).
+        // what moves the piston (the demo's final Kx_hat: +0.8 %, not +3.4 %;
+        // the static opening of the command without the spool's lag gives
+        // +3.3 % and -6.5 % in the nonlinear identification test).
         let ux_in = if self.overlap > 0.0 { uv } else { u };
         let ux = *self.u_x.update(ux_in);
         let x = *self.xp.update(xp);
