@@ -178,11 +178,7 @@ impl Model for CraneController {
             start_time: experiment.start_time,
             samples: 0,
             limited_since_sample: false,
-            command: Command {
-                unlimited: 0.0,
-                limited: 0.0,
-                is_limited: false,
-            },
+            command: Command::default(),
             u: 0.0,
             lqg,
             deformation,
@@ -259,7 +255,7 @@ impl Model for CraneController {
         }
         self.active = wanted;
         // A latched impact closes the valve.
-        let stop = Command::limit(0.0, u_max);
+        let stop = Command::default();
         self.command = match self.active {
             _ if impact && self.active != Active::Lqg => stop,
             Active::Lqg => {

@@ -74,8 +74,8 @@ impl Gains {
     }
 }
 
-/// The command of one step.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The command of one step (the default: 0, not limited).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Command {
     /// The command before the limit.
     pub unlimited: f64,
