@@ -64,7 +64,7 @@ def run(out_dir) -> str:
         k0 = np.argmax(q["plant.f_contact"] > 0)
         found = q["controller.impact"].any()
         kd = np.argmax(q["controller.impact"] > 0)
-        how = "contact force > 1 kN" if extra else "aL_hp alone"
+        how = f"contact force > {FORCE_THRESHOLD / 1e3:.0f} kN" if extra else "aL_hp alone"
         lines.append(f"Soft default obstacle, {how}: " + (
             f"detected {1e3 * (q['time'][kd] - q['time'][k0]):.0f} ms after contact" if found else
             f"not detected (max |aL_hp| after contact {abs(q['controller.aL_hp'][k0:]).max():.2f} m/s2 < 2.0)"))
