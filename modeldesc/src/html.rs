@@ -2,6 +2,7 @@
 //! (from the variable table) and the equations (the model's own fragment).
 
 use crate::description::ModelDescription;
+use crate::package::Platform;
 use crate::variable::{Causality, Kind};
 use crate::xml::xs_double;
 
@@ -12,8 +13,9 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// The whole documentation page.
-pub fn documentation(md: &ModelDescription) -> String {
+/// The whole documentation page, for an `.fmu` with binaries for `platforms`.
+pub fn documentation(md: &ModelDescription, platforms: &[Platform]) -> String {
+    let platforms: Vec<&str> = platforms.iter().map(|p| p.folder()).collect();
     let mut rows = String::new();
     for v in &md.variables {
         let kind = match v.kind {
@@ -54,10 +56,11 @@ pub fn documentation(md: &ModelDescription) -> String {
          <h1>{id}</h1>\n<p>{desc}</p>\n{doc}\n<h2>Variables</h2>\n\
          <table>\n<tr><th>name</th><th>value reference</th><th>causality</th><th>type</th>\
          <th>unit</th><th>start</th><th>range</th><th>description</th></tr>\n{rows}</table>\n\
-         <p>GUID <code>{guid}</code>. FMI 2.0 co-simulation, binary for linux64.</p>\n</body>\n</html>\n",
+         <p>GUID <code>{guid}</code>. FMI 2.0 co-simulation, binaries for {platforms}.</p>\n</body>\n</html>\n",
         id = md.model_identifier,
         desc = escape(md.description),
         doc = md.documentation,
+        platforms = platforms.join(", "),
         guid = md.guid(),
     )
 }

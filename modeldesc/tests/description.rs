@@ -1,7 +1,7 @@
 //! The model description's XML, structure, GUID and package, on a small
 //! description with every kind of variable.
 
-use modeldesc::package::fmu_bytes;
+use modeldesc::package::{Platform, fmu_bytes};
 use modeldesc::{Causality, DefaultExperiment, ModelDescription, Variable as V};
 
 const MODES: &[(&str, &str)] = &[("slow", "the slow one"), ("fast", "the fast one")];
@@ -96,16 +96,24 @@ fn problems_are_found() {
 #[test]
 fn the_package_is_reproducible_and_complete() {
     let md = description();
-    let a = fmu_bytes(&md, b"\x7fELF binary").unwrap();
-    let b = fmu_bytes(&md, b"\x7fELF binary").unwrap();
+    let binaries: [(Platform, &[u8]); 2] = [
+        (Platform::Win64, b"MZ binary"),
+        (Platform::Linux64, b"\x7fELF binary"),
+    ];
+    let a = fmu_bytes(&md, &binaries).unwrap();
+    let b = fmu_bytes(&md, &binaries).unwrap();
     assert_eq!(a, b, "same input, same bytes");
     let text = String::from_utf8_lossy(&a);
     for name in [
         "modelDescription.xml",
         "binaries/linux64/Probe.so",
+        "binaries/win64/Probe.dll",
         "documentation/index.html",
     ] {
         assert!(text.contains(name), "{name} missing");
     }
-    assert_ne!(a, fmu_bytes(&md, b"\x7fELF other").unwrap());
+    let other: [(Platform, &[u8]); 1] = [(Platform::Linux64, b"\x7fELF other")];
+    assert_ne!(a, fmu_bytes(&md, &other).unwrap());
+    let page = modeldesc::html::documentation(&md, &[Platform::Linux64, Platform::Win64]);
+    assert!(page.contains("binaries for linux64, win64"), "{page}");
 }

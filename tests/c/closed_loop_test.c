@@ -1,13 +1,20 @@
 /* CranePlant and CraneController in one C process, as an FMI importer loads
- * them: each shared library opened with dlopen(RTLD_LOCAL), its 34 functions
- * looked up with dlsym into a table of the standard's function types, the
- * value references named by the two generated headers. A closed loop under
- * proportional control (Jacobi order, h = 1 ms) must bring the piston to the
- * reference: P control of the integrating plant Kx/s (23) leaves no steady
- * error and, with the pole at KP Kx = 1.2 rad/s far below the resonance,
- * no overshoot.
+ * them: each shared library opened with dlopen(RTLD_LOCAL) on Linux or
+ * LoadLibrary on Windows, its 34 functions looked up with dlsym or
+ * GetProcAddress into a table of the standard's function types, the value
+ * references named by the two generated headers.
  *
- *   closed_loop_test PLANT.so PLANT_GUID CONTROLLER.so CONTROLLER_GUID
+ * 1. A closed loop under proportional control (Jacobi order, h = 1 ms) must
+ *    bring the piston to the reference: P control of the integrating plant
+ *    Kx/s (23) leaves no steady error and, with the pole at KP Kx = 1.2 rad/s
+ *    far below the resonance, no overshoot.
+ * 2. The report's experiment in short: the nonlinear plant with seeded sensor
+ *    noise under the adaptive controller, reference steps, 30 s.
+ * The final figures of both are printed as "figure NAME HEXFLOAT DECIMAL
+ * SCALE" lines, so that the runs of the Linux and the Windows binaries can be
+ * compared (tests/c/compare_figures.py).
+ *
+ *   closed_loop_test PLANT_LIBRARY PLANT_GUID CONTROLLER_LIBRARY CONTROLLER_GUID
  *
  * Exits 0 when every check passed. */
 
@@ -16,16 +23,41 @@
 #include "fmi2Functions.h"
 #include "fmi2_test.h"
 
-#include <dlfcn.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+
+/* Stores the function NAME of LIB in *SLOT (a function pointer); 0 if absent.
+ * The pointer is copied bytewise: ISO C has no cast between object and
+ * function pointers. */
+#ifdef _WIN32
+#include <windows.h>
+typedef HMODULE Library;
+#define OPEN_LIBRARY(path) LoadLibraryA(path)
+#define CLOSE_LIBRARY(lib) FreeLibrary(lib)
+static int symbol(Library lib, const char *name, void *slot) {
+    FARPROC f = GetProcAddress(lib, name);
+    memcpy(slot, &f, sizeof f);
+    return f != NULL;
+}
+#else
+#include <dlfcn.h>
+typedef void *Library;
+#define OPEN_LIBRARY(path) dlopen(path, RTLD_NOW | RTLD_LOCAL)
+#define CLOSE_LIBRARY(lib) dlclose(lib)
+static int symbol(Library lib, const char *name, void *slot) {
+    void *f = dlsym(lib, name);
+    memcpy(slot, &f, sizeof f);
+    return f != NULL;
+}
+#endif
 
 typedef struct {
 #define FIELD(name) name##TYPE *name;
     FMI2_FUNCTIONS(FIELD)
-    void *library;
+    Library library;
 } Api;
 
 static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
@@ -42,15 +74,13 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
 /* Open one FMU library and resolve every function; exits on failure. */
 static Api load(const char *path) {
     Api api;
-    api.library = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    api.library = OPEN_LIBRARY(path);
     if (!api.library) {
-        fprintf(stderr, "dlopen %s: %s\n", path, dlerror());
+        fprintf(stderr, "cannot load %s\n", path);
         exit(1);
     }
-    /* POSIX's way to store a dlsym result in a function pointer. */
 #define RESOLVE(name)                                                   \
-    *(void **)(&api.name) = dlsym(api.library, #name);                  \
-    if (!api.name) {                                                    \
+    if (!symbol(api.library, #name, &api.name)) {                       \
         fprintf(stderr, "%s has no %s\n", path, #name);                \
         exit(1);                                                        \
     }
@@ -67,68 +97,139 @@ static fmi2Component start(const Api *api, const char *name, const char *guid,
     return c;
 }
 
+/* The loop of both FMUs (Jacobi order: all outputs at t, then all inputs,
+ * then both steps) for n steps of h from t0, the reference xr(t). */
+typedef double (*Reference)(double t);
+
+static void run_loop(const Api *pa, fmi2Component plant, const Api *ca, fmi2Component ctrl,
+                     Reference xr, double h, int n, double *xp_max) {
+    const fmi2ValueReference measured[3] = {CranePlant_vr_xp, CranePlant_vr_pLe, CranePlant_vr_aL};
+    const fmi2ValueReference inputs[4] = {CraneController_vr_xr, CraneController_vr_xp,
+                                          CraneController_vr_pLe, CraneController_vr_aL};
+    const fmi2ValueReference command = CraneController_vr_u, valve = CranePlant_vr_u;
+    double t = 0.0, y[3], u, x[4];
+    int k;
+    for (k = 0; k < n; k++) {
+        CHECK(pa->fmi2GetReal(plant, measured, 3, y) == fmi2OK);
+        CHECK(ca->fmi2GetReal(ctrl, &command, 1, &u) == fmi2OK);
+        x[0] = xr(t);
+        x[1] = y[0];
+        x[2] = y[1];
+        x[3] = y[2];
+        CHECK(ca->fmi2SetReal(ctrl, inputs, 4, x) == fmi2OK);
+        CHECK(pa->fmi2SetReal(plant, &valve, 1, &u) == fmi2OK);
+        CHECK(pa->fmi2DoStep(plant, t, h, fmi2True) == fmi2OK);
+        CHECK(ca->fmi2DoStep(ctrl, t, h, fmi2True) == fmi2OK);
+        t = (k + 1) * h;
+        if (y[0] > *xp_max) *xp_max = y[0];
+    }
+}
+
+static void finish(const Api *api, fmi2Component c) {
+    CHECK(api->fmi2Terminate(c) == fmi2OK);
+    api->fmi2FreeInstance(c);
+}
+
+/* A figure for the cross-platform comparison: exact (hex float), readable,
+ * and the scale of the variable, against which a difference is judged. */
+static void figure(const char *name, double v, double scale) {
+    printf("figure %s %a %.17g %g\n", name, v, v, scale);
+}
+
+static double constant_reference(double t) {
+    (void)t;
+    return 0.5;
+}
+
+/* The report's reference steps between 0.3 and 0.5 m, every 10 s from 0.4 m. */
+static double stepped_reference(double t) {
+    static const double level[] = {0.4, 0.5, 0.3, 0.5, 0.3, 0.5, 0.3};
+    return level[(int)(t / 10.0) % 7];
+}
+
+/* 1: P control of the linear plant. */
+static void proportional(const Api *pa, const char *plant_guid, const Api *ca, const char *ctrl_guid,
+                         const fmi2CallbackFunctions *cb) {
+    const fmi2ValueReference mode = CraneController_vr_mode, out = CranePlant_vr_xp;
+    const fmi2Integer proportional_mode = 1;
+    fmi2Component plant = start(pa, "plant", plant_guid, cb), ctrl = start(ca, "controller", ctrl_guid, cb);
+    double xp_max = 0.0, xp;
+    CHECK(ca->fmi2SetInteger(ctrl, &mode, 1, &proportional_mode) == fmi2OK);
+    CHECK(pa->fmi2EnterInitializationMode(plant) == fmi2OK);
+    CHECK(ca->fmi2EnterInitializationMode(ctrl) == fmi2OK);
+    CHECK(pa->fmi2ExitInitializationMode(plant) == fmi2OK);
+    CHECK(ca->fmi2ExitInitializationMode(ctrl) == fmi2OK);
+    run_loop(pa, plant, ca, ctrl, constant_reference, 1e-3, 10000, &xp_max); /* 10 s */
+    CHECK(pa->fmi2GetReal(plant, &out, 1, &xp) == fmi2OK);
+    printf("  P control from 0.4 m to xr = 0.5 m: xp(10 s) = %.6f m, max %.6f m\n", xp, xp_max);
+    CHECK(fabs(xp - 0.5) < 1e-4); /* no steady error (integrating plant) */
+    CHECK(xp_max < 0.5 + 1e-4);   /* no overshoot */
+    figure("proportional.xp", xp, 1.0);
+    finish(pa, plant);
+    finish(ca, ctrl);
+}
+
+/* 2: adaptive control of the nonlinear plant with sensor noise. */
+static void adaptive(const Api *pa, const char *plant_guid, const Api *ca, const char *ctrl_guid,
+                     const fmi2CallbackFunctions *cb) {
+    const fmi2ValueReference model = CranePlant_vr_model, seed = CranePlant_vr_seed;
+    const fmi2ValueReference sigma[3] = {CranePlant_vr_sigma_xp, CranePlant_vr_sigma_pLe,
+                                         CranePlant_vr_sigma_aL};
+    const fmi2ValueReference dead_band[3] = {CraneController_vr_u_db, CraneController_vr_u_id,
+                                             CraneController_vr_t_id_hold};
+    const fmi2ValueReference plant_out[3] = {CranePlant_vr_xp, CranePlant_vr_pLe, CranePlant_vr_aL};
+    const fmi2ValueReference ctrl_out[4] = {CraneController_vr_u, CraneController_vr_Kx_hat,
+                                            CraneController_vr_w0_hat, CraneController_vr_Kp1_hat};
+    const fmi2Integer nonlinear = 2, seed_value = 7;
+    const fmi2Real noise[3] = {1e-5, 1e4, 1e-2}, db[3] = {0.05, 0.3, 1.0};
+    fmi2Component plant = start(pa, "plant", plant_guid, cb), ctrl = start(ca, "controller", ctrl_guid, cb);
+    double xp_max = 0.0, y[3], c[4];
+    CHECK(pa->fmi2SetInteger(plant, &model, 1, &nonlinear) == fmi2OK);
+    CHECK(pa->fmi2SetInteger(plant, &seed, 1, &seed_value) == fmi2OK);
+    CHECK(pa->fmi2SetReal(plant, sigma, 3, noise) == fmi2OK);
+    CHECK(ca->fmi2SetReal(ctrl, dead_band, 3, db) == fmi2OK);
+    CHECK(pa->fmi2EnterInitializationMode(plant) == fmi2OK);
+    CHECK(ca->fmi2EnterInitializationMode(ctrl) == fmi2OK);
+    CHECK(pa->fmi2ExitInitializationMode(plant) == fmi2OK);
+    CHECK(ca->fmi2ExitInitializationMode(ctrl) == fmi2OK);
+    run_loop(pa, plant, ca, ctrl, stepped_reference, 1e-3, 30000, &xp_max); /* 30 s */
+    CHECK(pa->fmi2GetReal(plant, plant_out, 3, y) == fmi2OK);
+    CHECK(ca->fmi2GetReal(ctrl, ctrl_out, 4, c) == fmi2OK);
+    printf("  adaptive, nonlinear plant with noise, 30 s: xp = %.6f m (xr = %.1f m), w0_hat = %.3f rad/s\n",
+           y[0], stepped_reference(29.0), c[2]);
+    CHECK(fabs(y[0] - stepped_reference(29.0)) < 2e-3); /* settled on the last step (at 20 s) */
+    CHECK(c[2] > 15.0 && c[2] < 25.0);
+    /* Scales: the stroke, the supply pressure, 1 m/s², the valve's range,
+     * and the identified parameters' true values (Kx, w0, Kp1). */
+    figure("adaptive.xp", y[0], 1.0);
+    figure("adaptive.pLe", y[1], 25e6);
+    figure("adaptive.aL", y[2], 1.0);
+    figure("adaptive.u", c[0], 1.0);
+    figure("adaptive.Kx_hat", c[1], 0.16);
+    figure("adaptive.w0_hat", c[2], 20.0);
+    figure("adaptive.Kp1_hat", c[3], 7e5);
+    finish(pa, plant);
+    finish(ca, ctrl);
+}
+
 int main(int argc, char **argv) {
     const fmi2CallbackFunctions cb = {logger, NULL, NULL, NULL, NULL};
-    const double h = 1e-3, xr = 0.5;
     Api plant_api, ctrl_api;
-    fmi2Component plant, ctrl;
-    double t = 0.0, xp_max = 0.0, y[3] = {0}, u = 0.0;
-    int k, one_wrong_guid;
 
     if (argc != 5) {
-        fprintf(stderr, "usage: %s PLANT.so PLANT_GUID CONTROLLER.so CONTROLLER_GUID\n", argv[0]);
+        fprintf(stderr, "usage: %s PLANT_LIBRARY PLANT_GUID CONTROLLER_LIBRARY CONTROLLER_GUID\n", argv[0]);
         return 2;
     }
     plant_api = load(argv[1]);
     ctrl_api = load(argv[3]);
     /* Each library answers for its own model only: RTLD_LOCAL keeps them apart. */
-    one_wrong_guid = plant_api.fmi2Instantiate("x", fmi2CoSimulation, argv[4], "", &cb, fmi2False, fmi2False) == NULL;
-    CHECK(one_wrong_guid);
+    CHECK(plant_api.fmi2Instantiate("x", fmi2CoSimulation, argv[4], "", &cb, fmi2False, fmi2False) == NULL);
 
-    plant = start(&plant_api, "plant", argv[2], &cb);
-    ctrl = start(&ctrl_api, "controller", argv[4], &cb);
-    {
-        const fmi2ValueReference mode = CraneController_vr_mode;
-        const fmi2Integer proportional = 1;
-        CHECK(ctrl_api.fmi2SetInteger(ctrl, &mode, 1, &proportional) == fmi2OK);
-    }
-    CHECK(plant_api.fmi2EnterInitializationMode(plant) == fmi2OK);
-    CHECK(ctrl_api.fmi2EnterInitializationMode(ctrl) == fmi2OK);
-    CHECK(plant_api.fmi2ExitInitializationMode(plant) == fmi2OK);
-    CHECK(ctrl_api.fmi2ExitInitializationMode(ctrl) == fmi2OK);
+    proportional(&plant_api, argv[2], &ctrl_api, argv[4], &cb);
+    adaptive(&plant_api, argv[2], &ctrl_api, argv[4], &cb);
 
-    {
-        const fmi2ValueReference measured[3] = {CranePlant_vr_xp, CranePlant_vr_pLe, CranePlant_vr_aL};
-        const fmi2ValueReference inputs[4] = {CraneController_vr_xr, CraneController_vr_xp,
-                                              CraneController_vr_pLe, CraneController_vr_aL};
-        const fmi2ValueReference command = CraneController_vr_u, valve = CranePlant_vr_u;
-        for (k = 0; k < 10000; k++) { /* 10 s, Jacobi order */
-            double x[4];
-            CHECK(plant_api.fmi2GetReal(plant, measured, 3, y) == fmi2OK);
-            CHECK(ctrl_api.fmi2GetReal(ctrl, &command, 1, &u) == fmi2OK);
-            x[0] = xr;
-            x[1] = y[0];
-            x[2] = y[1];
-            x[3] = y[2];
-            CHECK(ctrl_api.fmi2SetReal(ctrl, inputs, 4, x) == fmi2OK);
-            CHECK(plant_api.fmi2SetReal(plant, &valve, 1, &u) == fmi2OK);
-            CHECK(plant_api.fmi2DoStep(plant, t, h, fmi2True) == fmi2OK);
-            CHECK(ctrl_api.fmi2DoStep(ctrl, t, h, fmi2True) == fmi2OK);
-            t += h;
-            if (y[0] > xp_max) xp_max = y[0];
-        }
-        CHECK(plant_api.fmi2GetReal(plant, measured, 1, y) == fmi2OK);
-    }
-    printf("  P control from 0.4 m to xr = %.1f m: xp(10 s) = %.6f m, max %.6f m\n", xr, y[0], xp_max);
-    CHECK(fabs(y[0] - xr) < 1e-4);   /* no steady error (integrating plant) */
-    CHECK(xp_max < xr + 1e-4);       /* no overshoot */
-
-    CHECK(plant_api.fmi2Terminate(plant) == fmi2OK);
-    CHECK(ctrl_api.fmi2Terminate(ctrl) == fmi2OK);
-    plant_api.fmi2FreeInstance(plant);
-    ctrl_api.fmi2FreeInstance(ctrl);
-    dlclose(plant_api.library);
-    dlclose(ctrl_api.library);
+    CLOSE_LIBRARY(plant_api.library);
+    CLOSE_LIBRARY(ctrl_api.library);
     printf("  %d checks, %d failed\n", checks, failures);
     return failures == 0 ? 0 : 1;
 }

@@ -1,4 +1,4 @@
-//! Writes CranePlant.fmu: `package-crane-plant --lib target/release/libfmu_plant.so --out target/fmu`.
+//! Writes CranePlant.fmu: `package-crane-plant --lib linux64=libfmu_plant.so [--lib win64=fmu_plant.dll] --out target/fmu`.
 
 fn main() {
     fmi2::package::package_main::<fmu_plant::CranePlant>();

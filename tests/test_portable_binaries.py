@@ -1,0 +1,71 @@
+"""The binaries inside each .fmu: one for linux64 that loads on glibc 2.17
+and later, one for win64 that needs nothing but Windows' own DLLs, and an
+fmpy that sees both platforms. (That each binary runs is tested by
+tests/c/run: the .so under valgrind, the .dll under Wine.)"""
+import re
+import subprocess
+import zipfile
+
+import pytest
+from fmpy import supported_platforms
+
+from conftest import FMI_FMUS
+
+OLDEST_GLIBC = (2, 17)
+
+# DLLs that are part of every Windows 10/11 installation. Anything else (the
+# MinGW runtime's libgcc_s_seh-1.dll, libwinpthread-1.dll, ...) would have to
+# be shipped beside the FMU's DLL.
+WINDOWS_SYSTEM_DLLS = {
+    "kernel32.dll",
+    "ntdll.dll",
+    "msvcrt.dll",
+    "advapi32.dll",
+    "userenv.dll",
+    "ws2_32.dll",
+    "bcrypt.dll",
+    "bcryptprimitives.dll",
+    "api-ms-win-core-synch-l1-2-0.dll",
+}
+
+
+def _binary(case, tmp_path, platform, ext):
+    name = f"binaries/{platform}/{case.id}.{ext}"
+    with zipfile.ZipFile(case.path) as z:
+        assert name in z.namelist(), f"{case.path.name} has no {name}"
+        return z.extract(name, tmp_path)
+
+
+def _objdump(*args):
+    return subprocess.run(["objdump", *args], check=True, capture_output=True, text=True).stdout
+
+
+@pytest.mark.parametrize("case", FMI_FMUS, ids=lambda c: c.id)
+def test_fmpy_lists_both_platforms(case):
+    assert set(supported_platforms(str(case.path))) >= {"linux64", "win64"}
+
+
+@pytest.mark.parametrize("case", FMI_FMUS, ids=lambda c: c.id)
+def test_linux64_needs_at_most_glibc_2_17(case, tmp_path):
+    so = _binary(case, tmp_path, "linux64", "so")
+    versions = {
+        tuple(int(p) for p in v.split("."))
+        for v in re.findall(r"GLIBC_([0-9.]+)\b", _objdump("-T", so))
+    }
+    assert versions, "no versioned glibc symbols found: not a glibc binary?"
+    newest = max(versions)
+    print(f"{case.id}: newest glibc symbol version {'.'.join(map(str, newest))}")
+    assert newest <= OLDEST_GLIBC, f"needs GLIBC_{'.'.join(map(str, newest))}"
+
+
+@pytest.mark.parametrize("case", FMI_FMUS, ids=lambda c: c.id)
+def test_win64_needs_only_windows_system_dlls(case, tmp_path):
+    dll = _binary(case, tmp_path, "win64", "dll")
+    dump = _objdump("-p", dll)
+    assert "pei-x86-64" in _objdump("-f", dll), "not an x86-64 Windows DLL"
+    imports = {m.lower() for m in re.findall(r"DLL Name: (\S+)", dump)}
+    print(f"{case.id}.dll imports {sorted(imports)}")
+    assert "kernel32.dll" in imports
+    assert imports <= WINDOWS_SYSTEM_DLLS, f"not part of Windows: {imports - WINDOWS_SYSTEM_DLLS}"
+    exported = set(re.findall(r"\]\s+(fmi2\w+)", dump))
+    assert len(exported) == 34, sorted(exported)
