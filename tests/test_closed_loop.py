@@ -238,7 +238,7 @@ def test_adaptive_estimates_on_the_nonlinear_plant():
 @pytest.mark.parametrize("z0e", [0.3, 0.5])
 def test_load_change_is_followed(z0e):
     """M2 doubles at t = 20 s; ω0_hat reaches the new resonance (the
-    eigenvalue pair of the oracle's A) within 5 % within 15 s (MODEL.md §4).
+    eigenvalue pair of the oracle's A) within 5 % within 15 s (docs/model.md §6).
     Without the identifiers' valve model (wv_id = 0) the second-order fit of
     (24) absorbs the valve's lag and ω0_hat settled ~6 % high at z0e = 0.5;
     with it -1.3 % (z0e 0.5), -0.4 % (0.3)."""

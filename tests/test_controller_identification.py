@@ -1,6 +1,6 @@
 """CraneController's identification against the truth of the numpy oracle
 (python/crane/linear_model.py), the RLS invariants seen through the FMU, and
-the gain outputs against the formulas of MODEL.md §2.2."""
+the gain outputs against the formulas of docs/model.md §5."""
 import numpy as np
 import pytest
 

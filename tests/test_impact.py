@@ -22,7 +22,7 @@ RECORD = ["controller.impact", "controller.u", "controller.aL_hp", "controller.f
 
 def closed_valve_prediction(r, k, t_end):
     """Max |vP| over [t_k, t_end] predicted by the nonlinear oracle
-    (python/crane/nonlinear_model.py, written from MODEL.md 1.5) from the
+    (python/crane/nonlinear_model.py, written from docs/model.md 3) from the
     plant's state at sample k with the valve command 0: the spool settled
     (vV from the recorded xV), only the leakage Kc/2 per land flows, and the
     pressures drift back toward carrying the whole load while the contact
@@ -83,8 +83,8 @@ def test_impact_is_detected_the_valve_closed_and_the_force_estimated(mode):
     # remains is the creep of the valve's leakage (Kc/2 per land) restoring
     # the pressure that carries the load, on the time scale of the oracle's
     # slow poles (~ -1.8 and -4.9 rad/s). The spec's |vP| < 1 mm/s within
-    # 0.3 s is beyond a closed valve on this plant (see the report of
-    # issue 5); asserted: the measured speed against the oracle's
+    # 0.3 s is beyond a closed valve on this plant (docs/findings.md,
+    # Known limitations); asserted: the measured speed against the oracle's
     # prediction from the plant's state at +0.3 s, and below 1 mm/s from
     # +0.6 s.
     vp = np.abs(r["plant.vp"])

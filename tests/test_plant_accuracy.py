@@ -1,5 +1,5 @@
 """CranePlant through co-simulation against the independent numpy oracle of
-MODEL.md §1.2 (python/crane/linear_model.py): step and sine inputs, our own
+docs/model.md §1.4 (python/crane/linear_model.py): step and sine inputs, our own
 stepping loop and fmpy's simulate_fmu."""
 import dataclasses
 

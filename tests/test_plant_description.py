@@ -1,5 +1,5 @@
 """What the FMUs say about themselves: validation, the fmpy CLI, the model
-description of CranePlant against MODEL.md §1.4 and DESIGN.md, and loading."""
+description of CranePlant against docs/model.md §2 and the README's variable overview, and loading."""
 import re
 import subprocess
 import sys
@@ -9,7 +9,7 @@ from fmpy.validation import validate_fmu
 
 from conftest import FMI_FMUS
 
-# DESIGN.md "Variable interface" and MODEL.md §1.2/§1.4: name -> unit.
+# The README's "CranePlant" variables and docs/model.md §1.4/§2: name -> unit.
 PLANT_UNITS = {
     "f": "N",
     "xp": "m",
@@ -22,7 +22,7 @@ PLANT_UNITS = {
     "p2": "Pa",
 }
 
-# MODEL.md §1.4, the default parameter set (SI), and the unit of each.
+# docs/model.md §2, the default parameter set (SI), and the unit of each.
 PLANT_PARAMETERS = {
     "A1": (1.2272e-2, "m2"),
     "A2": (8.4234e-3, "m2"),
@@ -77,7 +77,7 @@ def test_plant_model_description_matches_model_md(plant):
         assert v[name].causality == "parameter", name
         assert float(v[name].start) == pytest.approx(start, rel=1e-12), name
         assert (v[name].unit or "1") == unit, name
-    # only M2 is tunable (load changes, MODEL.md §1.4); the others are fixed
+    # only M2 is tunable (load changes, docs/model.md §2.2); the others are fixed
     assert v["M2"].variability == "tunable"
     for name in set(PLANT_PARAMETERS) - {"M2"}:
         assert v[name].variability == "fixed", name
@@ -86,7 +86,7 @@ def test_plant_model_description_matches_model_md(plant):
         assert v[name].causality == "input" and float(v[name].start) == 0.0
     for name, unit in PLANT_UNITS.items():
         assert v[name].unit == unit, name
-    # displayUnits a person reads (DESIGN.md: MPa for pressures, mm for lengths)
+    # displayUnits a person reads (MPa for pressures, mm for lengths)
     assert v["pLe"].displayUnit == "MPa" and v["xp"].displayUnit == "mm"
     # every output is listed in ModelStructure/Outputs
     listed = {u.variable.name for u in md.outputs}

@@ -1,5 +1,5 @@
 """CranePlant in the frequency domain: the Bode table and the load-dependent
-resonance of MODEL.md §1.4 from co-simulated sines and impulses, and M2 as a
+resonance of docs/model.md §2.2 from co-simulated sines and impulses, and M2 as a
 tunable parameter during a run."""
 import dataclasses
 
@@ -9,7 +9,7 @@ import pytest
 from conftest import plant_cosimulate, rel_err
 from crane import linear_model as lm
 
-# MODEL.md §1.4, "Bode values of the linear model": omega -> (|G|, phase deg)
+# docs/model.md §2.3, "Bode values of the linear model": omega -> (|G|, phase deg)
 # for u->xP, u->pLe (Pa), u->aL (m/s2). The spec, as written there.
 BODE_TABLE = {
     1.0: ((0.156, -90.8), (7.68e5, 84.5), (0.156, 89.2)),
@@ -18,7 +18,7 @@ BODE_TABLE = {
     30.0: ((4.67e-4, -143.0), (2.06e7, -103.0), (4.21, -103.0)),
     100.0: ((5.61e-4, 175.0), (2.50e6, -172.0), (0.520, -173.0)),
 }
-# MODEL.md §1.4: "ω0 moves with the load".
+# docs/model.md §2.2: the resonance moves with the load.
 RESONANCE_TABLE = {2.0e4: 35.6, 3.0e4: 29.1, 6.0e4: 20.6, 1.2e5: 14.5, 2.4e5: 10.3}
 
 SIGNALS = ("xP", "pLe", "aL")
@@ -72,7 +72,7 @@ def test_bode_from_cosimulated_sines(plant, w):
     G = G_sampled / (np.sinc(w * h / 2 / np.pi) * np.exp(-0.5j * w * h))
     G_oracle = lm.frequency_response(w)[0]
     assert np.max(np.abs(G / G_oracle - 1)) < 1e-4, (G, G_oracle)
-    # 3. MODEL.md's table: 1 % in magnitude, 1.5 degrees in phase
+    # 3. docs/model.md's table: 1 % in magnitude, 1.5 degrees in phase
     for i, name in enumerate(SIGNALS):
         mag, ph = BODE_TABLE[w][i]
         dm = abs(G[i]) / mag - 1

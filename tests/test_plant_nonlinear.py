@@ -1,4 +1,4 @@
-"""The nonlinear variant of CranePlant (model = nonlinear, MODEL.md §1.5):
+"""The nonlinear variant of CranePlant (model = nonlinear, docs/model.md §3):
 accuracy against an independent Radau solution, small-signal agreement with
 the linear variant, end stops, dead band, pump saturation, obstacle contact,
 sensor noise, bad parameters, FMU state, fmpy and libcosim.
@@ -210,7 +210,7 @@ def test_pump_saturation_limits_the_piston_speed(plant):
     h, n, q_pump = 1e-3, 2000, 0.8e-3
     ys, _ = run(plant, np.ones(n), np.zeros(n), h, {"q_pump": q_pump}, outputs=("vp", "p1"))
     vp, p1 = ys[-1]
-    # Pump flow plus the spool's leakage into chamber 1 fills it (MODEL.md §1.5).
+    # Pump flow plus the spool's leakage into chamber 1 fills it (docs/model.md §3.2).
     leak = 0.5 * 2e-11 * (25e6 - 2 * p1)
     assert abs(vp - (q_pump + leak) / A1) < 5e-3 * vp  # still settling at 2 s
     # q_pump / A1, raised by the (large, Kc = 2e-11) spool leakage.

@@ -1,5 +1,5 @@
 //! The physics of the flexible hydraulic crane written once, for every model
-//! crate that needs it: the physical parameters (MODEL.md §1.4), the chamber
+//! crate that needs it: the physical parameters (docs/model.md §2), the chamber
 //! capacitances (6), the linear state space of report §2.2, eqs. (12)–(21),
 //! and the variable-table rows of the parameters.
 //!

@@ -1,6 +1,6 @@
-//! The physical parameters of the crane (MODEL.md §1.4), SI units.
+//! The physical parameters of the crane (docs/model.md §2), SI units.
 
-/// The 13 physical parameters of MODEL.md §1.4, SI units; the names are the
+/// The 13 physical parameters of docs/model.md §2, SI units; the names are the
 /// variables' (A1 → `a1`, …).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Physical {
@@ -84,7 +84,7 @@ impl PhysicalVrs {
 }
 
 impl Physical {
-    /// The defaults of MODEL.md §1.4 (the start values of the variables).
+    /// The defaults of docs/model.md §2 (the start values of the variables).
     pub const DEFAULT: Physical = Physical {
         a1: 1.2272e-2,
         a2: 8.4234e-3,

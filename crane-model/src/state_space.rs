@@ -54,7 +54,7 @@ mod tests {
 
     #[test]
     fn eigenvalues_match_model_md() {
-        // MODEL.md §1.4: ω0 ≈ 20.55 rad/s, ζ0 ≈ 0.069, a real pole at −5.18.
+        // docs/model.md §2.2: ω0 ≈ 20.55 rad/s, ζ0 ≈ 0.069, a real pole at −5.18.
         let ss = StateSpace::new(&Physical::DEFAULT);
         let ev = ss.a.complex_eigenvalues();
         let has = |w: f64, z: f64| {

@@ -14,7 +14,7 @@ pub enum LoadMass {
     Fixed,
 }
 
-/// The rows of A1 … zv (MODEL.md §1.4) at the value references `vrs`,
+/// The rows of A1 … zv (docs/model.md §2) at the value references `vrs`,
 /// starting at `Physical::DEFAULT`.
 pub fn parameter_variables(vrs: &PhysicalVrs, m2: LoadMass) -> Vec<V> {
     let d = Physical::DEFAULT;

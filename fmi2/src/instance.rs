@@ -30,7 +30,7 @@ impl Failure {
 
 pub type CallResult = Result<Status, Failure>;
 
-/// Relative tolerance on the communication point (DESIGN: ~1e-9).
+/// Relative tolerance on the communication point (~1e-9; README, "FMI behaviour").
 const TIME_TOLERANCE: f64 = 1e-9;
 
 /// The object-safe face of an instance that the C boundary calls.

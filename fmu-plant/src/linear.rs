@@ -105,7 +105,7 @@ mod tests {
 
     #[test]
     fn steady_velocity_is_kx() {
-        // MODEL.md §1.4: Kx = Kq (A1 + A2) / (A1² + A2² + Kc Bp); reach it after 5 s of u = 1.
+        // docs/model.md §1.5: Kx = Kq (A1 + A2) / (A1² + A2² + Kc Bp); reach it after 5 s of u = 1.
         let p = default_parameters();
         let kx = p.kq * (p.a1 + p.a2) / (p.a1 * p.a1 + p.a2 * p.a2 + p.kc * p.bp);
         let mut plant = LinearPlant::new(&p);

@@ -1,4 +1,4 @@
-//! The plant's parameters: the physical ones (MODEL.md §1.4, `crane_model`)
+//! The plant's parameters: the physical ones (docs/model.md §2, `crane_model`)
 //! and the initial piston position, read from the values and checked
 //! together.
 

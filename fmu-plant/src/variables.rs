@@ -80,7 +80,7 @@ pub fn variables() -> Vec<V> {
                 ("linear", "Linear 8-state model of report 2.2, exact ZOH (12)-(21)"),
                 (
                     "nonlinear",
-                    "Nonlinear plant of MODEL.md 1.5: orifice valve, dead band, end stops, obstacle",
+                    "Nonlinear plant: orifice valve (7), dead band, end stops, obstacle; docs/model.md 3",
                 ),
             ],
             1,

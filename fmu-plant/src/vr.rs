@@ -29,7 +29,7 @@ pub const p2: u32 = 17;
 /// Valve spool position, normalized (1).
 pub const xv: u32 = 18;
 
-// Parameters (MODEL.md §1.4)
+// Parameters (docs/model.md §2)
 /// Piston area, chamber 1 (m2).
 pub const A1: u32 = 50;
 /// Annulus area, chamber 2 (m2).
@@ -67,7 +67,7 @@ pub const f_stop: u32 = 20;
 /// Integer: internal integrator steps of the last doStep.
 pub const n_steps: u32 = 21;
 
-// Variant and the nonlinear variant's parameters (MODEL.md §1.5)
+// Variant and the nonlinear variant's parameters (docs/model.md §3)
 /// Enumeration: 1 = linear, 2 = nonlinear.
 pub const model: u32 = 100;
 /// Supply pressure (Pa, absolute).

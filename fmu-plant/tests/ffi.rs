@@ -1,5 +1,6 @@
 //! CranePlant through its exported `extern "C"` functions, called from Rust
-//! (DESIGN, testing layer 2): the state machine, NULL and foreign pointers,
+//! (the README's "exported C functions called from Rust" tests): the state
+//! machine, NULL and foreign pointers,
 //! value references, step arguments, FMU state, independence of instances.
 //!
 //! No logger is passed (`functions.logger = NULL`, which the library allows):

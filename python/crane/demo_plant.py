@@ -58,7 +58,7 @@ def plot_bode(path, ws_fine, G_fine, ws, G):
     fig, axes = plt.subplots(2, 3, figsize=(13, 7), sharex=True)
     names = ["u → xP [m]", "u → pLe [Pa]", "u → aL [m/s²]"]
     for j in range(3):
-        axes[0, j].loglog(ws_fine, abs(G_fine[:, j]), label="analytic (MODEL.md §1.2)")
+        axes[0, j].loglog(ws_fine, abs(G_fine[:, j]), label="analytic (report (12)-(21))")
         axes[0, j].loglog(ws, abs(G[:, j]), "o", label="co-simulated sines")
         axes[1, j].semilogx(ws_fine, np.degrees(np.unwrap(np.angle(G_fine[:, j]))))
         phase = np.degrees(np.angle(G[:, j]))

@@ -1,6 +1,6 @@
-"""An independent numpy/scipy implementation of MODEL.md §1.2 (report
+"""An independent numpy/scipy implementation of docs/model.md §1.4 (report
 §2.2, eqs. (12)-(21)): the oracle the FMU is tested against and the
-analytic Bode diagram of the demo. Written from MODEL.md, not from the
+analytic Bode diagram of the demo. Written from docs/model.md, not from the
 Rust code.
 
 State x = (xP, vP, xL, vL, p1, p2, xV, vV); inputs (u, f);
@@ -13,7 +13,7 @@ from scipy.linalg import expm
 
 @dataclass(frozen=True)
 class Parameters:
-    """MODEL.md §1.4, SI units."""
+    """docs/model.md §2, SI units."""
     A1: float = 1.2272e-2
     A2: float = 8.4234e-3
     l: float = 0.80
@@ -121,5 +121,5 @@ def resonance(p: Parameters = Parameters()):
 
 
 def velocity_gain(p: Parameters = Parameters()):
-    """Kx = Kq (A1 + A2) / (A1^2 + A2^2 + Kc Bp) (MODEL.md §1.4)."""
+    """Kx = Kq (A1 + A2) / (A1^2 + A2^2 + Kc Bp) (docs/model.md §1.5)."""
     return p.Kq * (p.A1 + p.A2) / (p.A1**2 + p.A2**2 + p.Kc * p.Bp)

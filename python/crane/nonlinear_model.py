@@ -1,5 +1,5 @@
 """An independent Python implementation of the nonlinear CranePlant
-(MODEL.md §1.5), written from the equations of the FMU's documentation page
+(docs/model.md §3), written from the equations of the FMU's documentation page
 (fmu-plant/src/documentation.html), not from the Rust code, and solved with
 scipy's Radau at tight tolerances: the accuracy oracle of the FMU.
 
@@ -16,7 +16,7 @@ from crane.linear_model import Parameters as LinearParameters
 
 @dataclass(frozen=True)
 class Parameters(LinearParameters):
-    """MODEL.md §1.4 plus the nonlinear variant's parameters (SI units)."""
+    """docs/model.md §2 plus the nonlinear variant's parameters (SI units)."""
 
     ps: float = 25e6
     pt: float = 0.0

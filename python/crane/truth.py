@@ -1,4 +1,4 @@
-"""The true small-signal values of the nonlinear plant (MODEL.md §1.5) that
+"""The true small-signal values of the nonlinear plant (docs/model.md §3) that
 the identifiers (report §4.6) estimate: the nonlinear oracle
 (python/crane/nonlinear_model.py) linearized at rest at a piston position,
 by a numerical Jacobian of its right-hand side.

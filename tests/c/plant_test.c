@@ -1,7 +1,7 @@
 /* CranePlant from C: the generated header and the official fmi2Functions.h in
  * one translation unit (so the compiler checks every declaration against the
  * standard's), a short co-simulation checked against values computed here
- * from MODEL.md, bad inputs, and FMU state round trips.
+ * from docs/model.md, bad inputs, and FMU state round trips.
  *
  *   plant_test GUID
  *
@@ -69,7 +69,7 @@ static void logger(fmi2ComponentEnvironment env, fmi2String instanceName,
     }
 }
 
-/* The parameters this test sets, and the values MODEL.md derives from them. */
+/* The parameters this test sets, and the values docs/model.md derives from them. */
 static const double A1 = 1.2272e-2, A2 = 8.4234e-3, Bp = 5.0e3;
 static const double Kq = 2.0e-3, Kc = 3.0e-11, xp0 = 0.1;
 
@@ -120,7 +120,7 @@ static void steps(fmi2Component c, double *t, int n, double h) {
 /* After 10 s of u = 1 the transients are gone (with these parameters the
  * resonance near 20 rad/s decays as exp(-2.0 t), the real pole is at -7.8
  * rad/s; the pressures ring at MPa around a steady pLe of 76 kPa, so 10 s
- * rather than 5 for 1e-6 on pLe too): the piston moves at Kx = Kq (A1 + A2) / (A1^2 + A2^2 + Kc Bp) (MODEL.md 1.4),
+ * rather than 5 for 1e-6 on pLe too): the piston moves at Kx = Kq (A1 + A2) / (A1^2 + A2^2 + Kc Bp) (docs/model.md 1.5),
  * the spring force is zero, so (1) gives A1 p1 - A2 p2 = Bp vp, that is
  * pLe = Bp Kx / A1 (17). */
 static void test_steady_velocity(const char *guid, const fmi2CallbackFunctions *cb) {

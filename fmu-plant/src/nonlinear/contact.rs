@@ -1,4 +1,4 @@
-//! One-sided spring-damper contacts of the nonlinear plant (MODEL.md §1.5):
+//! One-sided spring-damper contacts of the nonlinear plant (docs/model.md §3.3):
 //! the cylinder's end stops at xP = 0 and xP = l, and the obstacle under the
 //! load. The damping force is limited by the spring force, as in Modelica's
 //! `Translational.Components.ElastoGap`, so the contact force is continuous,

@@ -1,4 +1,4 @@
-//! The nonlinear plant (MODEL.md §1.5): the boom cylinder of report §2.1
+//! The nonlinear plant (docs/model.md §3): the boom cylinder of report §2.1
 //! with absolute pressures, the four-edge orifice valve (7) with overlap,
 //! saturation, leakage and pump saturation, chamber volumes that change with
 //! the piston, end stops, a static load, an obstacle under the load and
@@ -40,7 +40,7 @@ pub mod ix {
 /// The constants of the right-hand side, derived from the parameters.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Dynamics {
-    /// The physical parameters (MODEL.md §1.4); Kq and Kc act through `valve`.
+    /// The physical parameters (docs/model.md §2); Kq and Kc act through `valve`.
     pub physical: Physical,
     pub v01: f64,
     pub v02: f64,
@@ -126,7 +126,7 @@ impl Dynamics {
         // (2) with the static load F0 and the obstacle.
         ds[ix::DL] = vl - vp;
         ds[ix::VL] = (-spring - f - self.f0 + fc.contact) / ph.m2;
-        // (4)(5) with volumes that change with the piston (MODEL.md §1.5);
+        // (4)(5) with volumes that change with the piston (docs/model.md §3.1);
         // the stroke is clamped so a stop's penetration cannot empty a chamber.
         let x = xp.clamp(0.0, ph.l);
         let v1 = self.v01 + ph.a1 * x;

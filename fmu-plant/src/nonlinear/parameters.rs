@@ -1,5 +1,5 @@
-//! The nonlinear variant's parameters (MODEL.md §1.5) on top of the shared
-//! ones (§1.4), read from the values and checked together.
+//! The nonlinear variant's parameters (docs/model.md §3) on top of the shared
+//! physical ones (§2), read from the values and checked together.
 
 use fmi2::Values;
 

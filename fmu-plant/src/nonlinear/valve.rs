@@ -1,4 +1,4 @@
-//! The four-edge servo valve of the nonlinear plant (MODEL.md §1.5): the
+//! The four-edge servo valve of the nonlinear plant (docs/model.md §3.2): the
 //! orifice law (7) on each metering edge P→A, B→T, P→B, A→T, regularized
 //! near Δp = 0, spool saturation and overlap (dead band), laminar spool
 //! leakage, and pump flow saturation. Its linearization at rest is (8)(9).
