@@ -14,13 +14,9 @@ from . import linear_model as lm  # noqa: E402
 from . import master  # noqa: E402
 from .closed_loop_metrics import step_metrics, step_times  # noqa: E402
 
-STOP, H = 60.0, 1e-3
-# Nonlinear plant: dead band (spool overlap 5 %) compensated in the controller;
-# identification frozen while |u| > 0.3 and 1 s after: with the valve far open
-# the plant in motion is another linear system (ζ 0.14-0.22) and, learnt
-# from, drove ω0_hat 15-19 % low and ζ0_hat +130 % by 60 s.
-NONLINEAR = {"model": 2}
-CONTROLLER = {"u_db": 0.05, "u_id": 0.3, "t_id_hold": 1.0}
+from .scenario import CONTROLLER, STOP  # noqa: E402
+from .scenario import PLANT as NONLINEAR  # noqa: E402
+from .scenario import STEP as H  # noqa: E402
 
 
 def true_values(plant_start, xp=None):
