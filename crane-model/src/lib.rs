@@ -1,7 +1,8 @@
 //! The physics of the flexible hydraulic crane written once, for every model
 //! crate that needs it: the physical parameters (MODEL.md §1.4), the chamber
 //! capacitances (6), the linear state space of report §2.2, eqs. (12)–(21),
-//! and the variable-table rows of the parameters.
+//! its exact zero-order-hold discretization, the pressure scale (MPa) the
+//! matrices are computed in, and the variable-table rows of the parameters.
 //!
 //! Pure physics: no FFI and no `fmi2` (a model crate defines the link-time
 //! hook of `fmi2::export_model!`, so one model crate cannot link another;
@@ -9,9 +10,13 @@
 //! parameters (its own `vr.rs` constants, which the C header shows).
 
 mod physical;
+mod scale;
 mod state_space;
 mod variables;
+mod zoh;
 
 pub use physical::{Physical, PhysicalVrs};
+pub use scale::Mpa;
 pub use state_space::StateSpace;
 pub use variables::{LoadMass, parameter_variables};
+pub use zoh::Zoh;

@@ -16,7 +16,8 @@ use std::hint::black_box;
 
 use crane_model::Physical;
 use fmi2::harness::{Bench, Fmu, run_benches};
-use fmu_controller::identification::{CraneModel, FilterCorners, Identification};
+use fmu_controller::control_model::ControlModel;
+use fmu_controller::identification::{FilterCorners, Identification};
 use fmu_controller::lqg::{Design, Structure, Weights};
 use fmu_controller::rls::{Rls, RlsSettings};
 use fmu_controller::{CraneController, vr};
@@ -62,7 +63,7 @@ fn main() {
     let lqg = controller(4);
     let settings = RlsSettings::REPORT;
     let corners = FilterCorners::REPORT;
-    let model = CraneModel {
+    let model = ControlModel {
         kx: 0.15,
         w0: 20.0,
         z0: 0.1,

@@ -30,9 +30,7 @@ use nalgebra::SVector;
 
 use crate::rls::{Rls, RlsSettings};
 use crate::state_variable_filter::StateVariableFilter;
-use crane_model::Physical;
-
-const MPA: f64 = 1e-6;
+use crane_model::{Mpa, Physical};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DeformationSettings {
@@ -65,7 +63,12 @@ impl Deformation {
         let t = rls.sampling_interval;
         let w2 = p.k / (p.m1 + p.m2);
         let kpx = p.k / p.a1;
-        let theta0 = SVector::<f64, 4>::new(p.b / p.m2, w2, kpx * MPA, w2 * p.bp / p.a1 * MPA);
+        let theta0 = SVector::<f64, 4>::new(
+            p.b / p.m2,
+            w2,
+            Mpa::from_pa(kpx),
+            Mpa::from_pa(w2 * p.bp / p.a1),
+        );
         Deformation {
             xp: StateVariableFilter::new(s.w_hd, s.w_ld, t),
             ple: StateVariableFilter::new(s.w_hd, s.w_ld, t),
@@ -79,11 +82,11 @@ impl Deformation {
     /// One identification sample (interval T) of xP (m) and pLe (Pa).
     pub fn identify(&mut self, xp: f64, ple: f64, frozen: bool) {
         let x = *self.xp.update(xp);
-        let p = *self.ple.update(ple * MPA);
+        let p = *self.ple.update(Mpa::from_pa(ple));
         // p̈_f = −a1 ṗ_f − a2 p_f + b0 ẍ_f + b1 ẋ_f  ((109) times its denominator).
         let phi = SVector::<f64, 4>::new(-p[1], -p[0], x[2], x[1]);
         self.rls.update(&phi, p[2], frozen);
-        let b0 = self.rls.theta[2] / MPA;
+        let b0 = Mpa::to_pa(self.rls.theta[2]);
         if b0.is_finite() && b0 > 0.0 {
             self.kpx = b0; // (114)
         }
@@ -159,15 +162,7 @@ mod tests {
         wrong.k *= 2.0;
         let mut d = Deformation::new(&s, &rls, &wrong);
         let (a, bu, _, c, _) = crate::lqg::scaled_state_space(&p);
-        let h = 1e-3;
-        let mut m = nalgebra::DMatrix::zeros(9, 9);
-        m.view_mut((0, 0), (8, 8)).copy_from(&(&a * h));
-        m.view_mut((0, 8), (8, 1)).copy_from(&(&bu * h));
-        let e = m.exp();
-        let (ad, bd) = (
-            e.view((0, 0), (8, 8)).into_owned(),
-            e.view((0, 8), (8, 1)).into_owned(),
-        );
+        let (ad, bd) = crate::lqg::tests::plant_zoh(&a, &bu, 1e-3);
         let mut x = nalgebra::DVector::zeros(8);
         let mut g = crate::care::tests::Lcg::new(3);
         let mut u = 0.0;
@@ -178,7 +173,7 @@ mod tests {
             x = &ad * &x + &bd * u;
             if k % 20 == 0 {
                 let y = &c * &x;
-                d.identify(y[0] / 100.0, y[1] / 1e-6, false);
+                d.identify(y[0] / 100.0, Mpa::to_pa(y[1]), false);
             }
         }
         let kpx = p.k / p.a1;

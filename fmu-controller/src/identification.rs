@@ -32,171 +32,14 @@
 //!   T = 0.02 s). The poles of the fit are mapped back with the exact
 //!   s = (2/T) atanh(s_w T/2) (z = e^{sT}).
 
-use nalgebra::{Complex, SMatrix, SVector};
+use nalgebra::SVector;
 
-use crate::pid_type::effective_opening;
+use crane_model::Mpa;
+
+use crate::control_model::ControlModel;
 use crate::rls::{Rls, RlsSettings};
 use crate::state_variable_filter::StateVariableFilter;
-
-/// Pressure scale of the pressure identifier: MPa.
-pub const PRESSURE_SCALE: f64 = 1e-6;
-
-/// The low-frequency model of the crane (23)(24), SI units.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CraneModel {
-    /// Velocity gain Kx (m/s per unit u).
-    pub kx: f64,
-    /// Resonance frequency ω0 (rad/s).
-    pub w0: f64,
-    /// Resonance damping ζ0.
-    pub z0: f64,
-    /// Pressure gain Kp1 (Pa·s per unit u).
-    pub kp1: f64,
-    /// Pressure gain Kp2 (Pa per unit u).
-    pub kp2: f64,
-}
-
-impl CraneModel {
-    /// θ of the pressure identifier (MPa): (a1, a2, b1, b2), for the
-    /// filters discretized at interval `t` (0: continuous, no warping).
-    pub fn pressure_theta(&self, t: f64) -> SVector<f64, 4> {
-        let a2 = self.w0 * self.w0;
-        // The resonance pair as the bilinear-domain regression sees it.
-        let (a1w, a2w) = map_poles(2.0 * self.z0 * self.w0, a2, |s| {
-            if t > 0.0 {
-                (s * (t / 2.0)).tanh() * (2.0 / t)
-            } else {
-                s
-            }
-        })
-        .unwrap_or((2.0 * self.z0 * self.w0, a2));
-        SVector::<f64, 4>::new(
-            a1w,
-            a2w,
-            a2w * self.kp1 * PRESSURE_SCALE,
-            a2w * self.kp2 * PRESSURE_SCALE,
-        )
-    }
-
-    /// The inverse mapping; `None` unless a2 > 0 (no resonance otherwise)
-    /// and the unwarped poles are finite.
-    pub fn from_pressure_theta(kx: f64, th: &SVector<f64, 4>, t: f64) -> Option<CraneModel> {
-        let (a1, a2, b1, b2) = (th[0], th[1], th[2], th[3]);
-        if a2.is_nan() || a2 <= 0.0 {
-            return None;
-        }
-        let (a1c, a2c) = if t > 0.0 {
-            map_poles(a1, a2, |s| (s * (t / 2.0)).atanh() * (2.0 / t))?
-        } else {
-            (a1, a2)
-        };
-        if a2c.is_nan() || a2c <= 0.0 {
-            return None;
-        }
-        let w0 = a2c.sqrt();
-        Some(CraneModel {
-            kx,
-            w0,
-            z0: a1c / (2.0 * w0),
-            // b1/a2, b2/a2 are the model's low-frequency gains, which the
-            // warping leaves unchanged (s_w → s as ωT → 0).
-            kp1: b1 / a2 / PRESSURE_SCALE,
-            kp2: b2 / a2 / PRESSURE_SCALE,
-        })
-    }
-}
-
-/// The roots of s² + a1 s + a2 mapped one by one by `f`, as the
-/// coefficients (a1, a2) of the polynomial with the mapped roots; `None`
-/// if a mapped root is not finite.
-fn map_poles(a1: f64, a2: f64, f: impl Fn(Complex<f64>) -> Complex<f64>) -> Option<(f64, f64)> {
-    let d = Complex::new(a1 * a1 - 4.0 * a2, 0.0).sqrt();
-    let r1 = f((-d - a1) * 0.5);
-    let r2 = f((d - a1) * 0.5);
-    let (sum, prod) = (r1 + r2, r1 * r2);
-    if !(sum.re.is_finite() && prod.re.is_finite()) {
-        return None;
-    }
-    Some((-sum.re, prod.re))
-}
-
-/// A model of the valve spool (10), ẍV + 2ζvωv ẋV + ωv² xV = ωv² u, driven
-/// by the command with one communication step of delay and stepped exactly
-/// (zero-order hold) at the communication step h. Its position is the
-/// identifiers' input when enabled (`wv_id > 0`).
-#[derive(Clone, Debug, PartialEq)]
-pub struct ValveModel {
-    wv: f64,
-    zv: f64,
-    /// (xV, ẋV) of the model.
-    x: SVector<f64, 2>,
-    /// The command the plant receives during the next step.
-    pending: f64,
-    /// The step the discretization below is for (NaN: none yet).
-    h: f64,
-    ad: SMatrix<f64, 2, 2>,
-    bd: SVector<f64, 2>,
-}
-
-impl ValveModel {
-    /// `None` for `wv = 0` (the identifiers then see the command itself).
-    pub fn new(wv: f64, zv: f64) -> Option<ValveModel> {
-        (wv > 0.0).then_some(ValveModel {
-            wv,
-            zv,
-            x: SVector::zeros(),
-            pending: 0.0,
-            h: f64::NAN,
-            ad: SMatrix::identity(),
-            bd: SVector::zeros(),
-        })
-    }
-
-    /// The spool position of the model now.
-    pub fn position(&self) -> f64 {
-        self.x[0]
-    }
-
-    /// The metering opening of the model's spool with an overlap (dead
-    /// band) `overlap` on each side: sign(xV) max(|xV| − overlap, 0). With
-    /// the dead-band compensation u_db = overlap, a command |u| ≥ the
-    /// compensation's ramp width opens the valve by u at rest, but a sign
-    /// change makes the spool travel through the dead band first.
-    pub fn opening(&self, overlap: f64) -> f64 {
-        effective_opening(self.x[0], overlap)
-    }
-
-    /// Advance the model over one communication step h, in which the plant
-    /// receives the command computed one step before; `u` is the command
-    /// computed in this step (the plant's input during the next one).
-    pub fn advance(&mut self, u: f64, h: f64) {
-        if h != self.h {
-            // exp([[A, B], [0, 0]] h) = [[Ad, Bd], [0, 1]].
-            let (w, z) = (self.wv, self.zv);
-            let mut m = SMatrix::<f64, 3, 3>::zeros();
-            m[(0, 1)] = h;
-            m[(1, 0)] = -w * w * h;
-            m[(1, 1)] = -2.0 * z * w * h;
-            m[(1, 2)] = w * w * h;
-            let e = m.exp();
-            self.ad = e.fixed_view::<2, 2>(0, 0).into_owned();
-            self.bd = e.fixed_view::<2, 1>(0, 2).into_owned();
-            self.h = h;
-        }
-        self.x = self.ad * self.x + self.bd * self.pending;
-        self.pending = u;
-    }
-
-    fn save(&self) -> [f64; 3] {
-        [self.x[0], self.x[1], self.pending]
-    }
-
-    fn load(&mut self, s: &[f64]) {
-        self.x = SVector::<f64, 2>::new(s[0], s[1]);
-        self.pending = s[2];
-        self.h = f64::NAN;
-    }
-}
+use crate::valve_model::ValveModel;
 
 /// Filter corners of the two identifiers (rad/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -231,7 +74,7 @@ pub struct Identification {
     ple: StateVariableFilter<3>,
     pub pressure: Rls<4>,
     /// The last estimate with a2 > 0 (what the control law uses).
-    pub model: CraneModel,
+    pub model: ControlModel,
     /// The valve model whose spool position the pressure identifier sees
     /// (None: it sees the command).
     valve: Option<ValveModel>,
@@ -246,7 +89,7 @@ pub struct Identification {
 }
 
 impl Identification {
-    pub fn new(settings: RlsSettings, corners: FilterCorners, initial: CraneModel) -> Self {
+    pub fn new(settings: RlsSettings, corners: FilterCorners, initial: ControlModel) -> Self {
         let t = settings.sampling_interval;
         Identification {
             settings,
@@ -325,7 +168,7 @@ impl Identification {
             .update(&SVector::<f64, 1>::new(ux[0]), x[1], frozen);
 
         let up = *self.u_p.update(uv);
-        let p = *self.ple.update(ple * PRESSURE_SCALE);
+        let p = *self.ple.update(Mpa::from_pa(ple));
         // (24): p̈_f = −a1 ṗ_f − a2 p_f + b1 u̇_f + b2 u_f.
         let phi = SVector::<f64, 4>::new(-p[1], -p[0], up[1], up[0]);
         let before = self.pressure.theta;
@@ -337,7 +180,7 @@ impl Identification {
         // round trip is exact only to rounding).
         if self.pressure.theta == before {
             self.model.kx = kx;
-        } else if let Some(m) = CraneModel::from_pressure_theta(kx, &self.pressure.theta, t) {
+        } else if let Some(m) = ControlModel::from_pressure_theta(kx, &self.pressure.theta, t) {
             self.model = m;
         } else {
             self.model.kx = kx;
@@ -405,7 +248,7 @@ impl Identification {
             self.pressure.dead_zone_factor,
         ) = (f[0], f[1]);
         let m = take(5);
-        self.model = CraneModel {
+        self.model = ControlModel {
             kx: m[0],
             w0: m[1],
             z0: m[2],
@@ -428,61 +271,7 @@ impl Identification {
 mod tests {
     use super::*;
 
-    const NOMINAL: CraneModel = CraneModel {
-        kx: 0.1556,
-        w0: 20.55,
-        z0: 0.069,
-        kp1: 7.7e5,
-        kp2: 7.0e4,
-    };
-
-    #[test]
-    fn parameter_mapping_round_trips() {
-        for t in [0.0, 0.02] {
-            let th = NOMINAL.pressure_theta(t);
-            let m = CraneModel::from_pressure_theta(NOMINAL.kx, &th, t).unwrap();
-            for (a, b) in [
-                (m.w0, NOMINAL.w0),
-                (m.z0, NOMINAL.z0),
-                (m.kp1, NOMINAL.kp1),
-                (m.kp2, NOMINAL.kp2),
-            ] {
-                assert!((a - b).abs() <= 1e-12 * b.abs(), "T = {t}: {a} vs {b}");
-            }
-            assert!(CraneModel::from_pressure_theta(1.0, &SVector::zeros(), t).is_none());
-        }
-        // The warped resonance sits at (2/T) tan(ω0 T/2) (to first order in ζ0).
-        let th = NOMINAL.pressure_theta(0.02);
-        let w_warped = 2.0 / 0.02 * (NOMINAL.w0 * 0.01).tan();
-        assert!(
-            (th[1].sqrt() / w_warped - 1.0).abs() < 1e-3,
-            "{}",
-            th[1].sqrt()
-        );
-    }
-
-    /// The valve model's step response against the analytic one of (10)
-    /// with ζ < 1, one communication step late (the computation delay).
-    #[test]
-    fn valve_model_step_response_is_analytic() {
-        let (w, z, h) = (100.0_f64, 0.7_f64, 1e-3);
-        let mut v = ValveModel::new(w, z).unwrap();
-        assert!(ValveModel::new(0.0, z).is_none());
-        let wd = w * (1.0 - z * z).sqrt();
-        let mut worst: f64 = 0.0;
-        for k in 0..200 {
-            // The command 1 from step 0 on reaches the valve from step 1 on.
-            let tau = (k as f64 - 1.0) * h;
-            let want = if tau <= 0.0 {
-                0.0
-            } else {
-                1.0 - (-z * w * tau).exp() * ((wd * tau).cos() + z * w / wd * (wd * tau).sin())
-            };
-            worst = worst.max((v.position() - want).abs());
-            v.advance(1.0, h);
-        }
-        assert!(worst < 1e-12, "{worst}");
-    }
+    const NOMINAL: ControlModel = ControlModel::NOMINAL;
 
     /// Exact simulation of the low-frequency models (23)(24) by small-step
     /// trapezoidal integration, sampled at T; the identifiers recover them.
@@ -490,7 +279,7 @@ mod tests {
     fn identifies_the_low_frequency_models() {
         let settings = RlsSettings::REPORT;
         let corners = FilterCorners::REPORT;
-        let start = CraneModel {
+        let start = ControlModel {
             kx: 0.1,
             w0: 12.0,
             z0: 0.3,

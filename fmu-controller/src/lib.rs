@@ -13,7 +13,9 @@
 //! h > T takes every identification sample due in it from the same held
 //! inputs.
 
+pub mod actuator;
 pub mod care;
+pub mod control_model;
 pub mod deformation;
 pub mod identification;
 pub mod impact;
@@ -22,18 +24,18 @@ pub mod pid_type;
 pub mod rls;
 pub mod settings;
 pub mod state_variable_filter;
+pub mod valve_model;
 mod variables;
 pub mod vr;
 
 use fmi2::{Experiment, Model, StateReader, StateWriter, StepFailure, Values};
 use modeldesc::{DefaultExperiment, ModelDescription};
 
+use crate::actuator::{Command, deadband_compensation, effective_opening};
 use crate::deformation::Deformation;
 use crate::identification::Identification;
 use crate::impact::ImpactDetector;
-use crate::pid_type::{
-    Command, Feedback, Gains, PidType, deadband_compensation, effective_opening,
-};
+use crate::pid_type::{Feedback, Gains, PidType};
 use crate::settings::{Mode, Settings};
 
 /// Which control law produced the command.
@@ -74,7 +76,7 @@ pub struct CraneController {
 
 impl CraneController {
     /// The model the PID type uses: the identified one (adaptive) or the given one.
-    fn control_model(&self) -> identification::CraneModel {
+    fn control_model(&self) -> control_model::ControlModel {
         match self.settings.mode {
             Mode::Fixed => self.settings.model,
             _ => self.identification.model,
@@ -149,7 +151,7 @@ impl Model for CraneController {
         })?;
         let (wv, zv) = settings.valve_id;
         let identification = Identification::new(settings.rls, settings.corners, settings.model)
-            .with_valve(identification::ValveModel::new(wv, zv))
+            .with_valve(valve_model::ValveModel::new(wv, zv))
             .with_large_command_freeze(settings.large_command.0, settings.large_command.1);
         let lqg = match lqg::Design::new(&settings.plant, &settings.weights, settings.lqg_structure)
         {

@@ -24,7 +24,7 @@
 //! integration) — the integrator "handles saturation".
 //!
 //! "Applied" is the valve opening: the limited command after the
-//! dead-band compensation, less the dead band u_db (`pid_type::effective_opening`),
+//! dead-band compensation, less the dead band u_db (`actuator::effective_opening`),
 //! which is what the linear model's xV stands for. Fed the limited command
 //! itself, the observer sees a command inside the dead band move the spool
 //! and the piston while the real piston stands still; its correction then
@@ -43,8 +43,8 @@
 //! (34) u = −L̄ X̂ + l0 xr becomes the output — this compensates the
 //! controller's one-step delay.
 
-use crane_model::{Physical, StateSpace};
-use nalgebra::{DMatrix, DVector};
+use crane_model::{Mpa, Physical, StateSpace, Zoh};
+use nalgebra::{DMatrix, DVector, Dyn};
 
 use crate::care::{CareError, solve_care};
 
@@ -55,7 +55,6 @@ use crate::care::{CareError, solve_care};
 /// resonance at ζ = 0.07; the report's Appendix B with its units is not in
 /// our copy).
 pub const LENGTH_SCALE: f64 = 100.0;
-pub const PRESSURE_SCALE: f64 = 1e-6;
 pub const FORCE_SCALE: f64 = 1e-3;
 
 /// (12)–(21) of `crane_model::StateSpace` in the design units (lengths in
@@ -140,8 +139,9 @@ pub struct Design {
     c_o: DMatrix<f64>,
     /// 1/K: deformation per force (m/N), for Δx̂ = f̂/K (§6.2).
     pub compliance: f64,
-    /// ZOH of the observer for step h: x⁺ = Φ x + Γ (u, y).
-    zoh: Option<(f64, DMatrix<f64>, DMatrix<f64>)>,
+    /// The observer (38) as ẋ = F x + G (u, y), F = A − K C, G = [B, K],
+    /// discretized for the step h: x⁺ = Φ x + Γ (u, y).
+    zoh: Zoh<Dyn>,
 }
 
 /// Number of observer states.
@@ -204,6 +204,11 @@ impl Design {
             k_scaled.set_column(i, &ku.column(col));
         }
         let l0 = l_scaled[0] + l_scaled[2];
+        let mut fg = DMatrix::zeros(n_o + 4, n_o + 4);
+        fg.view_mut((0, 0), (n_o, n_o))
+            .copy_from(&(&a_o - &k_scaled * &c_o));
+        fg.view_mut((0, n_o), (n_o, 1)).copy_from(&b_o);
+        fg.view_mut((0, n_o + 1), (n_o, 3)).copy_from(&k_scaled);
         Ok(Design {
             structure,
             s,
@@ -215,7 +220,7 @@ impl Design {
             b_o,
             c_o,
             compliance: 1.0 / p.k,
-            zoh: None,
+            zoh: Zoh::new(fg),
         })
     }
 
@@ -224,7 +229,7 @@ impl Design {
     pub fn state_scale(i: usize) -> f64 {
         match i {
             0..=3 => LENGTH_SCALE,
-            4 | 5 => PRESSURE_SCALE,
+            4 | 5 => Mpa::PER_PA,
             8 => FORCE_SCALE,
             _ => 1.0,
         }
@@ -235,7 +240,7 @@ impl Design {
 
     /// Measurement scale of y_j = (xP, pLe, aL).
     pub fn output_scale(j: usize) -> f64 {
-        if j == 1 { PRESSURE_SCALE } else { LENGTH_SCALE }
+        if j == 1 { Mpa::PER_PA } else { LENGTH_SCALE }
     }
 
     /// L̄ (36) in SI units: u = −Σ L̄_i X_i + l0 xr with X in SI (p in Pa, x9 in m·s).
@@ -293,27 +298,6 @@ impl Design {
         kc.view_mut((0, 0), (8, 8)).copy_from(&kcp);
         kc[(8, 0)] = -1.0;
         (lq, ab - kc)
-    }
-
-    /// Φ, Γ of the observer for step h (cached).
-    fn discretization(&mut self, h: f64) -> &(f64, DMatrix<f64>, DMatrix<f64>) {
-        // Recomputed when h changes by more than rounding.
-        if self.zoh.as_ref().is_none_or(|z| (z.0 - h).abs() > 1e-9 * h) {
-            let n = self.n_observer();
-            let f = &self.a_o - &self.k_scaled * &self.c_o;
-            let mut m = DMatrix::zeros(n + 4, n + 4);
-            m.view_mut((0, 0), (n, n)).copy_from(&(f * h));
-            m.view_mut((0, n), (n, 1)).copy_from(&(&self.b_o * h));
-            m.view_mut((0, n + 1), (n, 3))
-                .copy_from(&(&self.k_scaled * h));
-            let e = m.exp();
-            self.zoh = Some((
-                h,
-                e.view((0, 0), (n, n)).into_owned(),
-                e.view((0, n), (n, 4)).into_owned(),
-            ));
-        }
-        self.zoh.as_ref().expect("just computed")
     }
 }
 
@@ -386,7 +370,7 @@ impl Lqg {
     }
 
     /// One communication step: the observer (38) from t to t + h with the
-    /// valve opening `u_applied` (`pid_type::effective_opening`) applied over the step and the measurements
+    /// valve opening `u_applied` (`actuator::effective_opening`) applied over the step and the measurements
     /// y = (xP, pLe, aL) at t; the integrator (28) with anti-windup; then
     /// the command (34) for t + h, limited to ±u_max. `hold` stops the
     /// integrator (valve closed after an impact).
@@ -413,14 +397,16 @@ impl Lqg {
             0.0
         };
         let xr_eff = (xr + deformation) * LENGTH_SCALE;
-        let (_, phi, gamma) = d.discretization(h);
+        let n = self.x_hat.len();
+        let e = d.zoh.at(h);
+        let (phi, gamma) = (e.view((0, 0), (n, n)), e.view((0, n), (n, 4)));
         self.inputs[0] = u_applied;
         for (j, yj) in y.iter().enumerate() {
             self.inputs[j + 1] = yj * Design::output_scale(j);
         }
-        self.inputs[2] -= self.ple0 * PRESSURE_SCALE;
-        self.next.gemv(1.0, phi, &self.x_hat, 0.0);
-        self.next.gemv(1.0, gamma, &self.inputs, 1.0);
+        self.inputs[2] -= Mpa::from_pa(self.ple0);
+        self.next.gemv(1.0, &phi, &self.x_hat, 0.0);
+        self.next.gemv(1.0, &gamma, &self.inputs, 1.0);
         std::mem::swap(&mut self.x_hat, &mut self.next);
 
         let l = &d.l_scaled;
@@ -490,6 +476,18 @@ pub(crate) mod tests {
 
     pub const DEFAULT: Physical = Physical::DEFAULT;
 
+    /// The scaled plant (12)–(21) discretized for h: (Ad, Bd).
+    pub fn plant_zoh(a: &DMatrix<f64>, bu: &DVector<f64>, h: f64) -> (DMatrix<f64>, DMatrix<f64>) {
+        let mut ab = DMatrix::zeros(9, 9);
+        ab.view_mut((0, 0), (8, 8)).copy_from(a);
+        ab.view_mut((0, 8), (8, 1)).copy_from(bu);
+        let e = Zoh::new(ab).exponential(h);
+        (
+            e.view((0, 0), (8, 8)).into_owned(),
+            e.view((0, 8), (8, 1)).into_owned(),
+        )
+    }
+
     fn design(structure: Structure) -> Design {
         Design::new(&DEFAULT, &Weights::REPORT, structure).unwrap()
     }
@@ -531,15 +529,7 @@ pub(crate) mod tests {
         });
         let (a, bu, _, c, _) = scaled_state_space(&DEFAULT);
         let h = 1e-3;
-        // Plant ZOH for h.
-        let mut m = DMatrix::zeros(9, 9);
-        m.view_mut((0, 0), (8, 8)).copy_from(&(&a * h));
-        m.view_mut((0, 8), (8, 1)).copy_from(&(&bu * h));
-        let e = m.exp();
-        let (ad, bd) = (
-            e.view((0, 0), (8, 8)).into_owned(),
-            e.view((0, 8), (8, 1)).into_owned(),
-        );
+        let (ad, bd) = plant_zoh(&a, &bu, h);
         let mut x = DVector::zeros(8);
         x[0] = 40.0;
         x[2] = 40.0;
@@ -549,7 +539,7 @@ pub(crate) mod tests {
             let yv = &c * &x;
             let y = [
                 yv[0] / LENGTH_SCALE,
-                yv[1] / PRESSURE_SCALE,
+                Mpa::to_pa(yv[1]),
                 yv[2] / LENGTH_SCALE,
             ];
             let cmd = ctrl.step(&mut d, &DEFAULT, 0.45, y, u, 10.0, h, false);

@@ -8,7 +8,8 @@
 //! coefficients are recomputed every step from the current gains (cheap),
 //! the filter states are kept, so gain changes do not jolt the command.
 
-use crate::identification::CraneModel;
+use crate::actuator::Command;
+use crate::control_model::ControlModel;
 
 /// Which measurement the damping feedback F3 uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -53,7 +54,7 @@ impl Gains {
     /// acceleration feedback Kp1 is replaced by Ka of (25), which at low
     /// frequency equals Kx (AL = s² XL ≈ s Kx U). ζ0 is clamped to [0, ζ0e].
     /// `None` unless Kx, ω0 and the gain of the fed-back signal are > 0.
-    pub fn new(m: &CraneModel, d: &Design) -> Option<Gains> {
+    pub fn new(m: &ControlModel, d: &Design) -> Option<Gains> {
         let gain = match d.feedback {
             Feedback::Pressure => m.kp1,
             Feedback::Acceleration => m.kx,
@@ -74,28 +75,6 @@ impl Gains {
     }
 }
 
-/// The command of one step (the default: 0, not limited).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Command {
-    /// The command before the limit.
-    pub unlimited: f64,
-    /// The limited command, |u| ≤ u_max: what the identifiers see.
-    pub limited: f64,
-    pub is_limited: bool,
-}
-
-impl Command {
-    /// `unlimited` limited to |u| ≤ u_max.
-    pub fn limit(unlimited: f64, u_max: f64) -> Command {
-        let limited = unlimited.clamp(-u_max, u_max);
-        Command {
-            unlimited,
-            limited,
-            is_limited: limited != unlimited,
-        }
-    }
-}
-
 /// The states of F1 (integrator), F2 and F3.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PidType {
@@ -110,25 +89,6 @@ pub struct PidType {
     started: bool,
     /// The last value of xr − F2 xP − F3 y3.
     pub error: f64,
-}
-
-/// The limit of the command with dead band compensation: the smoothing
-/// width of the compensation's sign function (command units).
-pub const DEADBAND_WIDTH: f64 = 0.01;
-
-/// Dead-band compensation: adds ±u_db to the command, with a linear ramp
-/// over |u| < DEADBAND_WIDTH so the command stays continuous at zero;
-/// the result is limited to the valve's range |u| ≤ 1.
-pub fn deadband_compensation(u: f64, u_db: f64) -> f64 {
-    (u + u_db * (u / DEADBAND_WIDTH).clamp(-1.0, 1.0)).clamp(-1.0, 1.0)
-}
-
-/// The valve opening beyond the dead band u_db that a compensated command
-/// (or spool position) u gives: sign(u) max(|u| − u_db, 0). For the
-/// compensation of a limited command |u_l| ≥ DEADBAND_WIDTH it is u_l;
-/// inside the dead band it is 0. The linear model's xV (12)–(21).
-pub fn effective_opening(u: f64, u_db: f64) -> f64 {
-    u.signum() * (u.abs() - u_db).max(0.0)
 }
 
 impl PidType {
@@ -221,13 +181,7 @@ impl PidType {
 mod tests {
     use super::*;
 
-    const MODEL: CraneModel = CraneModel {
-        kx: 0.1556,
-        w0: 20.55,
-        z0: 0.069,
-        kp1: 7.7e5,
-        kp2: 7e4,
-    };
+    const MODEL: ControlModel = ControlModel::NOMINAL;
 
     fn design() -> Design {
         Design {
@@ -316,14 +270,5 @@ mod tests {
         c.take_over(&g, 0.3, 0.9);
         let u = c.command(&g, 0.9, 1e-3);
         assert!((u.limited - 0.3).abs() < 1e-12);
-    }
-
-    #[test]
-    fn deadband_compensation_is_continuous_and_limited() {
-        assert_eq!(deadband_compensation(0.0, 0.05), 0.0);
-        assert!((deadband_compensation(0.2, 0.05) - 0.25).abs() < 1e-15);
-        assert!((deadband_compensation(-0.2, 0.05) + 0.25).abs() < 1e-15);
-        assert!((deadband_compensation(0.005, 0.05) - 0.03).abs() < 1e-15);
-        assert_eq!(deadband_compensation(0.99, 0.05), 1.0);
     }
 }

@@ -3,8 +3,9 @@
 use crane_model::{Physical, PhysicalVrs};
 use fmi2::Values;
 
+use crate::control_model::ControlModel;
 use crate::deformation::DeformationSettings;
-use crate::identification::{CraneModel, FilterCorners};
+use crate::identification::FilterCorners;
 use crate::impact::ImpactSettings;
 use crate::lqg::{Structure, Weights};
 use crate::pid_type::{Design, Feedback};
@@ -39,7 +40,7 @@ pub struct Settings {
     /// Freeze the identification while |u| > u_id and t_id_hold after.
     pub large_command: (f64, f64),
     /// The given model: used in fixed mode, the identification's start.
-    pub model: CraneModel,
+    pub model: ControlModel,
     /// The plant's parameters (LQG design, force estimate, Kpx start).
     pub plant: Physical,
     pub weights: Weights,
@@ -105,7 +106,7 @@ impl Settings {
             },
             valve_id: (v.real(vr::wv_id), v.real(vr::zv_id)),
             large_command: (v.real(vr::u_id), v.real(vr::t_id_hold)),
-            model: CraneModel {
+            model: ControlModel {
                 kx: v.real(vr::Kx),
                 w0: v.real(vr::w0),
                 z0: v.real(vr::z0),

@@ -5,7 +5,7 @@
 //! - `fmi2SetReal(u)` + `fmi2DoStep` + `fmi2GetReal(xp, pLe, aL)`, the cycle of a master;
 //! - the same cycle with the nonlinear variant (`model = nonlinear`, adaptive RK);
 //! - `LinearPlant::step` alone (Ad x + Bd (u, f));
-//! - `Zoh::new` (the 10x10 matrix exponential, done when h or a parameter changes).
+//! - the discretization (the 10x10 matrix exponential, done when h or a parameter changes).
 //!
 //! Each figure is the median of several repetitions of a timed loop, in ns per operation.
 
@@ -13,7 +13,7 @@ use std::hint::black_box;
 
 use fmi2::Model;
 use fmi2::harness::{Bench, Fmu, run_benches};
-use fmu_plant::linear::{LinearPlant, StateSpace, Zoh};
+use fmu_plant::linear::{LinearPlant, StateSpace, discretization};
 use fmu_plant::parameters::Parameters;
 use fmu_plant::{CranePlant, vr};
 
@@ -72,10 +72,10 @@ fn main() {
             black_box(&plant.x);
         }),
         Bench::new(
-            "Zoh::new (10x10 expm, on a change of h or a parameter)",
+            "discretization (10x10 expm, on a change of h or a parameter)",
             2_000,
             || {
-                black_box(Zoh::new(black_box(&ss), black_box(h)));
+                black_box(discretization(black_box(&ss)).exponential(black_box(h)));
             },
         ),
         Bench::new(

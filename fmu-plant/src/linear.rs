@@ -2,48 +2,24 @@
 //! exact zero-order-hold discretization (exact for any step, even with the
 //! stiff ~1000 rad/s mode).
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{SMatrix, SVector, U10};
 
 pub use crane_model::StateSpace;
+use crane_model::{Mpa, Zoh};
 
 use crate::parameters::Parameters;
 
 pub type State = SVector<f64, 8>;
 
-/// `x[k+1] = Ad x[k] + Bd (u, f)[k]` for inputs held over a step of length h.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Zoh {
-    pub h: f64,
-    pub ad: SMatrix<f64, 8, 8>,
-    pub bd: SMatrix<f64, 8, 2>,
-}
-
-impl Zoh {
-    /// exp([[A, B], [0, 0]] h) = [[Ad, Bd], [0, I]], computed with the
-    /// pressures in MPa (the similarity S⁻¹ M S, S = diag(1, 1, 1, 1, 1e6,
-    /// 1e6, 1, …)): in SI units M spans ~1e-2…1e10 and the Padé
-    /// approximation of `exp` loses about six digits (1e-6 relative error
-    /// in the outputs at h = 10 ms); scaled, it is exact to ~1e-12.
-    pub fn new(ss: &StateSpace, h: f64) -> Self {
-        const PRESSURE_SCALE: f64 = 1e6;
-        let s = |i: usize| {
-            if i == 4 || i == 5 {
-                PRESSURE_SCALE
-            } else {
-                1.0
-            }
-        };
-        let mut m = SMatrix::<f64, 10, 10>::zeros();
-        m.fixed_view_mut::<8, 8>(0, 0).copy_from(&(ss.a * h));
-        m.fixed_view_mut::<8, 2>(0, 8).copy_from(&(ss.b * h));
-        let scaled = SMatrix::<f64, 10, 10>::from_fn(|i, j| m[(i, j)] * s(j) / s(i)).exp();
-        let e = SMatrix::<f64, 10, 10>::from_fn(|i, j| scaled[(i, j)] * s(i) / s(j));
-        Zoh {
-            h,
-            ad: e.fixed_view::<8, 8>(0, 0).into(),
-            bd: e.fixed_view::<8, 2>(0, 8).into(),
-        }
-    }
+/// The discretization of (12)–(21) for the inputs (u, f) held over a step:
+/// exp([[A, B], [0, 0]] h) = [[Ad, Bd], [0, I]], taken with the pressures
+/// p1, p2 in MPa (in Pa the exponential loses six digits: 1e-6 relative
+/// error in the outputs at h = 10 ms).
+pub fn discretization(ss: &StateSpace) -> Zoh<U10> {
+    let mut ab = SMatrix::<f64, 10, 10>::zeros();
+    ab.fixed_view_mut::<8, 8>(0, 0).copy_from(&ss.a);
+    ab.fixed_view_mut::<8, 2>(0, 8).copy_from(&ss.b);
+    Zoh::scaled(ab, |i| if i == 4 || i == 5 { Mpa::PER_PA } else { 1.0 })
 }
 
 /// The linear plant: its model, the discretization cached for the last step
@@ -51,7 +27,7 @@ impl Zoh {
 #[derive(Clone, Debug)]
 pub struct LinearPlant {
     pub ss: StateSpace,
-    zoh: Option<Zoh>,
+    zoh: Zoh<U10>,
     pub x: State,
 }
 
@@ -61,9 +37,10 @@ impl LinearPlant {
         let mut x = State::zeros();
         x[0] = p.xp0;
         x[2] = p.xp0;
+        let ss = StateSpace::new(p);
         LinearPlant {
-            ss: StateSpace::new(p),
-            zoh: None,
+            zoh: discretization(&ss),
+            ss,
             x,
         }
     }
@@ -71,15 +48,14 @@ impl LinearPlant {
     /// New parameters, same state; the discretization is recomputed at the next step.
     pub fn retune(&mut self, p: &Parameters) {
         self.ss = StateSpace::new(p);
-        self.zoh = None;
+        self.zoh = discretization(&self.ss);
     }
 
+    /// x[k+1] = Ad x[k] + Bd (u, f)[k].
     pub fn step(&mut self, u: f64, f: f64, h: f64) {
-        if self.zoh.as_ref().is_none_or(|z| z.h != h) {
-            self.zoh = Some(Zoh::new(&self.ss, h));
-        }
-        let z = self.zoh.as_ref().expect("just computed");
-        self.x = z.ad * self.x + z.bd * SVector::<f64, 2>::new(u, f);
+        let e = self.zoh.at(h);
+        self.x = e.fixed_view::<8, 8>(0, 0) * self.x
+            + e.fixed_view::<8, 2>(0, 8) * SVector::<f64, 2>::new(u, f);
     }
 
     /// y = C x + Df f: (xP, pLe, aL) (19).
@@ -95,12 +71,14 @@ mod tests {
 
     #[test]
     fn zoh_of_one_step_equals_two_half_steps() {
-        let ss = StateSpace::new(&default_parameters());
-        let (one, half) = (Zoh::new(&ss, 2e-3), Zoh::new(&ss, 1e-3));
-        let ad2 = half.ad * half.ad;
-        let bd2 = half.ad * half.bd + half.bd;
-        assert!((one.ad - ad2).norm() <= 1e-12 * one.ad.norm());
-        assert!((one.bd - bd2).norm() <= 1e-12 * one.bd.norm());
+        let z = discretization(&StateSpace::new(&default_parameters()));
+        let (one, half) = (z.exponential(2e-3), z.exponential(1e-3));
+        let ad = |e: &SMatrix<f64, 10, 10>| e.fixed_view::<8, 8>(0, 0).into_owned();
+        let bd = |e: &SMatrix<f64, 10, 10>| e.fixed_view::<8, 2>(0, 8).into_owned();
+        let ad2 = ad(&half) * ad(&half);
+        let bd2 = ad(&half) * bd(&half) + bd(&half);
+        assert!((ad(&one) - ad2).norm() <= 1e-12 * ad(&one).norm());
+        assert!((bd(&one) - bd2).norm() <= 1e-12 * bd(&one).norm());
     }
 
     #[test]
