@@ -19,8 +19,11 @@ pub mod control_model;
 pub mod deformation;
 pub mod identification;
 pub mod impact;
+pub mod law;
 pub mod lqg;
+pub mod mode_switch;
 pub mod pid_type;
+pub mod proportional;
 pub mod rls;
 pub mod settings;
 pub mod state_variable_filter;
@@ -31,20 +34,15 @@ pub mod vr;
 use fmi2::{Experiment, Model, StateReader, StateWriter, StepFailure, Values};
 use modeldesc::{DefaultExperiment, ModelDescription};
 
-use crate::actuator::{Command, deadband_compensation, effective_opening};
+use crate::actuator::{Command, deadband_compensation};
 use crate::deformation::Deformation;
 use crate::identification::Identification;
 use crate::impact::ImpactDetector;
-use crate::pid_type::{Feedback, Gains, PidType};
+use crate::law::Inputs;
+use crate::lqg::LqgLaw;
+use crate::mode_switch::{Active, ModeSwitch};
+use crate::pid_type::{Gains, PidTypeLaw};
 use crate::settings::{Mode, Settings};
-
-/// Which control law produced the command.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Active {
-    Proportional = 1,
-    PidType = 2,
-    Lqg = 3,
-}
 
 /// The most identification samples one communication step may take.
 const MAX_SAMPLES_PER_STEP: usize = 1000;
@@ -52,10 +50,8 @@ const MAX_SAMPLES_PER_STEP: usize = 1000;
 pub struct CraneController {
     settings: Settings,
     identification: Identification,
-    pid: PidType,
-    /// The last valid gains (recomputed every step from the current model).
-    gains: Gains,
-    active: Active,
+    /// The control laws and which one is active.
+    laws: ModeSwitch,
     start_time: f64,
     /// Identification samples taken so far.
     samples: u64,
@@ -63,9 +59,6 @@ pub struct CraneController {
     limited_since_sample: bool,
     command: Command,
     u: f64,
-    /// The LQG design and state (§3.1); the design exists whenever the
-    /// weights give one, the state is used in LQG mode.
-    lqg: Option<(lqg::Design, lqg::Lqg)>,
     /// Deformation compensation (§6): G_xp identifier and Δx̂.
     deformation: Deformation,
     /// What the compensation adds to the reference (m) and the force estimate (N).
@@ -80,6 +73,82 @@ impl CraneController {
         match self.settings.mode {
             Mode::Fixed => self.settings.model,
             _ => self.identification.model,
+        }
+    }
+
+    fn update_gains(&mut self) {
+        let m = self.control_model();
+        self.laws.pid.update_gains(&m);
+    }
+
+    /// A step takes every identification sample due in it: bound the work.
+    fn check_step(&self, h: f64) -> Result<(), StepFailure> {
+        let t = self.settings.rls.sampling_interval;
+        let longest = MAX_SAMPLES_PER_STEP as f64 * t;
+        if h > longest {
+            return Err(StepFailure::Discard(format!(
+                "communicationStepSize = {h} s is longer than the controller samples in one step \
+                 ({MAX_SAMPLES_PER_STEP} identification samples of T = {t} s, i.e. {longest} s); \
+                 the controller is meant for steps up to about T"
+            )));
+        }
+        Ok(())
+    }
+
+    /// The deformation estimate (98)(114), low-passed, and the reference
+    /// of the P and PID-type laws: xr + Δx̂ when the compensation is on.
+    fn piston_reference(&mut self, xr: f64, ple: f64, h: f64) -> f64 {
+        let s = &self.settings;
+        let dx = self.deformation.estimate(ple, s.deformation.w_lp, h);
+        self.deformation_hat = dx;
+        self.f_hat = s.plant.a1 * self.deformation.kpx * dx;
+        if s.deformation.enabled && s.mode != Mode::Lqg {
+            xr + dx
+        } else {
+            xr
+        }
+    }
+
+    /// With the §6.2 observer (LQG), its Δx̂ and f̂ replace the estimate (98).
+    fn observer_deformation(&mut self) {
+        if !self.settings.lqg_structure.disturbance {
+            return;
+        }
+        if let Some(lqg) = &self.laws.lqg {
+            self.deformation_hat = lqg.deformation;
+            self.f_hat = lqg.force();
+        }
+    }
+
+    /// The output: the command with the dead-band compensation added last;
+    /// the identifiers' valve model sees it, and the gain outputs follow
+    /// the estimates just updated.
+    fn apply(&mut self, h: f64) {
+        let u_db = self.settings.u_db;
+        self.u = deadband_compensation(self.command.limited, u_db);
+        self.identification
+            .advance_valve(self.command.limited, self.u, u_db, h);
+        self.update_gains();
+    }
+
+    /// The identification samples due in the step from t (every T from
+    /// the start, §4), frozen while the command was limited since the last
+    /// sample, near the end strokes, with `frozen` (the input `freeze`, or
+    /// in contact with an object: §7 decides whether to update) or with
+    /// `identify = false`.
+    fn identify(&mut self, xp: f64, ple: f64, frozen: bool, t: f64, h: f64) {
+        let s = &self.settings;
+        self.limited_since_sample |= self.command.is_limited;
+        let near_end = xp < s.end_margin || xp > s.stroke - s.end_margin;
+        let frozen_outside = frozen || !s.identify || near_end;
+        let t_sample = s.rls.sampling_interval;
+        while self.start_time + self.samples as f64 * t_sample <= t + 0.5 * h {
+            let frozen = frozen_outside || self.limited_since_sample;
+            self.identification
+                .update(self.command.limited, xp, ple, frozen);
+            self.deformation.identify(xp, ple, frozen);
+            self.limited_since_sample = false;
+            self.samples += 1;
         }
     }
 
@@ -101,8 +170,8 @@ impl CraneController {
             [Kbar_9_xp, Kbar_9_pLe, Kbar_9_aL],
         ];
         let kf = [Kbar_f_xp, Kbar_f_pLe, Kbar_f_aL];
-        let (lg, l0v, kg, fg) = match &self.lqg {
-            Some((d, _)) => (d.l_si(), d.l0_si(), d.kbar_si(), d.kbar_f_si()),
+        let (lg, l0v, kg, fg) = match self.laws.lqg.as_ref().map(|law| &law.design) {
+            Some(d) => (d.l_si(), d.l0_si(), d.kbar_si(), d.kbar_f_si()),
             None => ([0.0; 9], 0.0, [[0.0; 3]; 9], [0.0; 3]),
         };
         for i in 0..9 {
@@ -115,12 +184,6 @@ impl CraneController {
             values.set(kf[j], fg[j]);
         }
         values.set(vr::l0, l0v);
-    }
-
-    fn update_gains(&mut self) {
-        if let Some(g) = Gains::new(&self.control_model(), &self.settings.design) {
-            self.gains = g;
-        }
     }
 }
 
@@ -155,34 +218,29 @@ impl Model for CraneController {
             .with_large_command_freeze(settings.large_command.0, settings.large_command.1);
         let lqg = match lqg::Design::new(&settings.plant, &settings.weights, settings.lqg_structure)
         {
-            Ok(d) => {
-                let n = d.n_observer();
-                Some((d, lqg::Lqg::new(n)))
-            }
+            Ok(d) => Some(LqgLaw::new(
+                d,
+                settings.plant,
+                settings.u_max,
+                settings.u_db,
+            )),
             Err(e) if settings.mode == Mode::Lqg => {
                 return Err(format!("LQG design (36)-(40) with Q1, Q2, R1, R2: {e}"));
             }
             Err(_) => None,
         };
         let deformation = Deformation::new(&settings.deformation, &settings.rls, &settings.plant);
-        let active = match settings.mode {
-            Mode::Lqg => Active::Lqg,
-            Mode::Fixed => Active::PidType,
-            Mode::Adaptive if settings.t_adapt <= experiment.start_time => Active::PidType,
-            _ => Active::Proportional,
-        };
+        let pid = PidTypeLaw::new(gains, settings.design, settings.u_max);
+        let laws = ModeSwitch::new(&settings, pid, lqg, experiment.start_time);
         Ok(CraneController {
             settings,
             identification,
-            pid: PidType::default(),
-            gains,
-            active,
+            laws,
             start_time: experiment.start_time,
             samples: 0,
             limited_since_sample: false,
             command: Command::default(),
             u: 0.0,
-            lqg,
             deformation,
             deformation_hat: 0.0,
             f_hat: 0.0,
@@ -196,116 +254,32 @@ impl Model for CraneController {
         self.settings.design = s.design;
         self.settings.u_max = s.u_max;
         self.settings.u_db = s.u_db;
+        self.laws.retune(&self.settings);
         self.update_gains();
         Ok(())
     }
 
     fn do_step(&mut self, values: &Values, t: f64, h: f64) -> Result<(), StepFailure> {
-        let s = &self.settings;
-        // A step takes every identification sample due in it: bound the work.
-        let longest = MAX_SAMPLES_PER_STEP as f64 * s.rls.sampling_interval;
-        if h > longest {
-            return Err(StepFailure::Discard(format!(
-                "communicationStepSize = {h} s is longer than the controller samples in one step \
-                 ({MAX_SAMPLES_PER_STEP} identification samples of T = {} s, i.e. {longest} s); \
-                 the controller is meant for steps up to about T",
-                s.rls.sampling_interval
-            )));
-        }
+        self.check_step(h)?;
         let (xr, xp) = (values.real(vr::xr), values.real(vr::xp));
-        let ple = values.real(vr::pLe);
-        let y3 = match s.design.feedback {
-            Feedback::Pressure => ple,
-            Feedback::Acceleration => values.real(vr::aL),
-        };
-        let al = values.real(vr::aL);
+        let (ple, al) = (values.real(vr::pLe), values.real(vr::aL));
         // Impact detection (§7) in every mode: a latched impact closes the valve.
-        let impact = self.impact.step(
-            &s.impact,
-            &s.plant,
+        let (s, reset) = (&self.settings, values.boolean(vr::impact_reset));
+        let impact = self.impact.step(&s.impact, &s.plant, xp, ple, al, reset, h);
+        let xr = self.piston_reference(xr, ple, h);
+        let applied = self.u;
+        self.update_gains();
+        let inputs = Inputs {
+            xr,
             xp,
             ple,
             al,
-            values.boolean(vr::impact_reset),
-            h,
-        );
-        // Deformation estimate (98)(114), low-passed; added to the piston
-        // reference of the P and PID-type controllers when switched on.
-        let dx = self.deformation.estimate(ple, s.deformation.w_lp, h);
-        self.deformation_hat = dx;
-        self.f_hat = s.plant.a1 * self.deformation.kpx * dx;
-        let xr_piston = if s.deformation.enabled && s.mode != Mode::Lqg {
-            xr + dx
-        } else {
-            xr
+            applied,
         };
-        self.update_gains();
-        let g = self.gains;
-        let u_max = self.settings.u_max;
-        // F2 and F3 run in every mode, so a switch finds them settled.
-        self.pid.filter(&g, xr_piston, xp, y3, h);
-        let wanted = match self.settings.mode {
-            Mode::Lqg => Active::Lqg,
-            Mode::Proportional => Active::Proportional,
-            Mode::Fixed => Active::PidType,
-            Mode::Adaptive if t + 0.5 * h >= self.settings.t_adapt => Active::PidType,
-            Mode::Adaptive => Active::Proportional,
-        };
-        if wanted == Active::PidType && self.active == Active::Proportional {
-            // Bumpless: F1's integral continues the P controller's command.
-            self.pid.take_over(&g, self.command.limited, u_max);
-        }
-        self.active = wanted;
-        // A latched impact closes the valve.
-        let stop = Command::default();
-        self.command = match self.active {
-            _ if impact && self.active != Active::Lqg => stop,
-            Active::Lqg => {
-                let (d, state) = self
-                    .lqg
-                    .as_mut()
-                    .expect("LQG mode has a design (checked in new)");
-                let s = &self.settings;
-                let opening = effective_opening(self.u, s.u_db);
-                let c = state.step(d, &s.plant, xr, [xp, ple, al], opening, u_max, h, impact);
-                if s.lqg_structure.disturbance {
-                    self.deformation_hat = c.deformation;
-                    self.f_hat = state.force(&s.plant);
-                }
-                if impact {
-                    stop
-                } else {
-                    Command {
-                        unlimited: c.unlimited,
-                        limited: c.limited,
-                        is_limited: c.is_limited,
-                    }
-                }
-            }
-            Active::Proportional => Command::limit(self.settings.kp * (xr_piston - xp), u_max),
-            Active::PidType => self.pid.command(&g, u_max, h),
-        };
-        self.limited_since_sample |= self.command.is_limited;
-
-        let s = &self.settings;
-        let t_sample = s.rls.sampling_interval;
-        let near_end = xp < s.end_margin || xp > s.stroke - s.end_margin;
-        // In contact with an object the crane is not the model being
-        // identified (§7: detection decides whether to update).
-        let frozen_outside = values.boolean(vr::freeze) || !s.identify || near_end || impact;
-        while self.start_time + self.samples as f64 * t_sample <= t + 0.5 * h {
-            let frozen = frozen_outside || self.limited_since_sample;
-            self.identification
-                .update(self.command.limited, xp, ple, frozen);
-            self.deformation.identify(xp, ple, frozen);
-            self.limited_since_sample = false;
-            self.samples += 1;
-        }
-        self.u = deadband_compensation(self.command.limited, self.settings.u_db);
-        self.identification
-            .advance_valve(self.command.limited, self.u, self.settings.u_db, h);
-        // The gain outputs follow the estimates just updated.
-        self.update_gains();
+        self.command = self.laws.step(&inputs, t, h, &self.command, impact);
+        self.observer_deformation();
+        self.identify(xp, ple, values.boolean(vr::freeze) || impact, t, h);
+        self.apply(h);
         Ok(())
     }
 
@@ -316,7 +290,7 @@ impl Model for CraneController {
         for (r, value) in [
             (vr::u, self.u),
             (vr::u_limited, self.command.limited),
-            (vr::active_mode, self.active as u8 as f64),
+            (vr::active_mode, self.laws.active as u8 as f64),
             (vr::Kx_hat, m.kx),
             (vr::w0_hat, m.w0),
             (vr::z0_hat, m.z0),
@@ -328,8 +302,8 @@ impl Model for CraneController {
             (vr::trace_Pp, pp.trace()),
             (vr::w_idx, px.bandwidth(t)),
             (vr::w_idp, pp.bandwidth(t)),
-            (vr::K1, self.gains.k1),
-            (vr::K3, self.gains.k3),
+            (vr::K1, self.laws.pid.gains.k1),
+            (vr::K3, self.laws.pid.gains.k3),
             (vr::limited, self.command.is_limited as u8 as f64),
             (vr::a_x, px.dead_zone_factor),
             (vr::a_p, pp.dead_zone_factor),
@@ -347,8 +321,8 @@ impl Model for CraneController {
 
     fn save(&self, w: &mut StateWriter) {
         w.f64s(&self.identification.save());
-        w.f64s(&self.pid.save());
-        let g = self.gains;
+        w.f64s(&self.laws.pid.filters.save());
+        let g = self.laws.pid.gains;
         w.f64s(&[g.k1, g.k3, g.wa, g.wi, g.w0, g.spread]);
         w.f64s(&[
             self.command.unlimited,
@@ -359,9 +333,10 @@ impl Model for CraneController {
         w.u64(self.samples);
         w.bool(self.command.is_limited);
         w.bool(self.limited_since_sample);
-        w.bool(self.active == Active::PidType);
-        w.bool(self.active == Active::Lqg);
-        w.f64s(&self.lqg.as_ref().map(|(_, l)| l.save()).unwrap_or_default());
+        w.bool(self.laws.active == Active::PidType);
+        w.bool(self.laws.active == Active::Lqg);
+        let lqg = self.laws.lqg.as_ref();
+        w.f64s(&lqg.map(|l| l.state.save()).unwrap_or_default());
         w.f64s(&self.deformation.save());
         w.f64s(&self.impact.save());
         w.f64s(&[self.deformation_hat, self.f_hat]);
@@ -369,13 +344,13 @@ impl Model for CraneController {
 
     fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
         self.identification.load(&r.f64s()?)?;
-        self.pid.load(&r.f64s()?)?;
+        self.laws.pid.filters.load(&r.f64s()?)?;
         let g = r.f64s()?;
         let c = r.f64s()?;
         if g.len() != 6 || c.len() != 4 {
             return Err("CraneController state has the wrong length".into());
         }
-        self.gains = Gains {
+        self.laws.pid.gains = Gains {
             k1: g[0],
             k3: g[1],
             wa: g[2],
@@ -392,17 +367,17 @@ impl Model for CraneController {
         self.u = c[2];
         self.start_time = c[3];
         self.limited_since_sample = r.bool()?;
-        self.active = if r.bool()? {
+        self.laws.active = if r.bool()? {
             Active::PidType
         } else {
             Active::Proportional
         };
         if r.bool()? {
-            self.active = Active::Lqg;
+            self.laws.active = Active::Lqg;
         }
         let l = r.f64s()?;
-        match self.lqg.as_mut() {
-            Some((_, state)) => state.load(&l)?,
+        match self.laws.lqg.as_mut() {
+            Some(lqg) => lqg.state.load(&l)?,
             None if l.is_empty() => {}
             None => return Err("CraneController state has an LQG state but no LQG design".into()),
         }

@@ -46,7 +46,9 @@
 use crane_model::{Mpa, Physical, StateSpace, Zoh};
 use nalgebra::{DMatrix, DVector, Dyn};
 
+use crate::actuator::{Command, effective_opening};
 use crate::care::{CareError, solve_care};
+use crate::law::{ControlLaw, Inputs};
 
 /// The design units: lengths in cm, pressures in MPa, forces in kN
 /// (design value = scale · SI value). In SI the model spans ~20 decades;
@@ -323,16 +325,6 @@ pub struct Lqg {
     inputs: DVector<f64>,
 }
 
-/// One LQG command.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LqgCommand {
-    pub unlimited: f64,
-    pub limited: f64,
-    pub is_limited: bool,
-    /// The reference added by the deformation compensation (§6.2), m.
-    pub deformation: f64,
-}
-
 impl Lqg {
     pub fn new(n_observer: usize) -> Self {
         Lqg {
@@ -369,34 +361,28 @@ impl Lqg {
         self.started = true;
     }
 
-    /// One communication step: the observer (38) from t to t + h with the
-    /// valve opening `u_applied` (`actuator::effective_opening`) applied over the step and the measurements
-    /// y = (xP, pLe, aL) at t; the integrator (28) with anti-windup; then
-    /// the command (34) for t + h, limited to ±u_max. `hold` stops the
-    /// integrator (valve closed after an impact).
-    #[allow(clippy::too_many_arguments)]
-    pub fn step(
+    /// The observer (38) from t to t + h with the valve opening `u_applied`
+    /// (`actuator::effective_opening`) applied over the step and the
+    /// measurements y = (xP, pLe, aL) at t. Returns what the deformation
+    /// compensation adds to the reference, Δx̂ = f̂/K (115)–(118) from x̂ at
+    /// t (0 without the disturbance state).
+    pub fn observe(
         &mut self,
         d: &mut Design,
         p: &Physical,
-        xr: f64,
         y: [f64; 3],
         u_applied: f64,
-        u_max: f64,
         h: f64,
-        hold: bool,
-    ) -> LqgCommand {
+    ) -> f64 {
         if !self.started {
             self.start(y[0], y[1]);
         }
-        let compensate = d.structure.disturbance;
         // Δx̂ = f̂/K added to the reference (115)–(118), f̂ the total force.
-        let deformation = if compensate {
+        let deformation = if d.structure.disturbance {
             self.force(p) * d.compliance
         } else {
             0.0
         };
-        let xr_eff = (xr + deformation) * LENGTH_SCALE;
         let n = self.x_hat.len();
         let e = d.zoh.at(h);
         let (phi, gamma) = (e.view((0, 0), (n, n)), e.view((0, n), (n, 4)));
@@ -408,7 +394,22 @@ impl Lqg {
         self.next.gemv(1.0, &phi, &self.x_hat, 0.0);
         self.next.gemv(1.0, &gamma, &self.inputs, 1.0);
         std::mem::swap(&mut self.x_hat, &mut self.next);
+        deformation
+    }
 
+    /// After `observe`: the integrator (28) over h with anti-windup, then
+    /// the command (34) for t + h, limited to ±u_max; `xr` the reference,
+    /// `deformation` what `observe` returned, `xp` the measured xP at t.
+    pub fn command(
+        &mut self,
+        d: &Design,
+        xr: f64,
+        deformation: f64,
+        xp: f64,
+        u_max: f64,
+        h: f64,
+    ) -> Command {
+        let xr_eff = (xr + deformation) * LENGTH_SCALE;
         let l = &d.l_scaled;
         let feedback = |x_hat: &DVector<f64>, integral: f64| {
             let mut s = 0.0;
@@ -418,21 +419,14 @@ impl Lqg {
             -s - l[8] * integral + d.l0 * xr_eff
         };
         // ẋ9 = xr − y1 (the integrator row of K̄), exact for held inputs.
-        let candidate = self.integral + h * (xr_eff - y[0] * LENGTH_SCALE);
+        let candidate = self.integral + h * (xr_eff - xp * LENGTH_SCALE);
         let unlimited = feedback(&self.x_hat, candidate);
         let pushes_out = (unlimited > u_max && candidate * -l[8] > self.integral * -l[8])
             || (unlimited < -u_max && candidate * -l[8] < self.integral * -l[8]);
-        if !hold && !pushes_out {
+        if !pushes_out {
             self.integral = candidate;
         }
-        let unlimited = feedback(&self.x_hat, self.integral);
-        let limited = unlimited.clamp(-u_max, u_max);
-        LqgCommand {
-            unlimited,
-            limited,
-            is_limited: limited != unlimited,
-            deformation,
-        }
+        Command::limit(feedback(&self.x_hat, self.integral), u_max)
     }
 
     /// Bumpless transfer: the integrator is set so that (34) continues
@@ -467,6 +461,60 @@ impl Lqg {
         self.ple0 = s[n + 1];
         self.started = s[n + 2] != 0.0;
         Ok(())
+    }
+}
+
+/// LQG as a control law (Fig. 7): the design, the state, and what the
+/// step needs besides the inputs.
+#[derive(Clone, Debug)]
+pub struct LqgLaw {
+    pub design: Design,
+    pub state: Lqg,
+    plant: Physical,
+    pub u_max: f64,
+    /// The dead band of the valve (the compensation's u_db).
+    pub u_db: f64,
+    /// Δx̂ = f̂/K of the last step (§6.2), m.
+    pub deformation: f64,
+}
+
+impl LqgLaw {
+    pub fn new(design: Design, plant: Physical, u_max: f64, u_db: f64) -> Self {
+        let state = Lqg::new(design.n_observer());
+        LqgLaw {
+            design,
+            state,
+            plant,
+            u_max,
+            u_db,
+            deformation: 0.0,
+        }
+    }
+
+    /// f̂ (N) of the §6.2 observer (see `Lqg::force`).
+    pub fn force(&self) -> f64 {
+        self.state.force(&self.plant)
+    }
+}
+
+impl ControlLaw for LqgLaw {
+    /// The observer runs every step, also while an impact holds the valve
+    /// closed (the integrator is held then: `step` does not run).
+    fn track(&mut self, x: &Inputs, h: f64) {
+        let opening = effective_opening(x.applied, self.u_db);
+        let y = [x.xp, x.ple, x.al];
+        self.deformation = self
+            .state
+            .observe(&mut self.design, &self.plant, y, opening, h);
+    }
+
+    fn step(&mut self, x: &Inputs, h: f64) -> Command {
+        self.state
+            .command(&self.design, x.xr, self.deformation, x.xp, self.u_max, h)
+    }
+
+    fn take_over(&mut self, x: &Inputs, previous: &Command) {
+        self.state.take_over(&self.design, x.xr, previous.limited);
     }
 }
 
@@ -542,7 +590,8 @@ pub(crate) mod tests {
                 Mpa::to_pa(yv[1]),
                 yv[2] / LENGTH_SCALE,
             ];
-            let cmd = ctrl.step(&mut d, &DEFAULT, 0.45, y, u, 10.0, h, false);
+            let dx = ctrl.observe(&mut d, &DEFAULT, y, u, h);
+            let cmd = ctrl.command(&d, 0.45, dx, y[0], 10.0, h);
             x = &ad * &x + &bd * u;
             u = cmd.limited;
         }
@@ -558,16 +607,8 @@ pub(crate) mod tests {
         });
         let mut a = Lqg::new(9);
         for k in 0..10 {
-            a.step(
-                &mut d,
-                &DEFAULT,
-                0.5,
-                [0.4, 1e6 + k as f64, 0.1],
-                0.1,
-                0.9,
-                1e-3,
-                false,
-            );
+            let dx = a.observe(&mut d, &DEFAULT, [0.4, 1e6 + k as f64, 0.1], 0.1, 1e-3);
+            a.command(&d, 0.5, dx, 0.4, 0.9, 1e-3);
         }
         let mut b = Lqg::new(9);
         b.load(&a.save()).unwrap();

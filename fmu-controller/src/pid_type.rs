@@ -10,6 +10,7 @@
 
 use crate::actuator::Command;
 use crate::control_model::ControlModel;
+use crate::law::{ControlLaw, Inputs};
 
 /// Which measurement the damping feedback F3 uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -174,6 +175,58 @@ impl PidType {
         self.started = s[6] != 0.0;
         self.error = s[7];
         Ok(())
+    }
+}
+
+/// The PID type as a control law: the filters with the gains of the
+/// current model (identified or given).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PidTypeLaw {
+    pub filters: PidType,
+    /// The last valid gains.
+    pub gains: Gains,
+    pub design: Design,
+    pub u_max: f64,
+}
+
+impl PidTypeLaw {
+    pub fn new(gains: Gains, design: Design, u_max: f64) -> Self {
+        PidTypeLaw {
+            filters: PidType::default(),
+            gains,
+            design,
+            u_max,
+        }
+    }
+
+    /// The gains (63)(69) of the model `m`; the last valid ones are kept
+    /// when `m` gives none.
+    pub fn update_gains(&mut self, m: &ControlModel) {
+        if let Some(g) = Gains::new(m, &self.design) {
+            self.gains = g;
+        }
+    }
+}
+
+impl ControlLaw for PidTypeLaw {
+    /// F2 and F3 run whenever the PID type may take over, so a switch
+    /// finds them settled.
+    fn track(&mut self, x: &Inputs, h: f64) {
+        let y3 = match self.design.feedback {
+            Feedback::Pressure => x.ple,
+            Feedback::Acceleration => x.al,
+        };
+        self.filters.filter(&self.gains, x.xr, x.xp, y3, h);
+    }
+
+    fn step(&mut self, _x: &Inputs, h: f64) -> Command {
+        self.filters.command(&self.gains, self.u_max, h)
+    }
+
+    /// F1's integral continues the previous law's limited command.
+    fn take_over(&mut self, _x: &Inputs, previous: &Command) {
+        self.filters
+            .take_over(&self.gains, previous.limited, self.u_max);
     }
 }
 

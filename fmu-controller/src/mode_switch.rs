@@ -1,0 +1,124 @@
+//! The mode switch: which control law is active (`mode`, and `t_adapt` in
+//! the adaptive mode of §5), the bumpless transfer when that changes, and
+//! the closed valve while an impact is latched (§7).
+
+use crate::actuator::Command;
+use crate::law::{ControlLaw, Inputs};
+use crate::lqg::LqgLaw;
+use crate::pid_type::PidTypeLaw;
+use crate::proportional::Proportional;
+use crate::settings::{Mode, Settings};
+
+/// Which control law produced the command.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Active {
+    Proportional = 1,
+    PidType = 2,
+    Lqg = 3,
+}
+
+/// The control laws and the one active.
+#[derive(Clone, Debug)]
+pub struct ModeSwitch {
+    mode: Mode,
+    t_adapt: f64,
+    pub proportional: Proportional,
+    pub pid: PidTypeLaw,
+    /// The LQG law exists whenever the weights give a design (its gains are
+    /// outputs in every mode); it runs in LQG mode only.
+    pub lqg: Option<LqgLaw>,
+    pub active: Active,
+}
+
+impl ModeSwitch {
+    /// At the start time `t0`; `lqg` must exist in LQG mode.
+    pub fn new(s: &Settings, pid: PidTypeLaw, lqg: Option<LqgLaw>, t0: f64) -> Self {
+        let active = match s.mode {
+            Mode::Lqg => Active::Lqg,
+            Mode::Fixed => Active::PidType,
+            Mode::Adaptive if s.t_adapt <= t0 => Active::PidType,
+            _ => Active::Proportional,
+        };
+        ModeSwitch {
+            mode: s.mode,
+            t_adapt: s.t_adapt,
+            proportional: Proportional {
+                kp: s.kp,
+                u_max: s.u_max,
+            },
+            pid,
+            lqg,
+            active,
+        }
+    }
+
+    /// The tunable parameters KP, the design, u_max and u_db.
+    pub fn retune(&mut self, s: &Settings) {
+        self.proportional.kp = s.kp;
+        self.proportional.u_max = s.u_max;
+        self.pid.design = s.design;
+        self.pid.u_max = s.u_max;
+        if let Some(l) = &mut self.lqg {
+            l.u_max = s.u_max;
+            l.u_db = s.u_db;
+        }
+    }
+
+    /// The laws the mode can switch between: they track every step.
+    fn candidates(&self) -> &'static [Active] {
+        match self.mode {
+            Mode::Proportional => &[Active::Proportional],
+            Mode::Fixed => &[Active::PidType],
+            Mode::Adaptive => &[Active::Proportional, Active::PidType],
+            Mode::Lqg => &[Active::Lqg],
+        }
+    }
+
+    /// The law the mode asks for in the step from t.
+    fn wanted(&self, t: f64, h: f64) -> Active {
+        match self.mode {
+            Mode::Lqg => Active::Lqg,
+            Mode::Proportional => Active::Proportional,
+            Mode::Fixed => Active::PidType,
+            Mode::Adaptive if t + 0.5 * h >= self.t_adapt => Active::PidType,
+            Mode::Adaptive => Active::Proportional,
+        }
+    }
+
+    fn law(&mut self, a: Active) -> &mut dyn ControlLaw {
+        match a {
+            Active::Proportional => &mut self.proportional,
+            Active::PidType => &mut self.pid,
+            Active::Lqg => self
+                .lqg
+                .as_mut()
+                .expect("LQG mode has a design (checked in new)"),
+        }
+    }
+
+    /// The command for t + h: every candidate tracks, a law that becomes
+    /// active takes over from `previous`, and the active one commands
+    /// unless `impact` closes the valve.
+    pub fn step(
+        &mut self,
+        x: &Inputs,
+        t: f64,
+        h: f64,
+        previous: &Command,
+        impact: bool,
+    ) -> Command {
+        for &a in self.candidates() {
+            self.law(a).track(x, h);
+        }
+        let wanted = self.wanted(t, h);
+        if wanted != self.active {
+            self.law(wanted).take_over(x, previous);
+            self.active = wanted;
+        }
+        if impact {
+            Command::default()
+        } else {
+            self.law(self.active).step(x, h)
+        }
+    }
+}
