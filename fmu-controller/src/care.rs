@@ -9,7 +9,7 @@
 //! the Hamiltonian H = [[A, −G], [−Q, −Aᵀ]], G = B R⁻¹ Bᵀ, with
 //! determinant scaling, followed by Newton (Kleinman) refinement steps on
 //! the Lyapunov equation of the closed loop, so the result is accurate to
-//! rounding. The caller scales the model (pressures in MPa, MODEL.md §2.1):
+//! rounding. The caller scales the model (pressures in MPa, `crane_model::Mpa`):
 //! in SI units the crane's model spans ~20 decades and no solver copes.
 
 use nalgebra::{DMatrix, SVD};

@@ -1,4 +1,4 @@
-//! Deformation compensation, report §6 (MODEL.md §5): the arm deflects by
+//! Deformation compensation, report §6, eqs. (95)–(118): the arm deflects by
 //! Δx = xP − xL (95) under a static load; in steady state K Δx = f (96) =
 //! A1 pLe (97), so Δx̂ = A1 pLe/K (98). K is not known: identify
 //!
@@ -140,7 +140,8 @@ impl Deformation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lqg::tests::DEFAULT;
+
+    const DEFAULT: Physical = Physical::DEFAULT;
 
     /// On the linear model (simulated with its own state space), the
     /// identifier converges to Kpx = K/A1 within 10 %: (109) is the M1 ≪ M2,

@@ -1,4 +1,4 @@
-//! Impact detection, report §7 (MODEL.md §6): an impact shows up as
+//! Impact detection, report §7: an impact shows up as
 //! high-frequency content in the load acceleration. aL is high-pass
 //! filtered (first order, corner 60 rad/s); when its magnitude exceeds a
 //! threshold an impact is detected, latched until `impact_reset`, and the
@@ -203,7 +203,8 @@ impl ImpactDetector {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lqg::tests::DEFAULT;
+
+    const DEFAULT: Physical = Physical::DEFAULT;
 
     fn settings() -> ImpactSettings {
         ImpactSettings {

@@ -1,8 +1,16 @@
 //! CraneController: on-line identification (report §4) and the adaptive
-//! PID-type controller with pressure feedback (report §3.2, §5) for the
+//! PID-type controller with pressure feedback (report §3.2, §5), LQG
+//! (§3.1), deformation compensation (§6) and impact detection (§7) for the
 //! flexible hydraulic crane of Gunnarsson & Krus, as an FMI 2.0
 //! co-simulation model. The control code knows no FFI; `fmi2` supplies
 //! the C ABI.
+//!
+//! The control laws (`law::ControlLaw`: `proportional`, `pid_type`,
+//! `lqg`) turn the reference and the measurements into a valve command
+//! (`actuator`); `mode_switch` picks the active one. The identifiers
+//! (`identification`, with `control_model`, `valve_model`, `rls`,
+//! `state_variable_filter`) estimate the model the PID type is designed
+//! on; `deformation` and `impact` act on the reference and the command.
 //!
 //! Sampling: the control law runs once per communication step h, from the
 //! inputs at the step's start t; the command it computes is the output
@@ -120,17 +128,6 @@ impl CraneController {
         }
     }
 
-    /// The output: the command with the dead-band compensation added last;
-    /// the identifiers' valve model sees it, and the gain outputs follow
-    /// the estimates just updated.
-    fn apply(&mut self, h: f64) {
-        let u_db = self.settings.u_db;
-        self.u = deadband_compensation(self.command.limited, u_db);
-        self.identification
-            .advance_valve(self.command.limited, self.u, u_db, h);
-        self.update_gains();
-    }
-
     /// The identification samples due in the step from t (every T from
     /// the start, §4), frozen while the command was limited since the last
     /// sample, near the end strokes, with `frozen` (the input `freeze`, or
@@ -150,6 +147,17 @@ impl CraneController {
             self.limited_since_sample = false;
             self.samples += 1;
         }
+    }
+
+    /// The output: the command with the dead-band compensation added last;
+    /// the identifiers' valve model sees it, and the gain outputs follow
+    /// the estimates just updated.
+    fn apply(&mut self, h: f64) {
+        let u_db = self.settings.u_db;
+        self.u = deadband_compensation(self.command.limited, u_db);
+        self.identification
+            .advance_valve(self.command.limited, self.u, u_db, h);
+        self.update_gains();
     }
 
     /// L̄, l0 and K̄ (36)(39) in SI units as outputs (0 without a design).

@@ -1,9 +1,9 @@
-//! LQG control with integral action, report §3.1 (MODEL.md §2.1, eqs.
-//! (28)–(47)), for the linear crane model of §2.2 built from the plant's
-//! parameters (the controller has them as its own parameters, same names).
+//! LQG control with integral action, report §3.1, eqs. (28)–(47), for the
+//! linear crane model of §2.2 built from the plant's parameters (the
+//! controller has them as its own parameters, same names).
 //!
-//! Design (in scaled units: pressures in MPa, forces in MN — in SI the
-//! model spans ~20 decades and no Riccati solver copes):
+//! Design (in scaled units: lengths in cm, pressures in MPa, forces in kN —
+//! in SI the model spans ~20 decades and no Riccati solver copes):
 //! - extended model (28)–(33): Ā = [[A, 0], [−C1, 0]], B̄ = [B; 0], x9 = ∫(xr − xP);
 //! - LQ gain L̄ = Q2⁻¹ B̄ᵀ S, S from (37), weights Q1 (9×9 diagonal), Q2;
 //! - Kalman gain from (39)(40). The integrator x9 is the controller's own
@@ -46,9 +46,10 @@
 use crane_model::{Mpa, Physical, StateSpace, Zoh};
 use nalgebra::{DMatrix, DVector, Dyn};
 
-use crate::actuator::{Command, effective_opening};
 use crate::care::{CareError, solve_care};
-use crate::law::{ControlLaw, Inputs};
+
+mod controller;
+pub use controller::{Lqg, LqgLaw};
 
 /// The design units: lengths in cm, pressures in MPa, forces in kN
 /// (design value = scale · SI value). In SI the model spans ~20 decades;
@@ -284,6 +285,12 @@ impl Design {
         std::array::from_fn(|j| self.k_scaled[(8, j)] * Self::output_scale(j) / FORCE_SCALE)
     }
 
+    /// exp([[F, G], [0, 0]] h) of the observer for the step h (cached):
+    /// [[Φ, Γ], [0, I]], x⁺ = Φ x + Γ (u, y).
+    fn observer_discretization(&mut self, h: f64) -> &DMatrix<f64> {
+        self.zoh.at(h)
+    }
+
     /// The closed-loop matrices of (41) in scaled units, the observer on
     /// the plant's 8 states with the integrator: (Ā − B̄L̄, Ā − K̄C̄).
     pub fn closed_loop_matrices(&self) -> (DMatrix<f64>, DMatrix<f64>) {
@@ -300,221 +307,6 @@ impl Design {
         kc.view_mut((0, 0), (8, 8)).copy_from(&kcp);
         kc[(8, 0)] = -1.0;
         (lq, ab - kc)
-    }
-}
-
-/// The LQG controller's dynamic state.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Lqg {
-    /// Observer state x̂, scaled units (8 or 9 entries).
-    pub x_hat: DVector<f64>,
-    /// The integrator x9 = ∫(xr − xP) dt (28), design units (cm·s).
-    pub integral: f64,
-    /// The operating point's load pressure pLe0 (Pa), the first sample:
-    /// the linear model (12)–(21) works in deviations from the point about
-    /// which it is linearized. For the nonlinear plant (absolute pressures)
-    /// that is its rest under the static load F0: pLe0 = F0/A1, reached
-    /// with the valve closed — its leakage Kc acts on the pressures'
-    /// deviations from there, not on the absolute pressures (fed to (12)
-    /// as they are, a pressure that the model would let leak away at
-    /// xV = 0 biases f̂). For the linear plant pLe0 = 0.
-    pub ple0: f64,
-    started: bool,
-    /// Work buffers (no allocation per step).
-    next: DVector<f64>,
-    inputs: DVector<f64>,
-}
-
-impl Lqg {
-    pub fn new(n_observer: usize) -> Self {
-        Lqg {
-            x_hat: DVector::zeros(n_observer),
-            integral: 0.0,
-            ple0: 0.0,
-            started: false,
-            next: DVector::zeros(n_observer),
-            inputs: DVector::zeros(4),
-        }
-    }
-
-    /// f̂ (N) of the §6.2 observer, the total static force on the load:
-    /// the operating point's A1 pLe0 plus the observer's deviation state;
-    /// A1 pLe0 without the disturbance state.
-    pub fn force(&self, p: &Physical) -> f64 {
-        let deviation = if self.x_hat.len() > 8 {
-            self.x_hat[8] / FORCE_SCALE
-        } else {
-            0.0
-        };
-        p.a1 * self.ple0 + deviation
-    }
-
-    /// Starts the observer at rest at the operating point given by the
-    /// measurements: pLe0 = pLe (the spring carries the load force A1 pLe0,
-    /// deflected by A1 pLe0/K, which the deviation model does not see: its
-    /// xL is xP at rest) and all deviations zero.
-    fn start(&mut self, xp: f64, ple: f64) {
-        self.x_hat.fill(0.0);
-        self.ple0 = ple;
-        self.x_hat[0] = xp * LENGTH_SCALE;
-        self.x_hat[2] = xp * LENGTH_SCALE;
-        self.started = true;
-    }
-
-    /// The observer (38) from t to t + h with the valve opening `u_applied`
-    /// (`actuator::effective_opening`) applied over the step and the
-    /// measurements y = (xP, pLe, aL) at t. Returns what the deformation
-    /// compensation adds to the reference, Δx̂ = f̂/K (115)–(118) from x̂ at
-    /// t (0 without the disturbance state).
-    pub fn observe(
-        &mut self,
-        d: &mut Design,
-        p: &Physical,
-        y: [f64; 3],
-        u_applied: f64,
-        h: f64,
-    ) -> f64 {
-        if !self.started {
-            self.start(y[0], y[1]);
-        }
-        // Δx̂ = f̂/K added to the reference (115)–(118), f̂ the total force.
-        let deformation = if d.structure.disturbance {
-            self.force(p) * d.compliance
-        } else {
-            0.0
-        };
-        let n = self.x_hat.len();
-        let e = d.zoh.at(h);
-        let (phi, gamma) = (e.view((0, 0), (n, n)), e.view((0, n), (n, 4)));
-        self.inputs[0] = u_applied;
-        for (j, yj) in y.iter().enumerate() {
-            self.inputs[j + 1] = yj * Design::output_scale(j);
-        }
-        self.inputs[2] -= Mpa::from_pa(self.ple0);
-        self.next.gemv(1.0, &phi, &self.x_hat, 0.0);
-        self.next.gemv(1.0, &gamma, &self.inputs, 1.0);
-        std::mem::swap(&mut self.x_hat, &mut self.next);
-        deformation
-    }
-
-    /// After `observe`: the integrator (28) over h with anti-windup, then
-    /// the command (34) for t + h, limited to ±u_max; `xr` the reference,
-    /// `deformation` what `observe` returned, `xp` the measured xP at t.
-    pub fn command(
-        &mut self,
-        d: &Design,
-        xr: f64,
-        deformation: f64,
-        xp: f64,
-        u_max: f64,
-        h: f64,
-    ) -> Command {
-        let xr_eff = (xr + deformation) * LENGTH_SCALE;
-        let l = &d.l_scaled;
-        let feedback = |x_hat: &DVector<f64>, integral: f64| {
-            let mut s = 0.0;
-            for i in 0..8 {
-                s += l[i] * x_hat[i];
-            }
-            -s - l[8] * integral + d.l0 * xr_eff
-        };
-        // ẋ9 = xr − y1 (the integrator row of K̄), exact for held inputs.
-        let candidate = self.integral + h * (xr_eff - xp * LENGTH_SCALE);
-        let unlimited = feedback(&self.x_hat, candidate);
-        let pushes_out = (unlimited > u_max && candidate * -l[8] > self.integral * -l[8])
-            || (unlimited < -u_max && candidate * -l[8] < self.integral * -l[8]);
-        if !pushes_out {
-            self.integral = candidate;
-        }
-        Command::limit(feedback(&self.x_hat, self.integral), u_max)
-    }
-
-    /// Bumpless transfer: the integrator is set so that (34) continues
-    /// from the command `u_prev` of the controller that was active.
-    pub fn take_over(&mut self, d: &Design, xr: f64, u_prev: f64) {
-        let l = &d.l_scaled;
-        if l[8] == 0.0 || !self.started {
-            return;
-        }
-        let mut s = 0.0;
-        for i in 0..8 {
-            s += l[i] * self.x_hat[i];
-        }
-        self.integral = (-s + d.l0 * xr * LENGTH_SCALE - u_prev) / l[8];
-    }
-
-    pub fn save(&self) -> Vec<f64> {
-        let mut v = self.x_hat.as_slice().to_vec();
-        v.push(self.integral);
-        v.push(self.ple0);
-        v.push(self.started as u8 as f64);
-        v
-    }
-
-    pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        let n = self.x_hat.len();
-        if s.len() != n + 3 {
-            return Err("LQG state has the wrong length".into());
-        }
-        self.x_hat.copy_from_slice(&s[..n]);
-        self.integral = s[n];
-        self.ple0 = s[n + 1];
-        self.started = s[n + 2] != 0.0;
-        Ok(())
-    }
-}
-
-/// LQG as a control law (Fig. 7): the design, the state, and what the
-/// step needs besides the inputs.
-#[derive(Clone, Debug)]
-pub struct LqgLaw {
-    pub design: Design,
-    pub state: Lqg,
-    plant: Physical,
-    pub u_max: f64,
-    /// The dead band of the valve (the compensation's u_db).
-    pub u_db: f64,
-    /// Δx̂ = f̂/K of the last step (§6.2), m.
-    pub deformation: f64,
-}
-
-impl LqgLaw {
-    pub fn new(design: Design, plant: Physical, u_max: f64, u_db: f64) -> Self {
-        let state = Lqg::new(design.n_observer());
-        LqgLaw {
-            design,
-            state,
-            plant,
-            u_max,
-            u_db,
-            deformation: 0.0,
-        }
-    }
-
-    /// f̂ (N) of the §6.2 observer (see `Lqg::force`).
-    pub fn force(&self) -> f64 {
-        self.state.force(&self.plant)
-    }
-}
-
-impl ControlLaw for LqgLaw {
-    /// The observer runs every step, also while an impact holds the valve
-    /// closed (the integrator is held then: `step` does not run).
-    fn track(&mut self, x: &Inputs, h: f64) {
-        let opening = effective_opening(x.applied, self.u_db);
-        let y = [x.xp, x.ple, x.al];
-        self.deformation = self
-            .state
-            .observe(&mut self.design, &self.plant, y, opening, h);
-    }
-
-    fn step(&mut self, x: &Inputs, h: f64) -> Command {
-        self.state
-            .command(&self.design, x.xr, self.deformation, x.xp, self.u_max, h)
-    }
-
-    fn take_over(&mut self, x: &Inputs, previous: &Command) {
-        self.state.take_over(&self.design, x.xr, previous.limited);
     }
 }
 
@@ -536,7 +328,7 @@ pub(crate) mod tests {
         )
     }
 
-    fn design(structure: Structure) -> Design {
+    pub fn design(structure: Structure) -> Design {
         Design::new(&DEFAULT, &Weights::REPORT, structure).unwrap()
     }
 
@@ -565,53 +357,5 @@ pub(crate) mod tests {
                 assert!((&d.p - d.p.transpose()).norm() <= 1e-12 * d.p.norm());
             }
         }
-    }
-
-    /// The closed loop of the design and the linear model in continuous
-    /// time (the observer exact): a unit step settles with zero error.
-    #[test]
-    fn step_has_zero_steady_state_error_on_the_model() {
-        let mut d = design(Structure {
-            use_al: false,
-            disturbance: false,
-        });
-        let (a, bu, _, c, _) = scaled_state_space(&DEFAULT);
-        let h = 1e-3;
-        let (ad, bd) = plant_zoh(&a, &bu, h);
-        let mut x = DVector::zeros(8);
-        x[0] = 40.0;
-        x[2] = 40.0;
-        let mut ctrl = Lqg::new(8);
-        let mut u = 0.0;
-        for _ in 0..20_000 {
-            let yv = &c * &x;
-            let y = [
-                yv[0] / LENGTH_SCALE,
-                Mpa::to_pa(yv[1]),
-                yv[2] / LENGTH_SCALE,
-            ];
-            let dx = ctrl.observe(&mut d, &DEFAULT, y, u, h);
-            let cmd = ctrl.command(&d, 0.45, dx, y[0], 10.0, h);
-            x = &ad * &x + &bd * u;
-            u = cmd.limited;
-        }
-        assert!((x[0] - 45.0).abs() < 1e-6, "{}", x[0]);
-        assert!((x[2] - 45.0).abs() < 1e-6, "{}", x[2]);
-    }
-
-    #[test]
-    fn save_load_round_trip() {
-        let mut d = design(Structure {
-            use_al: true,
-            disturbance: true,
-        });
-        let mut a = Lqg::new(9);
-        for k in 0..10 {
-            let dx = a.observe(&mut d, &DEFAULT, [0.4, 1e6 + k as f64, 0.1], 0.1, 1e-3);
-            a.command(&d, 0.5, dx, 0.4, 0.9, 1e-3);
-        }
-        let mut b = Lqg::new(9);
-        b.load(&a.save()).unwrap();
-        assert_eq!(a.save(), b.save());
     }
 }

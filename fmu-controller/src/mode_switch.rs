@@ -122,3 +122,50 @@ impl ModeSwitch {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::CraneController;
+    use crate::pid_type::Gains;
+    use crate::vr;
+    use fmi2::Model;
+
+    /// The adaptive mode from the P controller to the PID type at t_adapt:
+    /// the first PID-type command continues the last P command.
+    #[test]
+    fn switch_at_t_adapt_is_bumpless() {
+        let mut v = fmi2::values::Table::new(&CraneController::description()).start_values();
+        v.set(vr::t_adapt, 0.01);
+        let s = Settings::from_values(&v).unwrap();
+        let gains = Gains::new(&s.model, &s.design).unwrap();
+        let pid = PidTypeLaw::new(gains, s.design, s.u_max);
+        let mut laws = ModeSwitch::new(&s, pid, None, 0.0);
+        let x = Inputs {
+            xr: 0.41,
+            xp: 0.4,
+            ple: 0.0,
+            al: 0.0,
+            applied: 0.0,
+        };
+        let h = 1e-3;
+        let mut command = Command::default();
+        for k in 0..12 {
+            let next = laws.step(&x, k as f64 * h, h, &command, false);
+            if k == 9 {
+                assert_eq!(laws.active, Active::Proportional);
+                assert_eq!(next, Command::limit(s.kp * (x.xr - x.xp), s.u_max));
+            }
+            if k == 10 {
+                assert_eq!(laws.active, Active::PidType);
+                assert!(
+                    (next.limited - command.limited).abs() < 1e-12,
+                    "{next:?} after {command:?}"
+                );
+            }
+            command = next;
+        }
+        let stop = laws.step(&x, 0.012, h, &command, true);
+        assert_eq!(stop, Command::default());
+    }
+}

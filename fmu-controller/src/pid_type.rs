@@ -1,7 +1,7 @@
-//! The PID-type controller with pressure feedback of the report §3.2
-//! (MODEL.md §2.2, eqs. (50)–(70)): u = F1 (xr − F2 xP − F3 pLe), the
-//! integrator in F1 so that the command limit and the anti-windup are
-//! handled in one place, and the dead-band compensation of the output.
+//! The PID-type controller with pressure feedback of the report §3.2,
+//! eqs. (50)–(70): u = F1 (xr − F2 xP − F3 pLe), the integrator in F1 so
+//! that the command limit and the anti-windup are handled in one place
+//! (the dead-band compensation is the actuator's).
 //!
 //! Discretization at the communication step h: F2 and F3 by the
 //! trapezoidal rule (bilinear), the integrator of F1 by forward Euler;

@@ -130,8 +130,8 @@ pub const mode_code: u32 = 252;
 /// `feedback` as a number: 1 pressure, 2 acceleration.
 pub const feedback_code: u32 = 253;
 
-// Issue 5 (300+): LQG, deformation compensation, impact detection.
-// Parameters: the plant's, same names as CranePlant's (MODEL.md §1.4), for the LQG design.
+// 300+: LQG (§3.1), deformation compensation (§6), impact detection (§7).
+// Parameters: the plant's, same names and defaults as CranePlant's (docs/model.md), for the LQG design.
 /// Piston area, bore side (m2).
 pub const A1: u32 = 300;
 /// Piston area, rod side (m2).
