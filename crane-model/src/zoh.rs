@@ -11,8 +11,9 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, DimMin, OMatrix, OVector};
 
 /// [[A, B], [0, 0]] and its exponential for the last step, recomputed when
-/// h changes by more than rounding. The matrices are fixed: new matrices
-/// are a new `Zoh`.
+/// h changes by more than rounding (1e-9 h: the step t_{n+1} − t_n an
+/// importer computes jitters in the last digits). The matrices are fixed:
+/// new matrices are a new `Zoh`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Zoh<D: Dim>
 where
