@@ -1,9 +1,9 @@
-//! LQG control with integral action, report §3.1 (MODEL.md §2.1, eqs.
-//! (28)–(47)), for the linear crane model of §2.2 built from the plant's
-//! parameters (the controller has them as its own parameters, same names).
+//! LQG control with integral action, report §3.1, eqs. (28)–(47), for the
+//! linear crane model of §2.2 built from the plant's parameters (the
+//! controller has them as its own parameters, same names).
 //!
-//! Design (in scaled units: pressures in MPa, forces in MN — in SI the
-//! model spans ~20 decades and no Riccati solver copes):
+//! Design (in scaled units: lengths in cm, pressures in MPa, forces in kN —
+//! in SI the model spans ~20 decades and no Riccati solver copes):
 //! - extended model (28)–(33): Ā = [[A, 0], [−C1, 0]], B̄ = [B; 0], x9 = ∫(xr − xP);
 //! - LQ gain L̄ = Q2⁻¹ B̄ᵀ S, S from (37), weights Q1 (9×9 diagonal), Q2;
 //! - Kalman gain from (39)(40). The integrator x9 is the controller's own
@@ -24,7 +24,7 @@
 //! integration) — the integrator "handles saturation".
 //!
 //! "Applied" is the valve opening: the limited command after the
-//! dead-band compensation, less the dead band u_db (`pid_type::effective_opening`),
+//! dead-band compensation, less the dead band u_db (`actuator::effective_opening`),
 //! which is what the linear model's xV stands for. Fed the limited command
 //! itself, the observer sees a command inside the dead band move the spool
 //! and the piston while the real piston stands still; its correction then
@@ -43,10 +43,13 @@
 //! (34) u = −L̄ X̂ + l0 xr becomes the output — this compensates the
 //! controller's one-step delay.
 
-use crane_model::{Physical, StateSpace};
-use nalgebra::{DMatrix, DVector};
+use crane_model::{Mpa, Physical, StateSpace, Zoh};
+use nalgebra::{DMatrix, DVector, Dyn};
 
 use crate::care::{CareError, solve_care};
+
+mod controller;
+pub use controller::{Lqg, LqgLaw};
 
 /// The design units: lengths in cm, pressures in MPa, forces in kN
 /// (design value = scale · SI value). In SI the model spans ~20 decades;
@@ -55,7 +58,6 @@ use crate::care::{CareError, solve_care};
 /// resonance at ζ = 0.07; the report's Appendix B with its units is not in
 /// our copy).
 pub const LENGTH_SCALE: f64 = 100.0;
-pub const PRESSURE_SCALE: f64 = 1e-6;
 pub const FORCE_SCALE: f64 = 1e-3;
 
 /// (12)–(21) of `crane_model::StateSpace` in the design units (lengths in
@@ -140,8 +142,9 @@ pub struct Design {
     c_o: DMatrix<f64>,
     /// 1/K: deformation per force (m/N), for Δx̂ = f̂/K (§6.2).
     pub compliance: f64,
-    /// ZOH of the observer for step h: x⁺ = Φ x + Γ (u, y).
-    zoh: Option<(f64, DMatrix<f64>, DMatrix<f64>)>,
+    /// The observer (38) as ẋ = F x + G (u, y), F = A − K C, G = [B, K],
+    /// discretized for the step h: x⁺ = Φ x + Γ (u, y).
+    zoh: Zoh<Dyn>,
 }
 
 /// Number of observer states.
@@ -204,6 +207,11 @@ impl Design {
             k_scaled.set_column(i, &ku.column(col));
         }
         let l0 = l_scaled[0] + l_scaled[2];
+        let mut fg = DMatrix::zeros(n_o + 4, n_o + 4);
+        fg.view_mut((0, 0), (n_o, n_o))
+            .copy_from(&(&a_o - &k_scaled * &c_o));
+        fg.view_mut((0, n_o), (n_o, 1)).copy_from(&b_o);
+        fg.view_mut((0, n_o + 1), (n_o, 3)).copy_from(&k_scaled);
         Ok(Design {
             structure,
             s,
@@ -215,7 +223,7 @@ impl Design {
             b_o,
             c_o,
             compliance: 1.0 / p.k,
-            zoh: None,
+            zoh: Zoh::new(fg),
         })
     }
 
@@ -224,7 +232,7 @@ impl Design {
     pub fn state_scale(i: usize) -> f64 {
         match i {
             0..=3 => LENGTH_SCALE,
-            4 | 5 => PRESSURE_SCALE,
+            4 | 5 => Mpa::PER_PA,
             8 => FORCE_SCALE,
             _ => 1.0,
         }
@@ -235,7 +243,7 @@ impl Design {
 
     /// Measurement scale of y_j = (xP, pLe, aL).
     pub fn output_scale(j: usize) -> f64 {
-        if j == 1 { PRESSURE_SCALE } else { LENGTH_SCALE }
+        if j == 1 { Mpa::PER_PA } else { LENGTH_SCALE }
     }
 
     /// L̄ (36) in SI units: u = −Σ L̄_i X_i + l0 xr with X in SI (p in Pa, x9 in m·s).
@@ -277,6 +285,12 @@ impl Design {
         std::array::from_fn(|j| self.k_scaled[(8, j)] * Self::output_scale(j) / FORCE_SCALE)
     }
 
+    /// exp([[F, G], [0, 0]] h) of the observer for the step h (cached):
+    /// [[Φ, Γ], [0, I]], x⁺ = Φ x + Γ (u, y).
+    fn observer_discretization(&mut self, h: f64) -> &DMatrix<f64> {
+        self.zoh.at(h)
+    }
+
     /// The closed-loop matrices of (41) in scaled units, the observer on
     /// the plant's 8 states with the integrator: (Ā − B̄L̄, Ā − K̄C̄).
     pub fn closed_loop_matrices(&self) -> (DMatrix<f64>, DMatrix<f64>) {
@@ -294,194 +308,6 @@ impl Design {
         kc[(8, 0)] = -1.0;
         (lq, ab - kc)
     }
-
-    /// Φ, Γ of the observer for step h (cached).
-    fn discretization(&mut self, h: f64) -> &(f64, DMatrix<f64>, DMatrix<f64>) {
-        // Recomputed when h changes by more than rounding.
-        if self.zoh.as_ref().is_none_or(|z| (z.0 - h).abs() > 1e-9 * h) {
-            let n = self.n_observer();
-            let f = &self.a_o - &self.k_scaled * &self.c_o;
-            let mut m = DMatrix::zeros(n + 4, n + 4);
-            m.view_mut((0, 0), (n, n)).copy_from(&(f * h));
-            m.view_mut((0, n), (n, 1)).copy_from(&(&self.b_o * h));
-            m.view_mut((0, n + 1), (n, 3))
-                .copy_from(&(&self.k_scaled * h));
-            let e = m.exp();
-            self.zoh = Some((
-                h,
-                e.view((0, 0), (n, n)).into_owned(),
-                e.view((0, n), (n, 4)).into_owned(),
-            ));
-        }
-        self.zoh.as_ref().expect("just computed")
-    }
-}
-
-/// The LQG controller's dynamic state.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Lqg {
-    /// Observer state x̂, scaled units (8 or 9 entries).
-    pub x_hat: DVector<f64>,
-    /// The integrator x9 = ∫(xr − xP) dt (28), design units (cm·s).
-    pub integral: f64,
-    /// The operating point's load pressure pLe0 (Pa), the first sample:
-    /// the linear model (12)–(21) works in deviations from the point about
-    /// which it is linearized. For the nonlinear plant (absolute pressures)
-    /// that is its rest under the static load F0: pLe0 = F0/A1, reached
-    /// with the valve closed — its leakage Kc acts on the pressures'
-    /// deviations from there, not on the absolute pressures (fed to (12)
-    /// as they are, a pressure that the model would let leak away at
-    /// xV = 0 biases f̂). For the linear plant pLe0 = 0.
-    pub ple0: f64,
-    started: bool,
-    /// Work buffers (no allocation per step).
-    next: DVector<f64>,
-    inputs: DVector<f64>,
-}
-
-/// One LQG command.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LqgCommand {
-    pub unlimited: f64,
-    pub limited: f64,
-    pub is_limited: bool,
-    /// The reference added by the deformation compensation (§6.2), m.
-    pub deformation: f64,
-}
-
-impl Lqg {
-    pub fn new(n_observer: usize) -> Self {
-        Lqg {
-            x_hat: DVector::zeros(n_observer),
-            integral: 0.0,
-            ple0: 0.0,
-            started: false,
-            next: DVector::zeros(n_observer),
-            inputs: DVector::zeros(4),
-        }
-    }
-
-    /// f̂ (N) of the §6.2 observer, the total static force on the load:
-    /// the operating point's A1 pLe0 plus the observer's deviation state;
-    /// A1 pLe0 without the disturbance state.
-    pub fn force(&self, p: &Physical) -> f64 {
-        let deviation = if self.x_hat.len() > 8 {
-            self.x_hat[8] / FORCE_SCALE
-        } else {
-            0.0
-        };
-        p.a1 * self.ple0 + deviation
-    }
-
-    /// Starts the observer at rest at the operating point given by the
-    /// measurements: pLe0 = pLe (the spring carries the load force A1 pLe0,
-    /// deflected by A1 pLe0/K, which the deviation model does not see: its
-    /// xL is xP at rest) and all deviations zero.
-    fn start(&mut self, xp: f64, ple: f64) {
-        self.x_hat.fill(0.0);
-        self.ple0 = ple;
-        self.x_hat[0] = xp * LENGTH_SCALE;
-        self.x_hat[2] = xp * LENGTH_SCALE;
-        self.started = true;
-    }
-
-    /// One communication step: the observer (38) from t to t + h with the
-    /// valve opening `u_applied` (`pid_type::effective_opening`) applied over the step and the measurements
-    /// y = (xP, pLe, aL) at t; the integrator (28) with anti-windup; then
-    /// the command (34) for t + h, limited to ±u_max. `hold` stops the
-    /// integrator (valve closed after an impact).
-    #[allow(clippy::too_many_arguments)]
-    pub fn step(
-        &mut self,
-        d: &mut Design,
-        p: &Physical,
-        xr: f64,
-        y: [f64; 3],
-        u_applied: f64,
-        u_max: f64,
-        h: f64,
-        hold: bool,
-    ) -> LqgCommand {
-        if !self.started {
-            self.start(y[0], y[1]);
-        }
-        let compensate = d.structure.disturbance;
-        // Δx̂ = f̂/K added to the reference (115)–(118), f̂ the total force.
-        let deformation = if compensate {
-            self.force(p) * d.compliance
-        } else {
-            0.0
-        };
-        let xr_eff = (xr + deformation) * LENGTH_SCALE;
-        let (_, phi, gamma) = d.discretization(h);
-        self.inputs[0] = u_applied;
-        for (j, yj) in y.iter().enumerate() {
-            self.inputs[j + 1] = yj * Design::output_scale(j);
-        }
-        self.inputs[2] -= self.ple0 * PRESSURE_SCALE;
-        self.next.gemv(1.0, phi, &self.x_hat, 0.0);
-        self.next.gemv(1.0, gamma, &self.inputs, 1.0);
-        std::mem::swap(&mut self.x_hat, &mut self.next);
-
-        let l = &d.l_scaled;
-        let feedback = |x_hat: &DVector<f64>, integral: f64| {
-            let mut s = 0.0;
-            for i in 0..8 {
-                s += l[i] * x_hat[i];
-            }
-            -s - l[8] * integral + d.l0 * xr_eff
-        };
-        // ẋ9 = xr − y1 (the integrator row of K̄), exact for held inputs.
-        let candidate = self.integral + h * (xr_eff - y[0] * LENGTH_SCALE);
-        let unlimited = feedback(&self.x_hat, candidate);
-        let pushes_out = (unlimited > u_max && candidate * -l[8] > self.integral * -l[8])
-            || (unlimited < -u_max && candidate * -l[8] < self.integral * -l[8]);
-        if !hold && !pushes_out {
-            self.integral = candidate;
-        }
-        let unlimited = feedback(&self.x_hat, self.integral);
-        let limited = unlimited.clamp(-u_max, u_max);
-        LqgCommand {
-            unlimited,
-            limited,
-            is_limited: limited != unlimited,
-            deformation,
-        }
-    }
-
-    /// Bumpless transfer: the integrator is set so that (34) continues
-    /// from the command `u_prev` of the controller that was active.
-    pub fn take_over(&mut self, d: &Design, xr: f64, u_prev: f64) {
-        let l = &d.l_scaled;
-        if l[8] == 0.0 || !self.started {
-            return;
-        }
-        let mut s = 0.0;
-        for i in 0..8 {
-            s += l[i] * self.x_hat[i];
-        }
-        self.integral = (-s + d.l0 * xr * LENGTH_SCALE - u_prev) / l[8];
-    }
-
-    pub fn save(&self) -> Vec<f64> {
-        let mut v = self.x_hat.as_slice().to_vec();
-        v.push(self.integral);
-        v.push(self.ple0);
-        v.push(self.started as u8 as f64);
-        v
-    }
-
-    pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        let n = self.x_hat.len();
-        if s.len() != n + 3 {
-            return Err("LQG state has the wrong length".into());
-        }
-        self.x_hat.copy_from_slice(&s[..n]);
-        self.integral = s[n];
-        self.ple0 = s[n + 1];
-        self.started = s[n + 2] != 0.0;
-        Ok(())
-    }
 }
 
 #[cfg(test)]
@@ -490,7 +316,19 @@ pub(crate) mod tests {
 
     pub const DEFAULT: Physical = Physical::DEFAULT;
 
-    fn design(structure: Structure) -> Design {
+    /// The scaled plant (12)–(21) discretized for h: (Ad, Bd).
+    pub fn plant_zoh(a: &DMatrix<f64>, bu: &DVector<f64>, h: f64) -> (DMatrix<f64>, DMatrix<f64>) {
+        let mut ab = DMatrix::zeros(9, 9);
+        ab.view_mut((0, 0), (8, 8)).copy_from(a);
+        ab.view_mut((0, 8), (8, 1)).copy_from(bu);
+        let e = Zoh::new(ab).exponential(h);
+        (
+            e.view((0, 0), (8, 8)).into_owned(),
+            e.view((0, 8), (8, 1)).into_owned(),
+        )
+    }
+
+    pub fn design(structure: Structure) -> Design {
         Design::new(&DEFAULT, &Weights::REPORT, structure).unwrap()
     }
 
@@ -519,68 +357,5 @@ pub(crate) mod tests {
                 assert!((&d.p - d.p.transpose()).norm() <= 1e-12 * d.p.norm());
             }
         }
-    }
-
-    /// The closed loop of the design and the linear model in continuous
-    /// time (the observer exact): a unit step settles with zero error.
-    #[test]
-    fn step_has_zero_steady_state_error_on_the_model() {
-        let mut d = design(Structure {
-            use_al: false,
-            disturbance: false,
-        });
-        let (a, bu, _, c, _) = scaled_state_space(&DEFAULT);
-        let h = 1e-3;
-        // Plant ZOH for h.
-        let mut m = DMatrix::zeros(9, 9);
-        m.view_mut((0, 0), (8, 8)).copy_from(&(&a * h));
-        m.view_mut((0, 8), (8, 1)).copy_from(&(&bu * h));
-        let e = m.exp();
-        let (ad, bd) = (
-            e.view((0, 0), (8, 8)).into_owned(),
-            e.view((0, 8), (8, 1)).into_owned(),
-        );
-        let mut x = DVector::zeros(8);
-        x[0] = 40.0;
-        x[2] = 40.0;
-        let mut ctrl = Lqg::new(8);
-        let mut u = 0.0;
-        for _ in 0..20_000 {
-            let yv = &c * &x;
-            let y = [
-                yv[0] / LENGTH_SCALE,
-                yv[1] / PRESSURE_SCALE,
-                yv[2] / LENGTH_SCALE,
-            ];
-            let cmd = ctrl.step(&mut d, &DEFAULT, 0.45, y, u, 10.0, h, false);
-            x = &ad * &x + &bd * u;
-            u = cmd.limited;
-        }
-        assert!((x[0] - 45.0).abs() < 1e-6, "{}", x[0]);
-        assert!((x[2] - 45.0).abs() < 1e-6, "{}", x[2]);
-    }
-
-    #[test]
-    fn save_load_round_trip() {
-        let mut d = design(Structure {
-            use_al: true,
-            disturbance: true,
-        });
-        let mut a = Lqg::new(9);
-        for k in 0..10 {
-            a.step(
-                &mut d,
-                &DEFAULT,
-                0.5,
-                [0.4, 1e6 + k as f64, 0.1],
-                0.1,
-                0.9,
-                1e-3,
-                false,
-            );
-        }
-        let mut b = Lqg::new(9);
-        b.load(&a.save()).unwrap();
-        assert_eq!(a.save(), b.save());
     }
 }
