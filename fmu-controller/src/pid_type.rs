@@ -1,14 +1,16 @@
-//! The PID-type controller with pressure feedback of the report §3.2
-//! (MODEL.md §2.2, eqs. (50)–(70)): u = F1 (xr − F2 xP − F3 pLe), the
-//! integrator in F1 so that the command limit and the anti-windup are
-//! handled in one place, and the dead-band compensation of the output.
+//! The PID-type controller with pressure feedback of the report §3.2,
+//! eqs. (50)–(70): u = F1 (xr − F2 xP − F3 pLe), the integrator in F1 so
+//! that the command limit and the anti-windup are handled in one place
+//! (the dead-band compensation is the actuator's).
 //!
 //! Discretization at the communication step h: F2 and F3 by the
 //! trapezoidal rule (bilinear), the integrator of F1 by forward Euler;
 //! coefficients are recomputed every step from the current gains (cheap),
 //! the filter states are kept, so gain changes do not jolt the command.
 
-use crate::identification::CraneModel;
+use crate::actuator::Command;
+use crate::control_model::ControlModel;
+use crate::law::{ControlLaw, Inputs};
 
 /// Which measurement the damping feedback F3 uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -53,7 +55,7 @@ impl Gains {
     /// acceleration feedback Kp1 is replaced by Ka of (25), which at low
     /// frequency equals Kx (AL = s² XL ≈ s Kx U). ζ0 is clamped to [0, ζ0e].
     /// `None` unless Kx, ω0 and the gain of the fed-back signal are > 0.
-    pub fn new(m: &CraneModel, d: &Design) -> Option<Gains> {
+    pub fn new(m: &ControlModel, d: &Design) -> Option<Gains> {
         let gain = match d.feedback {
             Feedback::Pressure => m.kp1,
             Feedback::Acceleration => m.kx,
@@ -74,28 +76,6 @@ impl Gains {
     }
 }
 
-/// The command of one step (the default: 0, not limited).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Command {
-    /// The command before the limit.
-    pub unlimited: f64,
-    /// The limited command, |u| ≤ u_max: what the identifiers see.
-    pub limited: f64,
-    pub is_limited: bool,
-}
-
-impl Command {
-    /// `unlimited` limited to |u| ≤ u_max.
-    pub fn limit(unlimited: f64, u_max: f64) -> Command {
-        let limited = unlimited.clamp(-u_max, u_max);
-        Command {
-            unlimited,
-            limited,
-            is_limited: limited != unlimited,
-        }
-    }
-}
-
 /// The states of F1 (integrator), F2 and F3.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PidType {
@@ -110,25 +90,6 @@ pub struct PidType {
     started: bool,
     /// The last value of xr − F2 xP − F3 y3.
     pub error: f64,
-}
-
-/// The limit of the command with dead band compensation: the smoothing
-/// width of the compensation's sign function (command units).
-pub const DEADBAND_WIDTH: f64 = 0.01;
-
-/// Dead-band compensation: adds ±u_db to the command, with a linear ramp
-/// over |u| < DEADBAND_WIDTH so the command stays continuous at zero;
-/// the result is limited to the valve's range |u| ≤ 1.
-pub fn deadband_compensation(u: f64, u_db: f64) -> f64 {
-    (u + u_db * (u / DEADBAND_WIDTH).clamp(-1.0, 1.0)).clamp(-1.0, 1.0)
-}
-
-/// The valve opening beyond the dead band u_db that a compensated command
-/// (or spool position) u gives: sign(u) max(|u| − u_db, 0). For the
-/// compensation of a limited command |u_l| ≥ DEADBAND_WIDTH it is u_l;
-/// inside the dead band it is 0. The linear model's xV (12)–(21).
-pub fn effective_opening(u: f64, u_db: f64) -> f64 {
-    u.signum() * (u.abs() - u_db).max(0.0)
 }
 
 impl PidType {
@@ -217,17 +178,63 @@ impl PidType {
     }
 }
 
+/// The PID type as a control law: the filters with the gains of the
+/// current model (identified or given).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PidTypeLaw {
+    pub filters: PidType,
+    /// The last valid gains.
+    pub gains: Gains,
+    pub design: Design,
+    pub u_max: f64,
+}
+
+impl PidTypeLaw {
+    pub fn new(gains: Gains, design: Design, u_max: f64) -> Self {
+        PidTypeLaw {
+            filters: PidType::default(),
+            gains,
+            design,
+            u_max,
+        }
+    }
+
+    /// The gains (63)(69) of the model `m`; the last valid ones are kept
+    /// when `m` gives none.
+    pub fn update_gains(&mut self, m: &ControlModel) {
+        if let Some(g) = Gains::new(m, &self.design) {
+            self.gains = g;
+        }
+    }
+}
+
+impl ControlLaw for PidTypeLaw {
+    /// F2 and F3 run whenever the PID type may take over, so a switch
+    /// finds them settled.
+    fn track(&mut self, x: &Inputs, h: f64) {
+        let y3 = match self.design.feedback {
+            Feedback::Pressure => x.ple,
+            Feedback::Acceleration => x.al,
+        };
+        self.filters.filter(&self.gains, x.xr, x.xp, y3, h);
+    }
+
+    fn step(&mut self, _x: &Inputs, h: f64) -> Command {
+        self.filters.command(&self.gains, self.u_max, h)
+    }
+
+    /// F1's integral continues the previous law's limited command.
+    fn take_over(&mut self, _x: &Inputs, previous: &Command) {
+        self.filters
+            .take_over(&self.gains, previous.limited, self.u_max);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    const MODEL: CraneModel = CraneModel {
-        kx: 0.1556,
-        w0: 20.55,
-        z0: 0.069,
-        kp1: 7.7e5,
-        kp2: 7e4,
-    };
+    const MODEL: ControlModel = ControlModel::NOMINAL;
 
     fn design() -> Design {
         Design {
@@ -316,14 +323,5 @@ mod tests {
         c.take_over(&g, 0.3, 0.9);
         let u = c.command(&g, 0.9, 1e-3);
         assert!((u.limited - 0.3).abs() < 1e-12);
-    }
-
-    #[test]
-    fn deadband_compensation_is_continuous_and_limited() {
-        assert_eq!(deadband_compensation(0.0, 0.05), 0.0);
-        assert!((deadband_compensation(0.2, 0.05) - 0.25).abs() < 1e-15);
-        assert!((deadband_compensation(-0.2, 0.05) + 0.25).abs() < 1e-15);
-        assert!((deadband_compensation(0.005, 0.05) - 0.03).abs() < 1e-15);
-        assert_eq!(deadband_compensation(0.99, 0.05), 1.0);
     }
 }
