@@ -23,6 +23,7 @@ from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
 from crane import master, scenario, ssp
+from crane.sweep import closed_loop_inputs
 from crane.paths import CONTROLLER_FMU, FMU_DIR, PLANT_FMU
 
 SSP = FMU_DIR / "CraneClosedLoop.ssp"
@@ -160,9 +161,7 @@ def test_closed_loop_fmu_validates_and_names_its_variables():
 
 
 def _simulate_closed_loop_fmu(start_values=None, output_interval=0.01):
-    xr = master.reference_steps()
-    t = np.arange(0.0, STOP + 1e-9, output_interval)
-    inputs = np.array([(ti, xr(ti), 0.0) for ti in t], dtype=[("time", float), ("xr", float), ("f", float)])
+    inputs = closed_loop_inputs(master.reference_steps(), STOP, output_interval)
     return simulate_fmu(
         str(CLOSED_LOOP_FMU), stop_time=STOP, step_size=output_interval, output_interval=output_interval,
         input=inputs, output=["xp", "u", "w0_hat"], start_values=start_values or {},

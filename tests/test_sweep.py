@@ -1,0 +1,133 @@
+"""Parameter studies (scripts/sweep, crane.sweep): the grid, a row per point
+with figures that agree with the project's own master, failures recorded
+without stopping the study, and the same command on a Dask cluster started
+by hand on localhost."""
+import csv
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from crane import master, scenario, sweep
+from crane.closed_loop_metrics import step_metrics, step_times
+from crane.paths import CONTROLLER_FMU, PLANT_FMU, ROOT
+
+SECONDS = 20.0  # two reference steps: enough for the metrics, quick
+
+
+def _sweep(tmp_path, *args):
+    run = subprocess.run(
+        [str(ROOT / "scripts" / "sweep"), "--out", str(tmp_path), "--seconds", str(SECONDS), *args],
+        capture_output=True, text=True, timeout=600,
+    )
+    return run
+
+
+def _rows(tmp_path):
+    with open(tmp_path / "results.csv") as f:
+        return list(csv.DictReader(f))
+
+
+def test_a_row_agrees_with_the_master():
+    """The sweep's figures for one point against the same point run by
+    crane.master (fmpy, Jacobi) and evaluated by crane.closed_loop_metrics:
+    the runs are bit-identical (tests/test_closed_loop_artifacts.py), the
+    sweep samples at 10 ms, so the settling time may round up by one sample."""
+    point = {"plant.M2": 1.2e5, "plant.K": 3e7}
+    row = sweep.run_point(point, sweep.CLOSED_LOOP_FMU.read_bytes(), SECONDS)
+    assert row["error"] == ""
+    plant = dict(scenario.PLANT, M2=1.2e5, K=3e7)
+    r = master.run_fmpy(master.System(
+        fmus={"plant": (PLANT_FMU, plant), "controller": (CONTROLLER_FMU, scenario.CONTROLLER)},
+        inputs={"controller.xr": master.reference_steps()},
+        record=["plant.xp", "controller.u", "controller.w0_hat", "controller.xr"]), SECONDS, scenario.STEP)
+    ks = list(step_times(r)) + [len(r)]
+    steps = [step_metrics(r, k0, k1) for k0, k1 in zip(ks[:-1], ks[1:])]
+    settle = max(m["settling_time"] for m in steps)  # inf: a step not settled within its window
+    assert row["settling_time"] == settle or abs(row["settling_time"] - settle) <= 0.01 + 1e-9
+    assert row["overshoot"] == pytest.approx(max(m["overshoot"] for m in steps), rel=1e-6, abs=1e-6)
+    assert row["final_error"] == pytest.approx(steps[-1]["final_error"], rel=1e-9, abs=1e-12)
+    assert row["max_u"] == pytest.approx(np.abs(r["controller.u"][::10]).max(), rel=1e-12)
+    truth = sweep.true_values(point, r["plant.xp"][-1])
+    assert row["w0_hat_error"] == pytest.approx(r["controller.w0_hat"][-1] / truth["w0"] - 1, abs=1e-9)
+
+
+def test_grid_rows_heat_maps_and_failures(tmp_path):
+    """A 2 x 2 grid with an enumeration by name, plus a refused value that
+    is recorded as a failure while the other points run."""
+    run = _sweep(tmp_path, "--workers", "2", "--param", "M2=3e4,1.2e5", "--param", "mode=adaptive,lqg")
+    assert run.returncode == 0, run.stderr
+    rows = _rows(tmp_path)
+    assert len(rows) == 4
+    assert {(r["plant.M2"], r["controller.mode"]) for r in rows} == {
+        (m, c) for m in ("30000.0", "120000.0") for c in ("adaptive", "lqg")}
+    assert all(r["error"] == "" for r in rows), [r["error"] for r in rows]
+    assert all(float(r["max_u"]) > 0 for r in rows)
+    for metric in sweep.METRICS:
+        assert (tmp_path / f"{metric}.png").stat().st_size > 1000, metric
+    assert "points per minute" in run.stderr
+
+    bad = _sweep(tmp_path / "bad", "--workers", "1", "--param", "M2=-1,6e4")
+    assert bad.returncode == 0, bad.stderr
+    rows = _rows(tmp_path / "bad")
+    assert len(rows) == 2
+    assert rows[0]["error"] and "M2" in rows[0]["error"], rows[0]
+    assert rows[1]["error"] == "" and float(rows[1]["max_u"]) > 0
+
+
+@pytest.mark.parametrize("arg, message", [
+    ("nonsense=1,2", "no such parameter"),
+    ("mode=fast", "is not one of"),
+    ("M2", "expected NAME=V1,V2"),
+])
+def test_bad_arguments_are_refused_clearly(tmp_path, arg, message):
+    run = _sweep(tmp_path, "--param", arg)
+    assert run.returncode == 2 and message in run.stderr, run.stderr
+
+
+def test_the_same_command_runs_on_a_dask_cluster_started_by_hand(tmp_path):
+    """`dask scheduler` and `dask worker` on localhost, as a user starts
+    them on their machines; every point must run on that worker."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "python"))
+    dask = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
+    sched_file = tmp_path / "scheduler.json"
+    scheduler = subprocess.Popen(
+        dask + ["--host", "127.0.0.1", "--port", "0", "--no-dashboard", "--scheduler-file", str(sched_file)],
+        env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    worker = None
+    try:
+        for _ in range(300):
+            if sched_file.exists() and sched_file.stat().st_size:
+                break
+            time.sleep(0.1)
+        import json
+
+        address = json.loads(sched_file.read_text())["address"]
+        worker = subprocess.Popen(
+            [sys.executable, "-m", "distributed.cli.dask_worker", address, "--nworkers", "1",
+             "--nthreads", "1", "--no-dashboard", "--host", "127.0.0.1", "--name", "by-hand"],
+            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        from dask.distributed import Client
+
+        with Client(address, timeout=60) as c:
+            c.wait_for_workers(1, timeout=120)
+            workers = set(c.scheduler_info()["workers"])
+        out = tmp_path / "study"
+        run = _sweep(out, "--scheduler", address, "--param", "M2=3e4,1.2e5", "--param", "K=3e7,5e7")
+        assert run.returncode == 0, run.stderr
+        rows = _rows(out)
+        assert len(rows) == 4 and all(r["error"] == "" for r in rows)
+        assert {r["worker"] for r in rows} <= workers and all(r["worker"] for r in rows), (rows, workers)
+        assert address in run.stderr
+    finally:
+        for p in (worker, scheduler):
+            if p is not None:
+                p.terminate()
+                try:
+                    p.wait(timeout=20)
+                except subprocess.TimeoutExpired:
+                    p.kill()
