@@ -34,7 +34,7 @@ def run(plant_start, controller_start, stop=60.0, **kw):
     key = (tuple(sorted(plant_start.items())), tuple(sorted(controller_start.items())), stop,
            tuple(sorted((k, repr(v)) for k, v in kw.items())))
     if key not in _cache:
-        _cache[key] = master.run_fmpy(master.closed_loop(plant_start, controller_start, **kw), stop, H)
+        _cache[key] = master.run_fmpy(master.closed_loop(plant_start, controller_start, **kw, record="all"), stop, H)
     return _cache[key]
 
 
@@ -76,7 +76,7 @@ def test_longer_communication_steps_still_settle(mode, h):
     and LQG steps still settle to 1 mm within the PID-type design's
     overshoot bound, and end within 0.1 mm (measured: <= 0.047 mm, LQG at
     10 ms)."""
-    r = master.run_fmpy(master.closed_loop({"model": 2}, {"u_db": 0.05, "mode": mode}), 60.0, h)
+    r = master.run_fmpy(master.closed_loop({"model": 2}, {"u_db": 0.05, "mode": mode}, record="all"), 60.0, h)
     assert_steps_settle(r, final_error=1e-4)
 
 
@@ -84,7 +84,7 @@ def _with_force_pulse(plant, controller, t_pulse=45.0):
     """The standard run plus a 0.05 s force pulse of 50 kN on the load at
     t_pulse (after the last reference step has settled): it rings the
     resonance directly, so its decay shows the damping the loop gives it."""
-    system = master.closed_loop(plant, controller)
+    system = master.closed_loop(plant, controller, record="all")
     system.inputs["plant.f"] = lambda t: 5e4 if t_pulse <= t < t_pulse + 0.05 else 0.0
     return master.run_fmpy(system, 50.0, H)
 
@@ -291,6 +291,7 @@ def test_fmpy_and_libcosim_agree(plant_start, controller_start, active):
         controller_start=controller_start,
         xr=master.reference_steps((0.5, 0.45, 0.5), period=1.0),
         events=[(1.5, "plant.M2", 1.2e5)],
+        record="all",
     )
     a = master.run_fmpy(system, 3.0, H)
     b = master.run_libcosim(system, 3.0, H)

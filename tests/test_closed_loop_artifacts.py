@@ -74,7 +74,7 @@ def test_ssp_holds_the_shipped_fmus_connections_and_parameters():
         for comp in root.iterfind(".//ssd:Component", ns)
         for p in comp.iterfind(".//ssv:Parameter", ns)
     }
-    assert values[("plant", "model_code")] == scenario.PLANT["model"]
+    assert values[("plant", "model_code")] == 2  # nonlinear
     for k, v in scenario.CONTROLLER.items():
         assert values[("controller", k)] == v
     experiment = root.find("ssd:DefaultExperiment", ns)
@@ -127,7 +127,7 @@ def test_ssp_in_ecos_matches_the_master(reference):
 
     sim = EcosSimulation(step_size=scenario.STEP, ssp_path=str(SSP))
     sim.init(parameter_set=ssp.PARAMETER_SET)
-    assert sim.get_integer("plant::model_code") == scenario.PLANT["model"]
+    assert sim.get_integer("plant::model_code") == 2  # nonlinear
     xr = master.reference_steps()
     xp, u = np.empty(N), np.empty(N)
     for k in range(N):
@@ -152,7 +152,7 @@ def test_closed_loop_fmu_validates_and_names_its_variables():
         assert v[name].causality == "parameter", name
     assert v["plant.M2"].variability == "tunable"
     # The report's experiment is the default: the nonlinear plant, the demo's controller.
-    assert int(v["plant.model"].start) == scenario.PLANT["model"]
+    assert int(v["plant.model"].start) == 2  # nonlinear
     for k, value in scenario.CONTROLLER.items():
         assert float(v[f"controller.{k}"].start) == value
     platforms = {n.split("/")[1] for n in zipfile.ZipFile(CLOSED_LOOP_FMU).namelist()
@@ -181,7 +181,7 @@ def test_closed_loop_fmu_in_simulate_fmu_matches_the_master(reference):
 def test_closed_loop_fmu_parameters_reach_the_embedded_fmus():
     """A heavier load (plant.M2) and the linear plant (plant.model) given to
     the closed-loop FMU act as in the master given them directly."""
-    plant = {"model": 1, "M2": 1.2e5}
+    plant = {"model": "linear", "M2": 1.2e5}
     system = master.System(
         fmus={"plant": (PLANT_FMU, plant), "controller": (CONTROLLER_FMU, scenario.CONTROLLER)},
         inputs={"controller.xr": master.reference_steps()},

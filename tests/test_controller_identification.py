@@ -26,7 +26,7 @@ def test_identification_finds_the_plant(m2):
     w0_true = lm.resonance(p)[0]  # eigenvalue pair of A
     kx_true = lm.velocity_gain(p)
     r = master.run_fmpy(
-        master.closed_loop({"M2": m2}, dict(OFF_START, mode=1), xr=exciting_reference(1)), 20.0, H
+        master.closed_loop({"M2": m2}, dict(OFF_START, mode=1), xr=exciting_reference(1), record="all"), 20.0, H
     )
     w0, kx = r["controller.w0_hat"][-1], r["controller.Kx_hat"][-1]
     ew, ek = w0 / w0_true - 1, kx / kx_true - 1
@@ -42,7 +42,7 @@ def test_rls_invariants_and_no_drift_without_excitation(seed):
     m2 = rng.uniform(3e4, 1.2e5)
     levels = tuple(0.4 + 0.05 * rng.uniform(-1, 1, 20)) + (0.4,) * 100
     start = dict(OFF_START, mode=1, KP=rng.uniform(5, 10))
-    r = master.run_fmpy(master.closed_loop({"M2": m2}, start, xr=master.reference_steps(levels, 0.5)), 50.0, H)
+    r = master.run_fmpy(master.closed_loop({"M2": m2}, start, xr=master.reference_steps(levels, 0.5), record="all"), 50.0, H)
     for k in ("x", "p"):
         tr = r[f"controller.trace_P{k}"]
         lam = r[f"controller.lambda_{k}"][1:]
@@ -62,23 +62,23 @@ def test_gain_outputs_follow_63_69():
     """Adaptive mode: at every step K1 = wa/Kx_hat (63) and
     K3 = 2 (z0e - z0_hat)/(w0_hat K1 Kp1_hat) (69), from the outputs themselves."""
     wa, z0e = 4.0, 0.5
-    r = master.run_fmpy(master.closed_loop({}, dict(OFF_START), xr=exciting_reference(5)), 12.0, H)[1:]
+    r = master.run_fmpy(master.closed_loop({}, dict(OFF_START), xr=exciting_reference(5), record="all"), 12.0, H)[1:]
     k1 = wa / r["controller.Kx_hat"]
     z0 = np.clip(r["controller.z0_hat"], 0, z0e)
     k3 = 2 * (z0e - z0) / (r["controller.w0_hat"] * k1 * r["controller.Kp1_hat"])
     assert np.allclose(r["controller.K1"], k1, rtol=1e-12)
     assert np.allclose(r["controller.K3"], k3, rtol=1e-9)
     # Fixed mode: the given model.
-    r = master.run_fmpy(master.closed_loop({}, dict(mode=2, Kx=0.2, w0=25.0, z0=0.05, Kp1=6e5)), 0.01, H)
+    r = master.run_fmpy(master.closed_loop({}, dict(mode=2, Kx=0.2, w0=25.0, z0=0.05, Kp1=6e5), record="all"), 0.01, H)
     k1 = wa / 0.2
     assert r["controller.K1"][-1] == pytest.approx(k1, rel=1e-12)
     assert r["controller.K3"][-1] == pytest.approx(2 * (z0e - 0.05) / (25.0 * k1 * 6e5), rel=1e-12)
 
 
 def test_freeze_input_and_parameter_stop_the_identification():
-    r = master.run_fmpy(master.closed_loop({}, dict(OFF_START, mode=1, identify=False), xr=exciting_reference(6)), 5.0, H)
+    r = master.run_fmpy(master.closed_loop({}, dict(OFF_START, mode=1, identify=False), xr=exciting_reference(6), record="all"), 5.0, H)
     assert (r["controller.w0_hat"] == 12.0).all() and (r["controller.a_p"] == 0).all()
-    system = master.closed_loop({}, dict(OFF_START, mode=1), xr=exciting_reference(6))
+    system = master.closed_loop({}, dict(OFF_START, mode=1), xr=exciting_reference(6), record="all")
     system.record = ["controller.w0_hat", "controller.a_p"]
     # fmpy master: the Boolean input through a start value is not a time
     # function; freeze it for the whole run with the start value instead.
@@ -128,7 +128,7 @@ def test_identification_finds_the_nonlinear_plant(centre):
     tv = truth.true_values(centre)
     start = dict(OFF_START, mode=1, u_db=0.05, x_min=0.005)
     r = master.run_fmpy(master.closed_loop({"model": 2}, start,
-                                           xr=exciting_reference(1, amplitude=0.01, centre=centre)), 20.0, H)
+                                           xr=exciting_reference(1, amplitude=0.01, centre=centre), record="all"), 20.0, H)
     late = slice(int(15.0 / H), None)
     errs = {n: r[f"controller.{n}_hat"][late] / tv[n] - 1 for n in ("w0", "Kx", "Kp1")}
     print(f"nonlinear plant at xp = {centre}: true w0 {tv['w0']:.3f} z0 {tv['z0']:.4f}; "

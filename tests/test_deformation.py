@@ -23,7 +23,7 @@ PLANTS = {"linear": {}, "nonlinear": {"model": 2}}
 def xl_error(plant, controller, stop=20.0):
     if plant:
         controller = dict(controller, u_db=0.05)
-    s = master.closed_loop(plant, controller, xr=lambda t: 0.45)
+    s = master.closed_loop(plant, controller, xr=lambda t: 0.45, record="all")
     s.inputs["plant.f"] = lambda t: F
     s.record = ["plant.xL", "plant.xp", "plant.pLe", "controller.deformation_hat", "controller.f_hat",
                 "controller.Kpx_hat"]

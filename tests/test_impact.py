@@ -57,7 +57,7 @@ def creep_poles(xp, f_contact):
 
 def lower_onto_obstacle(mode, stop=4.0, events=()):
     cs = {"u_db": 0.05, "mode": mode, "t_adapt": 0.0}
-    s = master.closed_loop(OBSTACLE, cs, xr=lambda t: 0.4 if t < 1 else 0.25, events=events)
+    s = master.closed_loop(OBSTACLE, cs, xr=lambda t: 0.4 if t < 1 else 0.25, events=events, record="all")
     s.record = RECORD
     return master.run_fmpy(s, stop, H)
 
@@ -120,7 +120,7 @@ def test_force_criterion_detects_the_plants_soft_obstacle(mode):
     runs = {}
     for name, extra in (("aL only", {}), ("force", {"impact_force_threshold": 1e3})):
         cs = {"u_db": 0.05, "mode": mode, "t_adapt": 0.0, **extra}
-        s = master.closed_loop(SOFT, cs, xr=lambda t: 0.4 if t < 1 else 0.25)
+        s = master.closed_loop(SOFT, cs, xr=lambda t: 0.4 if t < 1 else 0.25, record="all")
         s.record = RECORD
         runs[name] = master.run_fmpy(s, 3.0, H)
     r = runs["aL only"]
@@ -151,7 +151,7 @@ def test_reset_clears_the_latch_and_control_resumes():
                                               ({"model": 2}, 3, 1e3), ({"model": 2}, 4, 1e3)])
 def test_no_false_detection_in_normal_operation(plant, mode, force):
     cs = {"mode": mode, "impact_force_threshold": force, **({"u_db": 0.05} if plant else {})}
-    s = master.closed_loop(plant, cs)
+    s = master.closed_loop(plant, cs, record="all")
     s.record = ["controller.impact", "controller.aL_hp", "controller.f_impact_hat"]
     r = master.run_fmpy(s, 60.0, H)
     peak = np.abs(r["controller.aL_hp"]).max()

@@ -11,7 +11,7 @@ H = 1e-3
 
 
 def run(plant, controller, stop, xr):
-    s = master.closed_loop(plant, controller, xr=xr)
+    s = master.closed_loop(plant, controller, xr=xr, record="all")
     s.record = ["plant.xp", "plant.xL", "controller.u", "controller.limited", "controller.xr"]
     return master.run_fmpy(s, stop, H)
 
@@ -53,7 +53,7 @@ def test_resonance_is_damped_against_p_control():
     (half a period apart) of the deflection xp - xL about its final value."""
     res = {}
     for name, cs in [("P", {"mode": 1}), ("LQG", {"mode": 4})]:
-        s = master.closed_loop({}, cs, xr=lambda t: 0.4)
+        s = master.closed_loop({}, cs, xr=lambda t: 0.4, record="all")
         s.inputs["plant.f"] = lambda t: 2e3 if t >= 1.0 else 0.0
         s.record = ["plant.xL", "plant.xp"]
         r = master.run_fmpy(s, 6.0, H)

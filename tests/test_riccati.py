@@ -88,7 +88,7 @@ def rel(X, Y):
 def fmu_gains(controller_start):
     names = [f"controller.Lbar_{i}" for i in STATES] + ["controller.l0"]
     names += [f"controller.Kbar_{i}_{y}" for i in STATES for y in YS]
-    system = master.closed_loop({}, dict(controller_start, mode=4))
+    system = master.closed_loop({}, dict(controller_start, mode=4), record="all")
     system.record = names
     r = master.run_fmpy(system, 0.002, 1e-3)[0]
     L = np.array([r[f"controller.Lbar_{i}"] for i in STATES])

@@ -92,7 +92,7 @@ def test_bad_arguments_are_refused_clearly(tmp_path, arg, message):
 def test_the_same_command_runs_on_a_dask_cluster_started_by_hand(tmp_path):
     """`dask scheduler` and `dask worker` on localhost, as a user starts
     them on their machines; every point must run on that worker."""
-    env = dict(os.environ, PYTHONPATH=str(ROOT / "python"))
+    env = dict(os.environ)
     dask = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
     sched_file = tmp_path / "scheduler.json"
     scheduler = subprocess.Popen(

@@ -41,9 +41,18 @@ INPUTS = ["controller.xr", "plant.f", "controller.freeze", "controller.impact_re
 HIDDEN = ("Lbar_", "Kbar_", "l0")
 
 
+def _variables(element):
+    return {v.name: v for v in read_model_description(str(ELEMENTS[element])).modelVariables}
+
+
 def _outputs(element):
-    md = read_model_description(str(ELEMENTS[element]))
-    return [v.name for v in md.modelVariables if v.causality == "output"]
+    return [n for n, v in _variables(element).items() if v.causality == "output"]
+
+
+def _start(element, name, value):
+    """A start value as the container takes it: an Enumeration by its index."""
+    v = _variables(element)[name]
+    return master.enumeration_index(v, value) if v.type == "Enumeration" else value
 
 
 def description(starts: dict | None = None) -> dict:
@@ -70,7 +79,7 @@ def description(starts: dict | None = None) -> dict:
         "link": [
             [fmu[split(s)[0]], split(s)[1], fmu[split(d)[0]], split(d)[1]] for s, d in master.CONNECTIONS
         ],
-        "start": [[fmu[e], k, v] for e, values in starts.items() for k, v in values.items()],
+        "start": [[fmu[e], k, _start(e, k, v)] for e, values in starts.items() for k, v in values.items()],
         "drop": [[f, p] for f, p, _ in dropped if f"{f[:-4]}.{p}" not in connected],
     }
 

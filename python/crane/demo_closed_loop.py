@@ -14,17 +14,17 @@ from . import linear_model as lm  # noqa: E402
 from . import master  # noqa: E402
 from .closed_loop_metrics import step_metrics, step_times  # noqa: E402
 
-from .scenario import CONTROLLER, STOP  # noqa: E402
+from .scenario import CONTROLLER, STOP, is_nonlinear  # noqa: E402
 from .scenario import PLANT as NONLINEAR  # noqa: E402
 from .scenario import STEP as H  # noqa: E402
 
 
 def true_values(plant_start, xp=None):
-    """The plant's values: for the nonlinear plant (model = 2) the nonlinear
+    """The plant's values: for the nonlinear plant the nonlinear
     oracle linearized at rest at piston position xp (crane.truth: the
     chamber volumes and dead volumes move the resonance); otherwise the
     numpy oracle of the linear model."""
-    if plant_start.get("model") == 2:
+    if is_nonlinear(plant_start):
         from . import nonlinear_model as nl
         from .truth import true_values as linearized
 
@@ -54,11 +54,11 @@ def _plot(path, t, curves, ylabel, title):
 def run(out_dir: Path, plant_start: dict = NONLINEAR, controller_start: dict = CONTROLLER) -> str:
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    r = master.run_fmpy(master.closed_loop(plant_start, controller_start), STOP, H)
+    r = master.run_fmpy(master.closed_loop(plant_start, controller_start, record="all"), STOP, H)
     master.write_csv(r, out_dir / "closed_loop.csv")
     t = r["time"]
     c = lambda n: r["controller." + n]  # noqa: E731
-    nonlinear = plant_start.get("model") == 2
+    nonlinear = is_nonlinear(plant_start)
     # The true values at the position each reference level holds (the
     # nonlinear plant's resonance depends on it), and at the final one.
     xr = r["controller.xr"]

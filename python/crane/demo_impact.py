@@ -26,7 +26,7 @@ FORCE_THRESHOLD = 1e3  # N, impact_force_threshold of the soft-obstacle run
 
 def impact_stop(plant=OBSTACLE, **controller):
     cs = {"u_db": 0.05, "t_adapt": 0.0, **controller}
-    s = master.closed_loop(plant, cs, xr=lambda t: 0.4 if t < 1 else 0.25)
+    s = master.closed_loop(plant, cs, xr=lambda t: 0.4 if t < 1 else 0.25, record="all")
     s.record = ["controller.xr", "plant.xp", "plant.xL", "plant.vp", "controller.u", "controller.aL_hp",
                 "controller.impact", "plant.f_contact", "controller.f_impact_hat"]
     return master.run_fmpy(s, 4.0, H)
@@ -34,7 +34,7 @@ def impact_stop(plant=OBSTACLE, **controller):
 
 def deformation(mode, on):
     cs = {"mode": mode, "deformation_compensation": on, **({"identify": False} if mode == 2 else {})}
-    s = master.closed_loop({}, cs, xr=lambda t: 0.45 if t < 5 else 0.40)
+    s = master.closed_loop({}, cs, xr=lambda t: 0.45 if t < 5 else 0.40, record="all")
     s.inputs["plant.f"] = lambda t: 5e4
     s.record = ["controller.xr", "plant.xp", "plant.xL", "controller.deformation_hat", "controller.f_hat"]
     return master.run_fmpy(s, 15.0, H)

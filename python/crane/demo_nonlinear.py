@@ -30,7 +30,7 @@ def command(t):
 def simulate():
     """The scenario through the project's co-simulation master (fmpy)."""
     system = master.System(
-        fmus={"plant": (PLANT_FMU, {"model": 2})},  # nonlinear
+        fmus={"plant": (PLANT_FMU, {"model": "nonlinear"})},
         connections=[],
         inputs={"plant.u": command},
         record=["plant." + o for o in ("u",) + OUTPUTS],

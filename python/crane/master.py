@@ -8,8 +8,14 @@ External inputs (the reference xr) are functions of time evaluated by the
 master at each communication point; parameter events (e.g. a load change,
 the plant's tunable M2) are set at the communication point where they fall.
 
+Start values and events take Enumeration values by name (`{"model":
+"nonlinear"}`, `{"mode": "lqg"}`) or by index.
+
 Results: a numpy structured array with `time` and one field per recorded
 signal, named "<fmu>.<variable>"; `write_csv` writes it with that header.
+By default the signals of the loop are recorded (the connections and the
+external inputs); `record=[...]` names others, `record="all"` takes every
+input and output of both FMUs (several times slower through fmpy).
 """
 from __future__ import annotations
 
@@ -53,10 +59,10 @@ class System:
     connections: list = field(default_factory=lambda: list(CONNECTIONS))
     inputs: dict = field(default_factory=dict)  # "fmu.var" -> f(t)
     events: list = field(default_factory=list)  # (t, "fmu.var", value)
-    record: list | None = None  # "fmu.var"; None: all outputs and inputs
+    record: list | str | None = None  # "fmu.var" names; None: the loop's signals; "all"
 
 
-def closed_loop(plant_start=None, controller_start=None, xr: Callable | None = None, events=()):
+def closed_loop(plant_start=None, controller_start=None, xr: Callable | None = None, events=(), record=None):
     """The crane's closed loop: plant and controller with the given start values."""
     return System(
         fmus={
@@ -65,7 +71,18 @@ def closed_loop(plant_start=None, controller_start=None, xr: Callable | None = N
         },
         inputs={"controller.xr": xr or reference_steps()},
         events=list(events),
+        record=record,
     )
+
+
+def enumeration_index(variable, value):
+    """An Enumeration's value by item name or by index (1-based, as in FMI)."""
+    if not isinstance(value, str):
+        return int(value)
+    items = [item.name for item in variable.declaredType.items]
+    if value not in items:
+        raise ValueError(f"{variable.name} = {value!r}: not one of {', '.join(items)}")
+    return items.index(value) + 1
 
 
 def _split(name):
@@ -81,7 +98,10 @@ def _variables(path):
 
 
 def _record_list(system, variables):
-    if system.record is not None:
+    if system.record is None:
+        loop = [s for c in system.connections for s in c] + list(system.inputs)
+        return list(dict.fromkeys(loop))
+    if system.record != "all":
         return list(system.record)
     names = []
     for fmu, vs in variables.items():
@@ -133,6 +153,8 @@ class _Fmpy:
     def set(self, var, value):
         v = self.vars[var]
         kind = self.kind(var)
+        if v.type == "Enumeration":
+            value = enumeration_index(v, value)
         if kind == "Real":
             self.fmu.setReal([v.valueReference], [float(value)])
         elif kind == "Integer":
@@ -278,6 +300,7 @@ def run_libcosim(system: System, stop_time: float, step: float = 1e-3, start_tim
                 # one an Integer alias <name>_code for such importers.
                 if k + "_code" not in variables[name]:
                     raise ValueError(f"libcosim cannot set the Enumeration {name}.{k}")
+                v = enumeration_index(var, v)
                 var = variables[name][k + "_code"]
             if var.type == "Real":
                 ok = ex.real_initial_value(index[name], var.valueReference, float(v))

@@ -1,8 +1,19 @@
-"""Where things are: the repository, the built FMUs, the output folder."""
+"""Where things are: the repository, the built FMUs, the output folder.
+
+In the repository (or an editable install of it) the FMUs are in
+target/fmu/ and results go to out/; elsewhere, and whenever they are set,
+the environment variables CRANE_FMU_DIR and CRANE_OUT_DIR say where."""
+import os
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
-FMU_DIR = ROOT / "target" / "fmu"
-OUT_DIR = ROOT / "out"
+
+def _root() -> Path:
+    repo = Path(__file__).resolve().parents[2]
+    return repo if (repo / "Cargo.toml").is_file() else Path.cwd()
+
+
+ROOT = _root()
+FMU_DIR = Path(os.environ.get("CRANE_FMU_DIR", ROOT / "target" / "fmu"))
+OUT_DIR = Path(os.environ.get("CRANE_OUT_DIR", ROOT / "out"))
 PLANT_FMU = FMU_DIR / "CranePlant.fmu"
 CONTROLLER_FMU = FMU_DIR / "CraneController.fmu"

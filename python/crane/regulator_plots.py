@@ -24,7 +24,7 @@ YS = ("xp", "pLe", "aL")
 def fmu_gains(controller_start=None):
     names = [f"controller.Lbar_{i}" for i in range(1, 10)] + ["controller.l0"]
     names += [f"controller.Kbar_{i}_{y}" for i in range(1, 10) for y in YS]
-    system = master.closed_loop({}, dict(controller_start or {}, mode=4))
+    system = master.closed_loop({}, dict(controller_start or {}, mode="lqg"), record="all")
     system.record = names
     r = master.run_fmpy(system, 0.002, 1e-3)[0]
     L = np.array([r[f"controller.Lbar_{i}"] for i in range(1, 10)])

@@ -7,5 +7,10 @@ STOP, STEP = 60.0, 1e-3  # s: six reference steps of 10 s, 1 ms communication st
 # identification frozen while |u| > 0.3 and 1 s after: with the valve far open
 # the plant in motion is another linear system (ζ 0.14-0.22) and, learnt
 # from, drove ω0_hat 15-19 % low and ζ0_hat +130 % by 60 s.
-PLANT = {"model": 2}
+PLANT = {"model": "nonlinear"}
 CONTROLLER = {"u_db": 0.05, "u_id": 0.3, "t_id_hold": 1.0}
+
+
+def is_nonlinear(plant_start: dict) -> bool:
+    """Whether start values select the nonlinear plant (by name or index)."""
+    return plant_start.get("model") in ("nonlinear", 2)

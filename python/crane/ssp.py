@@ -8,8 +8,9 @@ set_real, the closed-loop FMU through its input).
 
     python -m crane.ssp [OUT_DIR]     # writes OUT_DIR/CraneClosedLoop.ssp
 
-Enumerations go in as their Integer aliases (`model_code`, `mode_code`,
-...), which every importer can set; libcosim ignores Enumeration variables.
+Enumerations (given by name or index) go in as their Integer aliases
+(`model_code`, `mode_code`, ...), which every importer can set; libcosim
+ignores Enumeration variables.
 """
 from __future__ import annotations
 
@@ -45,9 +46,8 @@ def parameter_values(start: dict, variables: dict) -> dict:
             alias = variables.get(name + "_code")
             if alias is None:
                 raise ValueError(f"{name} is an Enumeration without an Integer alias")
+            value = master.enumeration_index(v, value)
             name, v = alias.name, alias
-            if isinstance(value, str):
-                raise ValueError(f"{name}: give the enumeration's index, not {value!r}")
         out[name] = (_TYPE[v.type], value)
     return out
 

@@ -185,7 +185,7 @@ def true_values(point: dict, xp: float) -> dict:
     for k, v in point.items():
         element, name = k.split(".", 1)
         if element == "plant":
-            plant[name] = start_values({k: v})[k]
+            plant[name] = v
     return truth(plant, xp)
 
 

@@ -1,0 +1,1 @@
+"""Python side of the crane FMUs: oracles, co-simulation helpers, plots."""

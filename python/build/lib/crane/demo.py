@@ -1,0 +1,38 @@
+"""The main job: co-simulate the crane FMUs and write results, plots and a
+summary under out/. Run through scripts/demo."""
+import sys
+import time
+
+from . import demo_closed_loop, demo_impact, demo_nonlinear, demo_plant, regulator_plots
+from .paths import CONTROLLER_FMU, OUT_DIR, PLANT_FMU
+
+
+def main() -> int:
+    for fmu in (PLANT_FMU, CONTROLLER_FMU):
+        if not fmu.exists():
+            print(f"{fmu} is missing: run scripts/build-fmus", file=sys.stderr)
+            return 1
+    OUT_DIR.mkdir(parents=True, exist_ok=True)
+    parts = [
+        ("open-loop plant, linear model: step, sweep, Bode diagram (Figures 3-5)", demo_plant.run),
+        ("open-loop plant, nonlinear model: dead band and end stop", demo_nonlinear.run),
+        ("closed loop on the nonlinear plant: adaptive control from t = 10 s (Figures 14-19)",
+         demo_closed_loop.run),
+        ("LQG regulator: F1, F2, F3 of (44)-(47) from the FMU's gains (Figures 8-10)", regulator_plots.run),
+        ("impact stop on the obstacle and deformation compensation on/off", demo_impact.run),
+    ]
+    summary = []
+    for title, run in parts:
+        print(f"== {title}", flush=True)
+        start = time.perf_counter()
+        summary.append(run(OUT_DIR))
+        print(f"   done in {time.perf_counter() - start:.1f} s", flush=True)
+    text = "\n".join(summary) + "\n"
+    (OUT_DIR / "summary.txt").write_text(text)
+    print("\n== summary (out/summary.txt)\n" + text)
+    print("results:", ", ".join(sorted(p.name for p in OUT_DIR.iterdir())))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

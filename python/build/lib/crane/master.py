@@ -1,0 +1,389 @@
+"""The one co-simulation master of the closed loop (used by the demo and the
+tests): CranePlant and CraneController connected by one connection list,
+stepped with a fixed communication step in Jacobi order — read all outputs
+at t, set all inputs, step all FMUs from t to t + h — through fmpy, or the
+same system through libcosimpy.
+
+External inputs (the reference xr) are functions of time evaluated by the
+master at each communication point; parameter events (e.g. a load change,
+the plant's tunable M2) are set at the communication point where they fall.
+
+Start values and events take Enumeration values by name (`{"model":
+"nonlinear"}`, `{"mode": "lqg"}`) or by index.
+
+Results: a numpy structured array with `time` and one field per recorded
+signal, named "<fmu>.<variable>"; `write_csv` writes it with that header.
+By default the signals of the loop are recorded (the connections and the
+external inputs); `record=[...]` names others, `record="all"` takes every
+input and output of both FMUs (several times slower through fmpy).
+"""
+from __future__ import annotations
+
+import ctypes
+import shutil
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from crane.paths import CONTROLLER_FMU, PLANT_FMU
+
+# The closed loop of the report (Fig. 12): measurements to the controller,
+# the valve command back to the plant.
+CONNECTIONS = [
+    ("plant.xp", "controller.xp"),
+    ("plant.pLe", "controller.pLe"),
+    ("plant.aL", "controller.aL"),
+    ("controller.u", "plant.u"),
+]
+
+
+def reference_steps(levels=(0.5, 0.3, 0.5, 0.3, 0.5, 0.3), period=10.0):
+    """xr(t): a staircase, level k from t = k*period (the last one holds)."""
+    levels = tuple(levels)
+
+    def xr(t):
+        return levels[min(int((t + 1e-9) // period), len(levels) - 1)]
+
+    return xr
+
+
+@dataclass
+class System:
+    """FMUs by name with their start values, the connections between them,
+    external inputs as time functions and parameter events."""
+
+    fmus: dict  # name -> (path, {variable: start value})
+    connections: list = field(default_factory=lambda: list(CONNECTIONS))
+    inputs: dict = field(default_factory=dict)  # "fmu.var" -> f(t)
+    events: list = field(default_factory=list)  # (t, "fmu.var", value)
+    record: list | str | None = None  # "fmu.var" names; None: the loop's signals; "all"
+
+
+def closed_loop(plant_start=None, controller_start=None, xr: Callable | None = None, events=(), record=None):
+    """The crane's closed loop: plant and controller with the given start values."""
+    return System(
+        fmus={
+            "plant": (PLANT_FMU, dict(plant_start or {})),
+            "controller": (CONTROLLER_FMU, dict(controller_start or {})),
+        },
+        inputs={"controller.xr": xr or reference_steps()},
+        events=list(events),
+        record=record,
+    )
+
+
+def enumeration_index(variable, value):
+    """An Enumeration's value by item name or by index (1-based, as in FMI)."""
+    if not isinstance(value, str):
+        return int(value)
+    items = [item.name for item in variable.declaredType.items]
+    if value not in items:
+        raise ValueError(f"{variable.name} = {value!r}: not one of {', '.join(items)}")
+    return items.index(value) + 1
+
+
+def _split(name):
+    fmu, var = name.split(".", 1)
+    return fmu, var
+
+
+def _variables(path):
+    from fmpy import read_model_description
+
+    md = read_model_description(str(path))
+    return md, {v.name: v for v in md.modelVariables}
+
+
+def _record_list(system, variables):
+    if system.record is None:
+        loop = [s for c in system.connections for s in c] + list(system.inputs)
+        return list(dict.fromkeys(loop))
+    if system.record != "all":
+        return list(system.record)
+    names = []
+    for fmu, vs in variables.items():
+        for v in vs.values():
+            if v.causality in ("output", "input") and v.type in ("Real", "Integer", "Boolean", "Enumeration"):
+                names.append(f"{fmu}.{v.name}")
+    return names
+
+
+def _dtype(record):
+    return np.dtype([("time", "f8")] + [(n, "f8") for n in record])
+
+
+def write_csv(result: np.ndarray, path: Path):
+    """CSV with a header line of the field names."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    names = result.dtype.names
+    data = np.column_stack([result[n] for n in names])
+    np.savetxt(path, data, delimiter=",", header=",".join(names), comments="", fmt="%.10g")
+
+
+class _Fmpy:
+    """One FMU through fmpy's FMU2Slave, with batched get/set by type."""
+
+    def __init__(self, name, path, start, t0, stop, workdir):
+        from fmpy import extract
+        from fmpy.fmi2 import FMU2Slave
+
+        self.md, self.vars = _variables(path)
+        unzip = extract(str(path), unzipdir=str(Path(workdir) / name))
+        self.fmu = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=unzip,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
+        self.fmu.instantiate()
+        self.fmu.setupExperiment(startTime=t0)
+        self.fmu.enterInitializationMode()
+        for k, v in start.items():
+            self.set(k, v)
+        self.fmu.exitInitializationMode()
+
+    def kind(self, var):
+        t = self.vars[var].type
+        return "Integer" if t == "Enumeration" else t
+
+    def set(self, var, value):
+        v = self.vars[var]
+        kind = self.kind(var)
+        if v.type == "Enumeration":
+            value = enumeration_index(v, value)
+        if kind == "Real":
+            self.fmu.setReal([v.valueReference], [float(value)])
+        elif kind == "Integer":
+            self.fmu.setInteger([v.valueReference], [int(value)])
+        else:
+            self.fmu.setBoolean([v.valueReference], [bool(value)])
+
+    def reader(self, names):
+        """A function returning the values of `names` (batched per type)."""
+        from fmpy.fmi2 import fmi2Boolean, fmi2Integer, fmi2Real, fmi2ValueReference
+
+        groups = {}
+        for i, n in enumerate(names):
+            groups.setdefault(self.kind(n), []).append((i, self.vars[n].valueReference))
+        calls = []
+        ctype = {"Real": fmi2Real, "Integer": fmi2Integer, "Boolean": fmi2Boolean}
+        fn = {"Real": self.fmu.fmi2GetReal, "Integer": self.fmu.fmi2GetInteger, "Boolean": self.fmu.fmi2GetBoolean}
+        for kind, items in groups.items():
+            idx = np.array([i for i, _ in items])
+            vr = (fmi2ValueReference * len(items))(*[r for _, r in items])
+            buf = (ctype[kind] * len(items))()
+            calls.append((fn[kind], idx, vr, buf, len(items)))
+        out = np.empty(len(names))
+        comp = self.fmu.component
+
+        def read():
+            for f, idx, vr, buf, n in calls:
+                f(comp, vr, n, buf)
+                out[idx] = buf[:]
+            return out
+
+        return read
+
+    def writer(self, names):
+        """A function setting the Real inputs `names` from a sequence."""
+        from fmpy.fmi2 import fmi2Real, fmi2ValueReference
+
+        assert all(self.kind(n) == "Real" for n in names), names
+        vr = (fmi2ValueReference * len(names))(*[self.vars[n].valueReference for n in names])
+        buf = (fmi2Real * len(names))()
+        comp, f, n = self.fmu.component, self.fmu.fmi2SetReal, len(names)
+
+        def write(values):
+            buf[:] = list(values)
+            f(comp, vr, n, buf)
+
+        return write
+
+    def close(self):
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+
+
+def run_fmpy(system: System, stop_time: float, step: float = 1e-3, start_time: float = 0.0) -> np.ndarray:
+    """The closed loop through fmpy, Jacobi order, fixed step."""
+    workdir = tempfile.mkdtemp(prefix="crane-master-")
+    fmus = {}
+    try:
+        for name, (path, start) in system.fmus.items():
+            fmus[name] = _Fmpy(name, path, start, start_time, stop_time, workdir)
+        record = _record_list(system, {n: f.vars for n, f in fmus.items()})
+        # What each FMU must give at every point: connection sources and recorded signals.
+        wanted = {n: [] for n in fmus}
+        for src, _ in system.connections:
+            wanted[_split(src)[0]].append(_split(src)[1])
+        for r in record:
+            f, v = _split(r)
+            if v not in wanted[f]:
+                wanted[f].append(v)
+        readers = {n: fmus[n].reader(vs) for n, vs in wanted.items()}
+        where = {f"{n}.{v}": (n, i) for n, vs in wanted.items() for i, v in enumerate(vs)}
+        # Inputs per FMU: connections and external inputs, set in one call.
+        targets = {n: [] for n in fmus}
+        sources = {n: [] for n in fmus}
+        for src, dst in system.connections:
+            targets[_split(dst)[0]].append(_split(dst)[1])
+            sources[_split(dst)[0]].append(where[src])
+        for dst, fn in system.inputs.items():
+            targets[_split(dst)[0]].append(_split(dst)[1])
+            sources[_split(dst)[0]].append(fn)
+        writers = {n: fmus[n].writer(vs) for n, vs in targets.items() if vs}
+        events = sorted(system.events, key=lambda e: e[0])
+
+        n_steps = int(round((stop_time - start_time) / step))
+        out = np.zeros(n_steps + 1, dtype=_dtype(record))
+        rec_where = [where[r] for r in record]
+        inputs_of = {r: (n, v) for r in record for n, v in [_split(r)] if v in targets[n]}
+        order = list(fmus)
+        for k in range(n_steps + 1):
+            t = start_time + k * step
+            values = {n: readers[n]() for n in order}
+            while events and events[0][0] <= t + 0.5 * step:
+                _, name, value = events.pop(0)
+                f, v = _split(name)
+                fmus[f].set(v, value)
+            set_now = {}
+            for n, w in writers.items():
+                vals = [values[s[0]][s[1]] if isinstance(s, tuple) else s(t) for s in sources[n]]
+                set_now[n] = vals
+                w(vals)
+            row = out[k]
+            row["time"] = t
+            for r, (n, i) in zip(record, rec_where):
+                row[r] = values[n][i]
+            for r, (n, v) in inputs_of.items():
+                row[r] = set_now[n][targets[n].index(v)]
+            if k == n_steps:
+                break
+            for n in order:
+                status = fmus[n].fmu.fmi2DoStep(fmus[n].fmu.component, t, step, 1)
+                if status > 1:
+                    raise RuntimeError(f"{n}: fmi2DoStep at t = {t} returned {status}")
+        return out
+    finally:
+        for f in fmus.values():
+            f.close()
+        shutil.rmtree(workdir, ignore_errors=True)
+
+
+def run_libcosim(system: System, stop_time: float, step: float = 1e-3, start_time: float = 0.0) -> np.ndarray:
+    """The same system through libcosimpy (fixed-step algorithm, times in ns).
+    External inputs and events go through an override manipulator, set
+    before each step from the master's time functions. Rows as in run_fmpy;
+    the inputs recorded are the values set for the step starting at t."""
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimManipulator import CosimManipulator
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    assert start_time == 0.0, "libcosim runs start at 0"
+    log_output_level(CosimLogLevel.ERROR)
+    ns = int(round(step * 1e9))
+    ex = CosimExecution.from_step_size(step_size=ns)
+    index, variables = {}, {}
+    for name, (path, start) in system.fmus.items():
+        index[name] = ex.add_local_slave(CosimLocalSlave(fmu_path=str(path), instance_name=name))
+        _, variables[name] = _variables(path)
+        for k, v in start.items():
+            var = variables[name][k]
+            if var.type == "Enumeration":
+                # libcosim ignores Enumeration variables; the FMUs give each
+                # one an Integer alias <name>_code for such importers.
+                if k + "_code" not in variables[name]:
+                    raise ValueError(f"libcosim cannot set the Enumeration {name}.{k}")
+                v = enumeration_index(var, v)
+                var = variables[name][k + "_code"]
+            if var.type == "Real":
+                ok = ex.real_initial_value(index[name], var.valueReference, float(v))
+            elif var.type == "Integer":
+                ok = ex.integer_initial_value(index[name], var.valueReference, int(v))
+            else:
+                ok = ex.boolean_initial_value(index[name], var.valueReference, bool(v))
+            if not ok:
+                raise ValueError(f"libcosim refused the start value {name}.{var.name} = {v}")
+    for src, dst in system.connections:
+        (sf, sv), (df, dv) = _split(src), _split(dst)
+        ex.connect_real_variables(
+            index[sf], variables[sf][sv].valueReference, index[df], variables[df][dv].valueReference
+        )
+    manipulator = CosimManipulator.create_override()
+    ex.add_manipulator(manipulator=manipulator)
+    observer = CosimObserver.create_last_value()
+    ex.add_observer(observer=observer)
+    record = _record_list(system, variables)
+    conn_src = {dst: src for src, dst in system.connections}
+    getters = []
+    for r in record:
+        f, v = _split(r)
+        var = variables[f][v]
+        if r in system.inputs:
+            getters.append(("ext", r))
+        elif r in conn_src:
+            getters.append(("conn", conn_src[r]))
+        else:
+            getters.append(("obs", (index[f], var.valueReference, var.type)))
+    # Group observer reads per slave and type.
+    groups = {}
+    for j, (kind, what) in enumerate(getters):
+        if kind == "obs":
+            s, vr, typ = what
+            groups.setdefault((s, "Real" if typ == "Real" else ("Boolean" if typ == "Boolean" else "Integer")), []).append((j, vr))
+    for src in conn_src.values():
+        f, v = _split(src)
+        groups.setdefault((index[f], "Real"), [])
+    events = sorted(system.events, key=lambda e: e[0])
+    n_steps = int(round(stop_time / step))
+    out = np.zeros(n_steps + 1, dtype=_dtype(record))
+    ext = {dst: (index[_split(dst)[0]], variables[_split(dst)[0]][_split(dst)[1]].valueReference)
+           for dst in system.inputs}
+
+    def observe(k, t, ext_now):
+        row = out[k]
+        row["time"] = t
+        for (s, typ), items in groups.items():
+            if not items:
+                continue
+            vrs = [vr for _, vr in items]
+            if typ == "Real":
+                vals = observer.last_real_values(slave_index=s, variable_references=vrs)
+            elif typ == "Integer":
+                vals = observer.last_integer_values(slave_index=s, variable_references=vrs)
+            else:
+                vals = observer.last_boolean_values(slave_index=s, variable_references=vrs)
+            for (j, _), val in zip(items, vals):
+                row[record[j]] = float(val)
+        for j, (kind, what) in enumerate(getters):
+            if kind == "ext":
+                row[record[j]] = ext_now[what]
+            elif kind == "conn":
+                f, v = _split(what)
+                var = variables[f][v]
+                row[record[j]] = observer.last_real_values(slave_index=index[f], variable_references=[var.valueReference])[0]
+
+    for k in range(n_steps + 1):
+        t = k * step
+        ext_now = {dst: fn(t) for dst, fn in system.inputs.items()}
+        if k > 0:
+            observe(k, t, ext_now)
+        if k == n_steps:
+            break
+        while events and events[0][0] <= t + 0.5 * step:
+            _, name, value = events.pop(0)
+            f, v = _split(name)
+            manipulator.slave_real_values(index[f], [variables[f][v].valueReference], [float(value)])
+        for dst, value in ext_now.items():
+            s, vr = ext[dst]
+            manipulator.slave_real_values(s, [vr], [float(value)])
+        ex.step()
+    out[0] = np.nan
+    out[0]["time"] = 0.0
+    return out

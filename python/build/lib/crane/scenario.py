@@ -1,0 +1,16 @@
+"""The report's experiment (§5, Figures 14-19) as settings, used by the demo,
+the SSP package, the closed-loop FMU and the parameter studies alike."""
+
+STOP, STEP = 60.0, 1e-3  # s: six reference steps of 10 s, 1 ms communication step
+
+# Nonlinear plant: dead band (spool overlap 5 %) compensated in the controller;
+# identification frozen while |u| > 0.3 and 1 s after: with the valve far open
+# the plant in motion is another linear system (ζ 0.14-0.22) and, learnt
+# from, drove ω0_hat 15-19 % low and ζ0_hat +130 % by 60 s.
+PLANT = {"model": "nonlinear"}
+CONTROLLER = {"u_db": 0.05, "u_id": 0.3, "t_id_hold": 1.0}
+
+
+def is_nonlinear(plant_start: dict) -> bool:
+    """Whether start values select the nonlinear plant (by name or index)."""
+    return plant_start.get("model") in ("nonlinear", 2)

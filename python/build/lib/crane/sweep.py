@@ -1,0 +1,315 @@
+"""Parameter studies of the closed loop on Dask: the report's experiment
+(crane.scenario: reference steps every 10 s, adaptive control) run once per
+point of a full grid of plant and controller parameters, each run in a Dask
+worker through the closed-loop FMU (CraneClosedLoop.fmu in fmpy's
+simulate_fmu, the fastest path: ~0.3 s per 60 s run).
+
+    scripts/sweep [--scheduler ADDRESS] [--out DIR] [--seconds T] [--workers N]
+                  --param NAME=V1,V2,... [--param ...]
+
+NAME is a parameter of the plant or the controller, as in their FMUs (M2,
+K, seed, sigma_pLe, mode, ...); a name both have (the plant's physical
+parameters, which the controller also holds for its LQG design and force
+estimate) means the plant's: the controller is not told, as a controller
+on a real crane is not. Prefix `plant.` or `controller.` to choose.
+Enumerations take their names (mode=adaptive,lqg).
+
+Without --scheduler a dask.distributed LocalCluster with one worker per core
+runs the points; with --scheduler tcp://host:port they go to that cluster,
+so the same study scales out unchanged. The FMU travels to the workers with
+the tasks, so they need nothing but the Python environment.
+
+Writes DIR/results.csv (one row per point: the parameters, the worst
+settling time and overshoot over the reference steps, the final error, max
+|u|, the final estimates' errors against the plant's true values, impact and
+failure with its message, the worker that ran it) and DIR/<metric>.png, heat maps over the first two
+swept parameters.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import hashlib
+import itertools
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from crane import master, scenario
+from crane.paths import FMU_DIR
+
+CLOSED_LOOP_FMU = FMU_DIR / "CraneClosedLoop.fmu"
+ESTIMATES = [("Kx_hat", "Kx"), ("w0_hat", "w0"), ("z0_hat", "z0"), ("Kp1_hat", "Kp1")]
+METRICS = ["settling_time", "overshoot", "final_error", "max_u"] + [f"{e}_error" for e, _ in ESTIMATES]
+
+
+def parse_param(text: str, variables: dict) -> tuple[str, list]:
+    """'M2=3e4,1.2e5' -> ('plant.M2', [30000.0, 120000.0]); names resolved
+    against the closed-loop FMU's parameters, enumeration items by name."""
+    if "=" not in text:
+        raise ValueError(f"--param {text}: expected NAME=V1,V2,...")
+    name, values = text.split("=", 1)
+    candidates = [name] if "." in name else [f"plant.{name}", f"controller.{name}"]
+    full = next((c for c in candidates if c in variables), None)
+    if full is None or variables[full].causality != "parameter":
+        raise ValueError(f"--param {name}: no such parameter of the plant or the controller")
+    items = enumeration_items(full)
+    out = []
+    for v in values.split(","):
+        v = v.strip()
+        if items is not None:
+            if v not in items:
+                raise ValueError(f"--param {name}: {v!r} is not one of {', '.join(items)}")
+            out.append(v)
+        elif variables[full].type == "Boolean":
+            out.append(v.lower() in ("1", "true", "yes", "on"))
+        elif variables[full].type == "Integer":
+            out.append(int(v))
+        else:
+            out.append(float(v))
+    if not out or values.strip() == "":
+        raise ValueError(f"--param {name}: no values")
+    return full, out
+
+
+def enumeration_items(full_name: str):
+    """The item names of an enumeration parameter of a component FMU, or None."""
+    from fmpy import read_model_description
+
+    from crane.closed_loop_fmu import ELEMENTS
+
+    element, name = full_name.split(".", 1)
+    md = read_model_description(str(ELEMENTS[element]))
+    v = next(x for x in md.modelVariables if x.name == name)
+    if v.type != "Enumeration":
+        return None
+    return [item.name for item in v.declaredType.items]
+
+
+def start_values(point: dict) -> dict:
+    """The closed-loop FMU's start values of a point: enumeration names to indices."""
+    out = {}
+    for k, v in point.items():
+        if isinstance(v, str):
+            v = enumeration_items(k).index(v) + 1
+        out[k] = v
+    return out
+
+
+def closed_loop_inputs(xr, seconds: float, h: float) -> np.ndarray:
+    """The closed-loop FMU's inputs as simulate_fmu takes them: the reference
+    xr(t) at every output point, no external force, no freeze or reset."""
+    t = np.arange(0.0, seconds + 1e-9, h)
+    dtype = [("time", float), ("xr", float), ("f", float), ("freeze", bool), ("impact_reset", bool)]
+    return np.array([(ti, xr(ti), 0.0, False, False) for ti in t], dtype=dtype)
+
+
+_FMU_CACHE: dict = {}
+
+
+def _local_fmu(fmu_bytes: bytes) -> str:
+    """The FMU, unpacked once per worker process (fmpy then loads it once)."""
+    from fmpy import extract
+
+    key = hashlib.sha256(fmu_bytes).hexdigest()
+    if key not in _FMU_CACHE:
+        d = tempfile.mkdtemp(prefix="crane-sweep-")
+        path = Path(d) / "CraneClosedLoop.fmu"
+        path.write_bytes(fmu_bytes)
+        _FMU_CACHE[key] = extract(str(path), unzipdir=str(Path(d) / "unzipped"))
+    return _FMU_CACHE[key]
+
+
+def run_point(point: dict, fmu_bytes: bytes, seconds: float) -> dict:
+    """One closed-loop run; never raises: a failure is a row with its message."""
+    from fmpy import simulate_fmu
+
+    from crane.closed_loop_metrics import step_metrics, step_times
+
+    row = dict(point)
+    row.update({m: np.nan for m in METRICS}, impact=False, t_impact=np.nan, error="", worker=_worker())
+    problems = []  # what the embedded FMUs logged at warning level or worse
+
+    def logger(env, instance, status, category, message):
+        text = message.decode(errors="replace") if isinstance(message, bytes) else str(message)
+        if status >= 1 and text.startswith(("plant.fmu:", "controller.fmu:")):
+            problems.append(text)
+    try:
+        h = 0.01  # output interval; the container steps the FMUs at 1 ms inside
+        xr = master.reference_steps()
+        r = simulate_fmu(
+            _local_fmu(fmu_bytes), stop_time=seconds, step_size=h, output_interval=h,
+            input=closed_loop_inputs(xr, seconds, h),
+            output=["xp", "u", "impact"] + [e for e, _ in ESTIMATES], start_values=start_values(point),
+            logger=logger,
+        )
+        res = {"time": r["time"], "controller.xr": np.array([xr(x) for x in r["time"]]), "plant.xp": r["xp"]}
+        ks = list(step_times(res)) + [len(r)]
+        steps = [step_metrics(res, k0, k1) for k0, k1 in zip(ks[:-1], ks[1:])]
+        row["settling_time"] = max(m["settling_time"] for m in steps)
+        row["overshoot"] = max(m["overshoot"] for m in steps)
+        row["final_error"] = steps[-1]["final_error"]
+        row["max_u"] = float(np.abs(r["u"]).max())
+        hit = np.nonzero(r["impact"])[0]
+        if len(hit):
+            row["impact"], row["t_impact"] = True, float(r["time"][hit[0]])
+        truth = true_values(point, float(r["xp"][-1]))
+        for est, key in ESTIMATES:
+            row[f"{est}_error"] = float(r[est][-1] / truth[key] - 1.0)
+    except Exception as e:  # noqa: BLE001 - a failed point is a result, not an abort
+        said = f" ({'; '.join(problems)})" if problems else ""
+        row["error"] = f"{type(e).__name__}: {e}{said}".replace("\n", " ")[:500]
+    return row
+
+
+def _worker() -> str:
+    """The address of the Dask worker running this task ('' outside Dask)."""
+    try:
+        from dask.distributed import get_worker
+
+        return get_worker().address
+    except ValueError:
+        return ""
+
+
+def true_values(point: dict, xp: float) -> dict:
+    """The plant's true values for a point (the linear model's, or the
+    nonlinear plant's linearization at xp)."""
+    from crane.demo_closed_loop import true_values as truth
+
+    plant = dict(scenario.PLANT)
+    for k, v in point.items():
+        element, name = k.split(".", 1)
+        if element == "plant":
+            plant[name] = v
+    return truth(plant, xp)
+
+
+def grid(params: list[tuple[str, list]]) -> list[dict]:
+    names = [n for n, _ in params]
+    return [dict(zip(names, combo)) for combo in itertools.product(*[v for _, v in params])]
+
+
+def heat_maps(rows: list[dict], params: list[tuple[str, list]], out_dir: Path):
+    """DIR/<metric>.png over the first two swept parameters (the others
+    averaged over, as the title says)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    (xn, xv), (yn, yv) = params[0], params[1] if len(params) > 1 else ("", [None])
+    written = []
+    for metric in METRICS:
+        z = np.full((len(yv), len(xv)), np.nan)
+        for i, y in enumerate(yv):
+            for j, x in enumerate(xv):
+                vals = [r[metric] for r in rows if r[xn] == x and (not yn or r[yn] == y)]
+                vals = [v for v in vals if np.isfinite(v)]
+                if vals:
+                    z[i, j] = np.mean(vals)
+        fig, ax = plt.subplots(figsize=(1.6 + 1.1 * len(xv), 1.4 + 0.8 * len(yv)))
+        im = ax.imshow(z, origin="lower", aspect="auto", cmap="viridis")
+        ax.set_xticks(range(len(xv)), [str(x) for x in xv])
+        ax.set_yticks(range(len(yv)), [str(y) for y in yv] if yn else [""])
+        ax.set_xlabel(xn)
+        ax.set_ylabel(yn)
+        for i in range(len(yv)):
+            for j in range(len(xv)):
+                if np.isfinite(z[i, j]):
+                    ax.text(j, i, f"{z[i, j]:.3g}", ha="center", va="center", color="w", fontsize=8)
+        others = [n for n, _ in params[2:]]
+        ax.set_title(metric + (f" (mean over {', '.join(others)})" if others else ""), fontsize=9)
+        fig.colorbar(im, ax=ax)
+        fig.tight_layout()
+        path = out_dir / f"{metric}.png"
+        fig.savefig(path, dpi=100)
+        plt.close(fig)
+        written.append(path)
+    return written
+
+
+def write_csv(rows: list[dict], path: Path):
+    columns = list(rows[0])
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=columns)
+        w.writeheader()
+        w.writerows(rows)
+
+
+def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, workers: int | None = None,
+        progress=True) -> list[dict]:
+    """Runs the study; returns the rows in grid order."""
+    from dask.distributed import Client, LocalCluster, as_completed
+    from tqdm import tqdm
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    points = grid(params)
+    fmu_bytes = CLOSED_LOOP_FMU.read_bytes()
+    cluster = None
+    if scheduler:
+        client = Client(scheduler)
+    else:
+        n = workers or os.cpu_count() or 1
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+        client = Client(cluster)
+    try:
+        where = scheduler or f"a LocalCluster of {len(client.scheduler_info()['workers'])} workers"
+        print(f"{len(points)} points of {seconds:g} s on {where}", file=sys.stderr)
+        fmu = client.scatter(fmu_bytes, broadcast=True)
+        futures = {client.submit(run_point, p, fmu, seconds, pure=False): i for i, p in enumerate(points)}
+        rows = [None] * len(points)
+        t0 = time.perf_counter()
+        bar = tqdm(total=len(points), unit="point", disable=not progress, file=sys.stderr)
+        for fut in as_completed(futures):
+            rows[futures[fut]] = fut.result()
+            bar.update(1)
+        bar.close()
+        wall = time.perf_counter() - t0
+        print(f"{len(points)} points in {wall:.1f} s: {60 * len(points) / wall:.0f} points per minute",
+              file=sys.stderr)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    write_csv(rows, out_dir / "results.csv")
+    heat_maps(rows, params, out_dir)
+    failed = [r for r in rows if r["error"]]
+    print(f"wrote {out_dir / 'results.csv'} ({len(rows)} rows, {len(failed)} failed) and "
+          f"{len(METRICS)} heat maps", file=sys.stderr)
+    return rows
+
+
+def main(argv=None):
+    from fmpy import read_model_description
+
+    ap = argparse.ArgumentParser(prog="scripts/sweep", description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--scheduler", help="address of a running Dask scheduler (tcp://host:port)")
+    ap.add_argument("--out", default="out/sweep", help="output folder (default out/sweep)")
+    ap.add_argument("--seconds", type=float, default=scenario.STOP, help="simulated time per point (default 60)")
+    ap.add_argument("--workers", type=int, help="LocalCluster workers (default: one per core)")
+    ap.add_argument("--param", action="append", required=True, metavar="NAME=V1,V2,...")
+    a = ap.parse_args(argv)
+    if not CLOSED_LOOP_FMU.is_file():
+        ap.error(f"{CLOSED_LOOP_FMU} is missing: run scripts/build-fmus")
+    if a.seconds <= 0:
+        ap.error("--seconds must be positive")
+    variables = {v.name: v for v in read_model_description(str(CLOSED_LOOP_FMU)).modelVariables}
+    try:
+        params = [parse_param(p, variables) for p in a.param]
+    except ValueError as e:
+        ap.error(str(e))
+    names = [n for n, _ in params]
+    if len(set(names)) != len(names):
+        ap.error("a parameter is given twice")
+    run(params, Path(a.out), a.seconds, a.scheduler, a.workers)
+
+
+if __name__ == "__main__":
+    main()

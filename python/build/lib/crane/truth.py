@@ -1,0 +1,59 @@
+"""The true small-signal values of the nonlinear plant (docs/model.md §3) that
+the identifiers (report §4.6) estimate: the nonlinear oracle
+(python/crane/nonlinear_model.py) linearized at rest at a piston position,
+by a numerical Jacobian of its right-hand side.
+
+The chamber volumes V1 = V01 + A1 xP, V2 = V02 + A2 (l - xP), the dead
+volumes and the orifice law at the pressures that carry the static load F0
+make the resonance depend on the position, unlike the linear model's
+C1 = C2-style half-stroke capacitances (6).
+
+The valve's overlap is a dead band, flat at rest; the controller's dead-band
+compensation (u_db = overlap) moves small commands to the edge of the
+overlap, so the plant is linearized with the overlap removed: the flow gain
+just past it. The two metering directions have different gains when
+p1 != (ps + pt)/2; the central difference averages them.
+"""
+from dataclasses import replace
+
+import numpy as np
+
+from crane import nonlinear_model as nl
+
+
+
+def linearize(xp: float, p: nl.Parameters = nl.Parameters(), f: float = 0.0):
+    """(A, b, C): dx/dt ≈ A dx + b du at rest at piston position xp with
+    the external force f, outputs (xP, pLe) = C dx. Central differences with
+    steps scaled to each state."""
+    q = replace(p, xp0=xp, overlap=0.0)
+    cv = nl.orifice_coefficient(q)
+    x0 = nl.rest_state(q, f)
+    steps = np.array([1e-7, 1e-6, 1e-7, 1e-6, 1e1, 1e1, 1e-6, 1e-4])
+    n = len(x0)
+    A = np.empty((n, n))
+    for j in range(n):
+        d = np.zeros(n)
+        d[j] = steps[j]
+        A[:, j] = (nl.rhs(0, x0 + d, 0.0, f, q, cv) - nl.rhs(0, x0 - d, 0.0, f, q, cv)) / (2 * steps[j])
+    du = 1e-6
+    b = (nl.rhs(0, x0, du, f, q, cv) - nl.rhs(0, x0, -du, f, q, cv)) / (2 * du)
+    C = np.zeros((2, n))
+    C[0, 0] = 1.0
+    C[1, 4], C[1, 5] = 1.0, -q.A2 / q.A1
+    return A, b, C
+
+
+def true_values(xp: float, p: nl.Parameters = nl.Parameters(), f: float = 0.0):
+    """The values of the low-frequency models (23)(24) for the nonlinear
+    plant linearized at xp: ω0, ζ0 from the lightly damped eigenvalue pair
+    (between 1 and 90 rad/s), Kx = lim s G_xp(s), and from the low-frequency
+    expansion of G_pLe(jω) ≈ Kp2 + Kp1 jω the pressure gains."""
+    A, b, C = linearize(xp, p, f)
+    ev = np.linalg.eigvals(A)
+    pair = [e for e in ev if e.imag > 0 and 1 < abs(e) < 90]
+    e = min(pair, key=lambda e: -e.real / abs(e))
+    w = 1e-3
+    g = C @ np.linalg.solve(1j * w * np.eye(len(b)) - A, b)
+    return dict(w0=abs(e), z0=-e.real / abs(e), Kx=(g[0] * 1j * w).real,
+                Kp1=g[1].imag / w, Kp2=g[1].real)
