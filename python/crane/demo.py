@@ -3,7 +3,7 @@ summary under out/. Run through scripts/demo."""
 import sys
 import time
 
-from . import demo_closed_loop, demo_impact, demo_nonlinear, demo_plant, regulator_plots
+from . import demo_closed_loop, demo_impact, demo_nonlinear, demo_plant, demo_sweep, regulator_plots
 from .paths import CONTROLLER_FMU, OUT_DIR, PLANT_FMU
 
 
@@ -20,6 +20,7 @@ def main() -> int:
          demo_closed_loop.run),
         ("LQG regulator: F1, F2, F3 of (44)-(47) from the FMU's gains (Figures 8-10)", regulator_plots.run),
         ("impact stop on the obstacle and deformation compensation on/off", demo_impact.run),
+        ("parameter study on Dask: load M2 x arm stiffness K through the closed-loop FMU", demo_sweep.run),
     ]
     summary = []
     for title, run in parts:

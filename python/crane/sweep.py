@@ -45,6 +45,13 @@ from crane.paths import FMU_DIR
 CLOSED_LOOP_FMU = FMU_DIR / "CraneClosedLoop.fmu"
 ESTIMATES = [("Kx_hat", "Kx"), ("w0_hat", "w0"), ("z0_hat", "z0"), ("Kp1_hat", "Kp1")]
 METRICS = ["settling_time", "overshoot", "final_error", "max_u"] + [f"{e}_error" for e, _ in ESTIMATES]
+TITLES = {
+    "settling_time": "worst settling time to 1 mm over the steps [s]",
+    "overshoot": "worst overshoot over the steps [fraction of the step]",
+    "final_error": "final position error [m]",
+    "max_u": "largest |u| [1]",
+    **{f"{e}_error": f"final {e} / true - 1" for e, _ in ESTIMATES},
+}
 
 
 def parse_param(text: str, variables: dict) -> tuple[str, list]:
@@ -212,18 +219,20 @@ def heat_maps(rows: list[dict], params: list[tuple[str, list]], out_dir: Path):
                 vals = [v for v in vals if np.isfinite(v)]
                 if vals:
                     z[i, j] = np.mean(vals)
-        fig, ax = plt.subplots(figsize=(1.6 + 1.1 * len(xv), 1.4 + 0.8 * len(yv)))
+        fig, ax = plt.subplots(figsize=(2.6 + 1.1 * len(xv), 1.6 + 0.8 * len(yv)))
         im = ax.imshow(z, origin="lower", aspect="auto", cmap="viridis")
-        ax.set_xticks(range(len(xv)), [str(x) for x in xv])
-        ax.set_yticks(range(len(yv)), [str(y) for y in yv] if yn else [""])
+        ax.set_xticks(range(len(xv)), [f"{x:g}" if not isinstance(x, str) else x for x in xv])
+        ax.set_yticks(range(len(yv)), [f"{y:g}" if not isinstance(y, str) else y for y in yv] if yn else [""])
         ax.set_xlabel(xn)
         ax.set_ylabel(yn)
         for i in range(len(yv)):
             for j in range(len(xv)):
                 if np.isfinite(z[i, j]):
-                    ax.text(j, i, f"{z[i, j]:.3g}", ha="center", va="center", color="w", fontsize=8)
+                    bright = im.norm(z[i, j]) > 0.6  # viridis runs from dark to bright
+                    ax.text(j, i, f"{z[i, j]:.3g}", ha="center", va="center", fontsize=8,
+                            color="k" if bright else "w")
         others = [n for n, _ in params[2:]]
-        ax.set_title(metric + (f" (mean over {', '.join(others)})" if others else ""), fontsize=9)
+        ax.set_title(TITLES[metric] + (f"\n(mean over {', '.join(others)})" if others else ""), fontsize=9)
         fig.colorbar(im, ax=ax)
         fig.tight_layout()
         path = out_dir / f"{metric}.png"
