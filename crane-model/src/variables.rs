@@ -27,7 +27,7 @@ pub fn parameter_variables(vrs: &PhysicalVrs, m2: LoadMass) -> Vec<V> {
             LoadMass::Fixed => "Load mass referred to the cylinder (2)",
         },
     )
-    .positive();
+    .range(1.0, 1e7); // masses: 1 kg .. 10 000 t
     vec![
         V::parameter(
             (vrs.a1, "A1"),
@@ -35,28 +35,28 @@ pub fn parameter_variables(vrs: &PhysicalVrs, m2: LoadMass) -> Vec<V> {
             "m2",
             "Piston area, chamber 1 (bore 125 mm)",
         )
-        .positive(),
+        .range(1e-5, 1.0), // areas: bore 3.6 mm .. 1.1 m
         V::parameter(
             (vrs.a2, "A2"),
             d.a2,
             "m2",
             "Annulus area, chamber 2 (rod 70 mm)",
         )
-        .positive(),
+        .range(1e-5, 1.0),
         V::parameter(
             (vrs.l, "l"),
             d.l,
             "m",
             "Chamber length, also the stroke (6)",
         )
-        .positive(),
+        .range(1e-2, 20.0), // strokes: 1 cm .. 20 m
         V::parameter(
             (vrs.beta, "beta"),
             d.beta,
             "Pa",
             "Bulk modulus of the oil (6)",
         )
-        .positive()
+        .range(1e7, 1e10) // bulk modulus: aerated oil 10 MPa .. 10 GPa
         .display("MPa"),
         V::parameter(
             (vrs.m1, "M1"),
@@ -64,7 +64,7 @@ pub fn parameter_variables(vrs: &PhysicalVrs, m2: LoadMass) -> Vec<V> {
             "kg",
             "Piston mass: piston, rod and oil (1)",
         )
-        .positive(),
+        .range(1.0, 1e7),
         match m2 {
             LoadMass::Tunable => load_mass.tunable(),
             LoadMass::Fixed => load_mass,
@@ -75,16 +75,16 @@ pub fn parameter_variables(vrs: &PhysicalVrs, m2: LoadMass) -> Vec<V> {
             "N/m",
             "Structural stiffness referred to the cylinder (1)(2)",
         )
-        .positive(),
-        V::parameter((vrs.b, "B"), d.b, "N.s/m", "Structural damping (1)(2)").non_negative(),
-        V::parameter((vrs.bp, "Bp"), d.bp, "N.s/m", "Piston friction (1)").non_negative(),
+        .range(1e2, 1e12), // stiffness: a soft spring .. a steel column
+        V::parameter((vrs.b, "B"), d.b, "N.s/m", "Structural damping (1)(2)").range(0.0, 1e10),
+        V::parameter((vrs.bp, "Bp"), d.bp, "N.s/m", "Piston friction (1)").range(0.0, 1e10),
         V::parameter(
             (vrs.kq, "Kq"),
             d.kq,
             "m3/s",
             "Valve flow gain per unit u (8)(9)",
         )
-        .positive()
+        .range(1e-7, 1.0) // flows: 6 ml/min .. 60 000 l/min
         .display("l/min"),
         V::parameter(
             (vrs.kc, "Kc"),
@@ -92,9 +92,10 @@ pub fn parameter_variables(vrs: &PhysicalVrs, m2: LoadMass) -> Vec<V> {
             "m3/(s.Pa)",
             "Valve flow-pressure coefficient (8)(9)",
         )
-        .non_negative(),
-        V::parameter((vrs.wv, "wv"), d.wv, "rad/s", "Valve bandwidth (10)").positive(),
-        V::parameter((vrs.zv, "zv"), d.zv, "1", "Valve damping (10)").positive(),
+        .range(0.0, 1e-6), // leakage: at most 1 l/s per kPa
+        // valve bandwidth 0.16 Hz .. 1.6 kHz, damping 0.01 .. 10
+        V::parameter((vrs.wv, "wv"), d.wv, "rad/s", "Valve bandwidth (10)").range(1.0, 1e4),
+        V::parameter((vrs.zv, "zv"), d.zv, "1", "Valve damping (10)").range(1e-2, 10.0),
     ]
 }
 

@@ -2,6 +2,7 @@
 
 use crane_model::{Physical, PhysicalVrs};
 use fmi2::Values;
+use modeldesc::Num;
 
 use crate::deformation::DeformationSettings;
 use crate::identification::{CraneModel, FilterCorners};
@@ -136,8 +137,9 @@ impl Settings {
         let t = s.rls.sampling_interval;
         if t >= s.rls.tau_id0 {
             return Err(format!(
-                "tau_id0 = {} is out of range: must be > T = {t} (lambda0 = 1 - T/tau_id0 (90))",
-                s.rls.tau_id0
+                "tau_id0 = {} is out of range: must be > T = {} (lambda0 = 1 - T/tau_id0 (90))",
+                Num(s.rls.tau_id0),
+                Num(t)
             ));
         }
         let nyquist = std::f64::consts::PI / t;
@@ -151,27 +153,31 @@ impl Settings {
         ] {
             if w >= nyquist {
                 return Err(format!(
-                    "{name} = {w} is out of range: must be below the Nyquist frequency pi/T = {nyquist}"
+                    "{name} = {} is out of range: must be below the Nyquist frequency pi/T = {}",
+                    Num(w),
+                    Num(nyquist)
                 ));
             }
         }
         if 2.0 * s.end_margin >= s.stroke {
             return Err(format!(
                 "end_margin = {} is out of range: must be < stroke/2 = {}",
-                s.end_margin,
-                s.stroke / 2.0
+                Num(s.end_margin),
+                Num(s.stroke / 2.0)
             ));
         }
         if s.deformation.w_ld <= s.deformation.w_hd {
             return Err(format!(
                 "w_ld = {} is out of range: must be > w_hd = {} (the G_xp identifier's band)",
-                s.deformation.w_ld, s.deformation.w_hd
+                Num(s.deformation.w_ld),
+                Num(s.deformation.w_hd)
             ));
         }
         if s.design.z0e < s.model.z0 && s.mode == Mode::Fixed {
             return Err(format!(
                 "z0e = {} is out of range: must be >= z0 = {} (69)",
-                s.design.z0e, s.model.z0
+                Num(s.design.z0e),
+                Num(s.model.z0)
             ));
         }
         Ok(s)

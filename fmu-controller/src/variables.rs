@@ -42,13 +42,18 @@ pub const FEEDBACKS: &[(&str, &str)] = &[
 pub fn variables() -> Vec<V> {
     let out = Causality::Output;
     let mut v = vec![
-        V::input(vr!(xr), 0.4, "m", "Piston position reference").display("mm"),
+        // measurements and reference: positions within 1 km, pressures within
+        // 100 000 bar, accelerations within 1e8 m/s2 (far beyond any crane)
+        V::input(vr!(xr), 0.4, "m", "Piston position reference")
+            .range(-1e3, 1e3)
+            .display("mm"),
         V::input(
             vr!(xp),
             0.4,
             "m",
             "Measured piston position, plant output y1 (16)",
         )
+        .range(-1e3, 1e3)
         .display("mm"),
         V::input(
             vr!(pLe),
@@ -56,13 +61,15 @@ pub fn variables() -> Vec<V> {
             "Pa",
             "Measured effective load pressure, plant output y2 (17)",
         )
+        .range(-1e10, 1e10)
         .display("MPa"),
         V::input(
             vr!(aL),
             0.0,
             "m/s2",
             "Measured load acceleration, plant output y3 (18)",
-        ),
+        )
+        .range(-1e8, 1e8),
         V::boolean(
             vr!(freeze),
             Causality::Input,
@@ -170,20 +177,24 @@ pub fn variables() -> Vec<V> {
             1,
             "Damping feedback of F3: load pressure or load acceleration",
         ),
+        // Parameter ranges: what a controller of any hydraulic cylinder could
+        // use. Frequencies 1e-3 .. 1e4 rad/s (a Nyquist check against T is
+        // made with the other parameters), dampings 0.01 .. 10, gains finite
+        // in every combination (K1 = wa/Kx <= 1e9), LQG weights 1e-12 .. 1e12.
         V::parameter(
             vr!(t_adapt),
             10.0,
             "s",
             "Adaptive mode: time at which the PID type takes over from P control",
         )
-        .non_negative(),
+        .range(0.0, 1e9),
         V::parameter(
             vr!(KP),
             8.0,
             "1/m",
             "Gain of the proportional controller (also before t_adapt)",
         )
-        .positive()
+        .range(1e-6, 1e6)
         .tunable(),
         V::parameter(
             vr!(wa),
@@ -191,7 +202,7 @@ pub fn variables() -> Vec<V> {
             "rad/s",
             "Closed position loop frequency omega_a (54)(61)",
         )
-        .positive()
+        .range(1e-3, 1e3)
         .tunable(),
         V::parameter(
             vr!(za),
@@ -199,7 +210,7 @@ pub fn variables() -> Vec<V> {
             "1",
             "Closed position loop damping zeta_a; sets the overshoot (58)",
         )
-        .positive()
+        .range(1e-2, 10.0)
         .tunable(),
         V::parameter(
             vr!(z0e),
@@ -207,7 +218,7 @@ pub fn variables() -> Vec<V> {
             "1",
             "Resonance damping zeta_0e given by the feedback F3 (69)",
         )
-        .positive()
+        .range(1e-2, 10.0)
         .tunable(),
         V::parameter(
             vr!(spread),
@@ -216,6 +227,7 @@ pub fn variables() -> Vec<V> {
             "F3 band-pass corners omega0/r and omega0*r (65); r > 1",
         )
         .min_bound(1.0, false)
+        .max_bound(1e3)
         .tunable(),
         V::parameter(
             vr!(u_max),
@@ -234,14 +246,14 @@ pub fn variables() -> Vec<V> {
         )
         .range(0.0, 0.5)
         .tunable(),
-        V::parameter(vr!(stroke), 0.8, "m", "Cylinder stroke").positive(),
+        V::parameter(vr!(stroke), 0.8, "m", "Cylinder stroke").range(1e-2, 20.0),
         V::parameter(
             vr!(end_margin),
             0.02,
             "m",
             "Identification is frozen within this distance of an end stroke",
         )
-        .non_negative()
+        .range(0.0, 10.0)
         .display("mm"),
         V::boolean(
             vr!(identify),
@@ -255,14 +267,14 @@ pub fn variables() -> Vec<V> {
             "s",
             "Identification sampling interval T",
         )
-        .positive(),
+        .range(1e-4, 10.0),
         V::parameter(
             vr!(tau_id0),
             RlsSettings::REPORT.tau_id0,
             "s",
             "Lower limit of the identification time constant; lambda0 = 1 - T/tau_id0 (90)",
         )
-        .positive(),
+        .range(1e-4, 1e6),
         V::parameter(
             vr!(x_min),
             RlsSettings::REPORT.x_min,
@@ -270,35 +282,35 @@ pub fn variables() -> Vec<V> {
             "Small signal amplitude (command units; pressure in MPa); Gamma_max (89). \
              Match it to the excitation: adaptation slows as (signal/x_min)^2",
         )
-        .positive(),
+        .range(1e-9, 1e3),
         V::parameter(
             vr!(w_hp),
             FilterCorners::REPORT.w_hp,
             "rad/s",
             "High-pass corner, pressure identifier",
         )
-        .non_negative(),
+        .range(0.0, 1e4),
         V::parameter(
             vr!(w_lp),
             FilterCorners::REPORT.w_lp,
             "rad/s",
             "Low-pass corner (order 3), pressure identifier",
         )
-        .positive(),
+        .range(1e-3, 1e4),
         V::parameter(
             vr!(w_hx),
             FilterCorners::REPORT.w_hx,
             "rad/s",
             "High-pass corner, position identifier",
         )
-        .non_negative(),
+        .range(0.0, 1e4),
         V::parameter(
             vr!(w_lx),
             FilterCorners::REPORT.w_lx,
             "rad/s",
             "Low-pass corner (order 2), position identifier",
         )
-        .positive(),
+        .range(1e-3, 1e4),
         V::parameter(
             vr!(wv_id),
             100.0,
@@ -306,14 +318,14 @@ pub fn variables() -> Vec<V> {
             "Valve natural frequency (data sheet) of the valve model (10) the pressure \
              identifier sees as its input; 0 = off, it sees the command",
         )
-        .non_negative(),
+        .range(0.0, 1e4),
         V::parameter(
             vr!(zv_id),
             0.7,
             "1",
             "Valve damping (data sheet) of the identifiers' valve model (10)",
         )
-        .positive(),
+        .range(1e-2, 10.0),
         V::parameter(
             vr!(u_id),
             0.0,
@@ -323,7 +335,7 @@ pub fn variables() -> Vec<V> {
              report's experiment); 0 = off (a linear plant, or reference steps too frequent \
              to leave time to learn)",
         )
-        .non_negative(),
+        .range(0.0, 10.0),
         V::parameter(
             vr!(t_id_hold),
             1.0,
@@ -331,7 +343,7 @@ pub fn variables() -> Vec<V> {
             "Identification stays frozen this long after |u| was above u_id, so the \
              identifiers' filters forget that segment",
         )
-        .non_negative(),
+        .range(0.0, 1e6),
         V::integer(
             vr!(mode_code),
             Causality::Parameter,
@@ -354,28 +366,28 @@ pub fn variables() -> Vec<V> {
             "m/s",
             "Model: velocity gain Kx per unit u (fixed mode; start of the identification)",
         )
-        .positive(),
+        .range(1e-6, 1e3),
         V::parameter(
             vr!(w0),
             20.0,
             "rad/s",
             "Model: resonance frequency (fixed mode; start of the identification)",
         )
-        .positive(),
+        .range(1e-2, 1e4),
         V::parameter(
             vr!(z0),
             0.1,
             "1",
             "Model: resonance damping (fixed mode; start of the identification)",
         )
-        .non_negative(),
+        .range(0.0, 10.0),
         V::parameter(
             vr!(Kp1),
             7.5e5,
             "Pa.s",
             "Model: pressure gain Kp1 per unit u (fixed mode; start of the identification)",
         )
-        .positive()
+        .range(1.0, 1e12)
         .display("MPa.s"),
         V::parameter(
             vr!(Kp2),
@@ -383,45 +395,46 @@ pub fn variables() -> Vec<V> {
             "Pa",
             "Model: pressure gain Kp2 per unit u (fixed mode; start of the identification)",
         )
+        .range(-1e12, 1e12)
         .display("MPa"),
     ];
     // The plant's parameters, for the LQG design, the force estimate and
     // the start of the Kpx identification; fixed (the design is made once).
     v.extend(parameter_variables(&PHYSICAL_VRS, LoadMass::Fixed));
     v.extend([
-        V::parameter(vr!(Q1_1), 0.0, "1", "LQG: weight Q1 on xp, design units cm, MPa (35)(48)").non_negative(),
-        V::parameter(vr!(Q1_2), 0.0, "1", "LQG: weight Q1 on vp, design units cm, MPa (35)(48)").non_negative(),
-        V::parameter(vr!(Q1_3), 0.4, "1", "LQG: weight Q1 on xL, design units cm, MPa (35)(48)").non_negative(),
-        V::parameter(vr!(Q1_4), 0.04, "1", "LQG: weight Q1 on vL, design units cm, MPa (35)(48)").non_negative(),
-        V::parameter(vr!(Q1_5), 0.0, "1", "LQG: weight Q1 on p1 (MPa), design units cm, MPa (35)(48)").non_negative(),
-        V::parameter(vr!(Q1_6), 0.0, "1", "LQG: weight Q1 on p2 (MPa), design units cm, MPa (35)(48)").non_negative(),
-        V::parameter(vr!(Q1_7), 0.0, "1", "LQG: weight Q1 on xv, design units cm, MPa (35)(48)").non_negative(),
-        V::parameter(vr!(Q1_8), 0.0, "1", "LQG: weight Q1 on vv, design units cm, MPa (35)(48)").non_negative(),
-        V::parameter(vr!(Q1_9), 1.0, "1", "LQG: weight Q1 on x9 = integral of xr - xp, design units cm, MPa (35)(48)").non_negative(),
-        V::parameter(vr!(Q2), 1.0, "1", "LQG: weight Q2 on u (35)(48)").positive(),
-        V::parameter(vr!(R1_1), 0.01, "1", "LQG: state noise intensity R1 on xp, design units cm, MPa (40)(49)").non_negative(),
-        V::parameter(vr!(R1_2), 0.0, "1", "LQG: state noise intensity R1 on vp, design units cm, MPa (40)(49)").non_negative(),
-        V::parameter(vr!(R1_3), 0.01, "1", "LQG: state noise intensity R1 on xL, design units cm, MPa (40)(49)").non_negative(),
-        V::parameter(vr!(R1_4), 1.0, "1", "LQG: state noise intensity R1 on vL, design units cm, MPa (40)(49)").non_negative(),
-        V::parameter(vr!(R1_5), 0.0, "1", "LQG: state noise intensity R1 on p1 (MPa), design units cm, MPa (40)(49)").non_negative(),
-        V::parameter(vr!(R1_6), 0.0, "1", "LQG: state noise intensity R1 on p2 (MPa), design units cm, MPa (40)(49)").non_negative(),
-        V::parameter(vr!(R1_7), 0.0, "1", "LQG: state noise intensity R1 on xv, design units cm, MPa (40)(49)").non_negative(),
-        V::parameter(vr!(R1_8), 0.0, "1", "LQG: state noise intensity R1 on vv, design units cm, MPa (40)(49)").non_negative(),
-        V::parameter(vr!(R2_xp), 0.0001, "1", "LQG: measurement noise intensity R2 on xp (cm2) (40)(49)").positive(),
-        V::parameter(vr!(R2_pLe), 10.0, "1", "LQG: measurement noise intensity R2 on pLe (MPa2) (40)(49)").positive(),
-        V::parameter(vr!(R2_aL), 1.0, "1", "LQG: measurement noise intensity R2 on aL ((cm/s2)2; used with lqg_aL) (40)(49)").positive(),
-        V::parameter(vr!(R1_f), 1.0e2, "1", "LQG with deformation compensation: noise intensity of the disturbance state f, kN2/s (6.2)").positive(),
+        V::parameter(vr!(Q1_1), 0.0, "1", "LQG: weight Q1 on xp, design units cm, MPa (35)(48)").range(0.0, 1e12),
+        V::parameter(vr!(Q1_2), 0.0, "1", "LQG: weight Q1 on vp, design units cm, MPa (35)(48)").range(0.0, 1e12),
+        V::parameter(vr!(Q1_3), 0.4, "1", "LQG: weight Q1 on xL, design units cm, MPa (35)(48)").range(0.0, 1e12),
+        V::parameter(vr!(Q1_4), 0.04, "1", "LQG: weight Q1 on vL, design units cm, MPa (35)(48)").range(0.0, 1e12),
+        V::parameter(vr!(Q1_5), 0.0, "1", "LQG: weight Q1 on p1 (MPa), design units cm, MPa (35)(48)").range(0.0, 1e12),
+        V::parameter(vr!(Q1_6), 0.0, "1", "LQG: weight Q1 on p2 (MPa), design units cm, MPa (35)(48)").range(0.0, 1e12),
+        V::parameter(vr!(Q1_7), 0.0, "1", "LQG: weight Q1 on xv, design units cm, MPa (35)(48)").range(0.0, 1e12),
+        V::parameter(vr!(Q1_8), 0.0, "1", "LQG: weight Q1 on vv, design units cm, MPa (35)(48)").range(0.0, 1e12),
+        V::parameter(vr!(Q1_9), 1.0, "1", "LQG: weight Q1 on x9 = integral of xr - xp, design units cm, MPa (35)(48)").range(0.0, 1e12),
+        V::parameter(vr!(Q2), 1.0, "1", "LQG: weight Q2 on u (35)(48)").range(1e-12, 1e12),
+        V::parameter(vr!(R1_1), 0.01, "1", "LQG: state noise intensity R1 on xp, design units cm, MPa (40)(49)").range(0.0, 1e12),
+        V::parameter(vr!(R1_2), 0.0, "1", "LQG: state noise intensity R1 on vp, design units cm, MPa (40)(49)").range(0.0, 1e12),
+        V::parameter(vr!(R1_3), 0.01, "1", "LQG: state noise intensity R1 on xL, design units cm, MPa (40)(49)").range(0.0, 1e12),
+        V::parameter(vr!(R1_4), 1.0, "1", "LQG: state noise intensity R1 on vL, design units cm, MPa (40)(49)").range(0.0, 1e12),
+        V::parameter(vr!(R1_5), 0.0, "1", "LQG: state noise intensity R1 on p1 (MPa), design units cm, MPa (40)(49)").range(0.0, 1e12),
+        V::parameter(vr!(R1_6), 0.0, "1", "LQG: state noise intensity R1 on p2 (MPa), design units cm, MPa (40)(49)").range(0.0, 1e12),
+        V::parameter(vr!(R1_7), 0.0, "1", "LQG: state noise intensity R1 on xv, design units cm, MPa (40)(49)").range(0.0, 1e12),
+        V::parameter(vr!(R1_8), 0.0, "1", "LQG: state noise intensity R1 on vv, design units cm, MPa (40)(49)").range(0.0, 1e12),
+        V::parameter(vr!(R2_xp), 0.0001, "1", "LQG: measurement noise intensity R2 on xp (cm2) (40)(49)").range(1e-12, 1e12),
+        V::parameter(vr!(R2_pLe), 10.0, "1", "LQG: measurement noise intensity R2 on pLe (MPa2) (40)(49)").range(1e-12, 1e12),
+        V::parameter(vr!(R2_aL), 1.0, "1", "LQG: measurement noise intensity R2 on aL ((cm/s2)2; used with lqg_aL) (40)(49)").range(1e-12, 1e12),
+        V::parameter(vr!(R1_f), 1.0e2, "1", "LQG with deformation compensation: noise intensity of the disturbance state f, kN2/s (6.2)").range(1e-12, 1e12),
         V::boolean(vr!(lqg_aL), Causality::Parameter, Some(false), "LQG: feed back the load acceleration aL besides xp and pLe"),
         V::boolean(vr!(deformation_compensation), Causality::Parameter, Some(false), "Add the deformation estimate to the piston reference: pLe/Kpx (98)(114) in PID-type modes, f_hat/K (6.2) in LQG mode"),
-        V::parameter(vr!(w_deformation), 3.0, "rad/s", "Low-pass corner of the deformation estimate (98)").positive(),
-        V::parameter(vr!(w_hd), 3.0, "rad/s", "High-pass corner of the G_xp identifier (109)").non_negative(),
-        V::parameter(vr!(w_ld), 20.0, "rad/s", "Low-pass corner (order 3) of the G_xp identifier (109)").positive(),
+        V::parameter(vr!(w_deformation), 3.0, "rad/s", "Low-pass corner of the deformation estimate (98)").range(1e-3, 1e4),
+        V::parameter(vr!(w_hd), 3.0, "rad/s", "High-pass corner of the G_xp identifier (109)").range(0.0, 1e4),
+        V::parameter(vr!(w_ld), 20.0, "rad/s", "Low-pass corner (order 3) of the G_xp identifier (109)").range(1e-3, 1e4),
         V::boolean(vr!(impact_detection), Causality::Parameter, Some(true), "Impact detection (7): high-passed aL above impact_threshold closes the valve"),
-        V::parameter(vr!(w_impact), 60.0, "rad/s", "High-pass corner on aL for the impact detection (7)").positive(),
-        V::parameter(vr!(impact_threshold), crate::impact::DEFAULT_THRESHOLD, "m/s2", "Impact detection threshold on the high-passed aL").positive(),
-        V::parameter(vr!(w_force), 100.0, "rad/s", "Low-pass corner of the contact-force estimate from (1)+(2)").positive(),
-        V::parameter(vr!(w_static), 0.5, "rad/s", "Corner of the tracker of the static force before a contact").positive(),
-        V::parameter(vr!(impact_force_threshold), 0.0, "N", "Impact also when f_impact_hat exceeds this (0 = off): sees gentle contacts the aL criterion cannot (the plant's default obstacle), but needs the plant's A1, Bp, M1, M2 (each 1 % error in M2 adds ~1.1 kN in the demo's steps) and takes any external force on the load for a contact").non_negative().display("kN"),
+        V::parameter(vr!(w_impact), 60.0, "rad/s", "High-pass corner on aL for the impact detection (7)").range(1e-3, 1e4),
+        V::parameter(vr!(impact_threshold), crate::impact::DEFAULT_THRESHOLD, "m/s2", "Impact detection threshold on the high-passed aL").range(1e-6, 1e6),
+        V::parameter(vr!(w_force), 100.0, "rad/s", "Low-pass corner of the contact-force estimate from (1)+(2)").range(1e-3, 1e4),
+        V::parameter(vr!(w_static), 0.5, "rad/s", "Corner of the tracker of the static force before a contact").range(1e-3, 1e4),
+        V::parameter(vr!(impact_force_threshold), 0.0, "N", "Impact also when f_impact_hat exceeds this (0 = off): sees gentle contacts the aL criterion cannot (the plant's default obstacle), but needs the plant's A1, Bp, M1, M2 (each 1 % error in M2 adds ~1.1 kN in the demo's steps) and takes any external force on the load for a contact").range(0.0, 1e10).display("kN"),
         V::boolean(vr!(impact_reset), Causality::Input, Some(false), "True clears the impact latch (and disarms the detection while true)"),
         V::boolean(vr!(impact), out, None, "True from an impact detection until impact_reset: the valve is closed"),
         V::output(vr!(f_impact_hat), "N", "Estimated contact force: the drop of A1 pLe - Bp vp - M1 ap - M2 aL ((1)+(2)) from its value before the contact").display("kN"),

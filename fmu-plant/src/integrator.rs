@@ -4,6 +4,8 @@
 //! communication interval and ends exactly at its end; the step-size guess is
 //! kept between calls. No allocation per step.
 
+use modeldesc::Num;
+
 /// An autonomous ODE ẋ = f(x) with N states (inputs are held in `self`).
 pub trait System<const N: usize> {
     /// Write f(x) into `dx`.
@@ -26,14 +28,16 @@ impl std::fmt::Display for IntegrationError {
         match self {
             IntegrationError::StepTooSmall { t, h } => write!(
                 f,
-                "the integrator cannot meet the tolerance at t = {t}: step size {h:e} s too small"
+                "the integrator cannot meet the tolerance at t = {}: step size {h:e} s too small",
+                Num(*t)
             ),
             IntegrationError::TooManySteps { t, steps } => write!(
                 f,
-                "the integrator needed more than {steps} steps in one communication interval (t = {t})"
+                "the integrator needed more than {steps} steps in one communication interval (t = {})",
+                Num(*t)
             ),
             IntegrationError::NotFinite { t } => {
-                write!(f, "the plant state became non-finite at t = {t}")
+                write!(f, "the plant state became non-finite at t = {}", Num(*t))
             }
         }
     }

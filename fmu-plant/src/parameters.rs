@@ -6,6 +6,7 @@ use std::ops::Deref;
 
 use crane_model::{Physical, PhysicalVrs};
 use fmi2::Values;
+use modeldesc::Num;
 
 use crate::vr;
 
@@ -38,7 +39,16 @@ impl Parameters {
         if p.xp0 > p.l {
             return Err(format!(
                 "xp0 = {} is out of range: must be in [0, l] = [0, {}]",
-                p.xp0, p.l
+                Num(p.xp0),
+                Num(p.l)
+            ));
+        }
+        // The annulus is the piston area less the rod's.
+        if p.a2 > p.a1 {
+            return Err(format!(
+                "A2 = {} is out of range: the annulus area must be <= the piston area A1 = {}",
+                Num(p.a2),
+                Num(p.a1)
             ));
         }
         Ok(p)

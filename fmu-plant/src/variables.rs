@@ -2,7 +2,7 @@
 //! described. The XML, the run-time checks and the header derive from it.
 
 use crane_model::{LoadMass, parameter_variables};
-use modeldesc::{Causality, Variable as V, vr};
+use modeldesc::{Causality, DependencyKind, Variable as V, vr};
 
 use crate::parameters::PHYSICAL_VRS;
 use crate::vr;
@@ -14,13 +14,15 @@ pub fn variables() -> Vec<V> {
             0.0,
             "1",
             "Valve command, normalized; |u| <= 1 is the valve's range",
-        ),
+        )
+        .range(-10.0, 10.0), // the linear model is linear beyond |u| = 1; ten times the range
         V::input(
             vr!(f),
             0.0,
             "N",
             "External force on the load; positive pushes the load toward -x (2)",
-        ),
+        )
+        .range(-1e10, 1e10), // forces: up to the weight of 1e6 t
         V::output(vr!(xp), "m", "Piston position xP, measurement y1 (16)").display("mm"),
         V::output(
             vr!(pLe),
@@ -28,7 +30,9 @@ pub fn variables() -> Vec<V> {
             "Effective load pressure p1 - (A2/A1) p2, measurement y2 (17)",
         )
         .display("MPa"),
-        V::output(vr!(aL), "m/s2", "Load acceleration, measurement y3 (18)"),
+        V::output(vr!(aL), "m/s2", "Load acceleration, measurement y3 (18)")
+            // aL = (... - f)/M2 (2)(18): f feeds through, times -1/M2 (tunable).
+            .feeds_through(&[("f", DependencyKind::Tunable)]),
         V::output(vr!(xL), "m", "Load position xL, referred to the cylinder").display("mm"),
         V::output(vr!(vp), "m/s", "Piston velocity"),
         V::output(vr!(vL), "m/s", "Load velocity"),
@@ -71,7 +75,7 @@ pub fn variables() -> Vec<V> {
     v.extend(parameter_variables(&PHYSICAL_VRS, LoadMass::Tunable));
     v.extend([
         V::parameter(vr!(xp0), 0.4, "m", "Initial piston position, 0 <= xp0 <= l")
-            .non_negative()
+            .range(0.0, 20.0) // the longest stroke l
             .display("mm"),
         V::enumeration(
             vr!(model),
@@ -87,10 +91,10 @@ pub fn variables() -> Vec<V> {
             "Which plant: linear (deviation pressures) or nonlinear (absolute pressures)",
         ),
         V::parameter(vr!(ps), 25e6, "Pa", "Nonlinear: supply pressure, absolute")
-            .positive()
+            .range(1e5, 1e9) // pressures: 1 bar .. 10 000 bar
             .display("MPa"),
         V::parameter(vr!(pt), 0.0, "Pa", "Nonlinear: tank pressure, absolute; pt < ps")
-            .non_negative()
+            .range(0.0, 1e9)
             .display("MPa"),
         V::parameter(
             vr!(V01),
@@ -98,7 +102,7 @@ pub fn variables() -> Vec<V> {
             "m3",
             "Nonlinear: dead volume of chamber 1, V1 = V01 + A1 xP",
         )
-        .positive()
+        .range(1e-9, 10.0) // volumes: 1 mm3 .. 10 m3
         .display("l"),
         V::parameter(
             vr!(V02),
@@ -106,7 +110,7 @@ pub fn variables() -> Vec<V> {
             "m3",
             "Nonlinear: dead volume of chamber 2, V2 = V02 + A2 (l - xP)",
         )
-        .positive()
+        .range(1e-9, 10.0)
         .display("l"),
         V::parameter(
             vr!(F0),
@@ -115,6 +119,7 @@ pub fn variables() -> Vec<V> {
             "Nonlinear: static load on the load mass (gravity of boom and load), toward -x; \
              default (A1 - A2)(ps + pt)/2, the valve's leakage equilibrium",
         )
+        .range(-1e10, 1e10)
         .display("kN"),
         V::parameter(
             vr!(overlap),
@@ -129,7 +134,7 @@ pub fn variables() -> Vec<V> {
             "Pa",
             "Nonlinear: regularization pressure of the orifice law (7) near dp = 0",
         )
-        .positive()
+        .range(1.0, 1e8)
         .display("MPa"),
         V::parameter(
             vr!(p_cav),
@@ -139,7 +144,7 @@ pub fn variables() -> Vec<V> {
              modulus falls smoothly toward 0 (air and vapour come out of solution), so a \
              chamber drawn empty stays near 0 instead of going negative",
         )
-        .positive()
+        .range(1.0, 1e8)
         .display("MPa"),
         V::parameter(
             vr!(q_pump),
@@ -147,11 +152,12 @@ pub fn variables() -> Vec<V> {
             "m3/s",
             "Nonlinear: largest pump flow; supply flow demanded beyond it is not delivered",
         )
-        .positive()
+        .range(1e-7, 10.0) // flows: 6 ml/min .. 600 000 l/min
         .display("l/min"),
+        // contact stiffness 1 N/m .. 1e16 N/m (beyond steel on steel), damping up to 1e12 N.s/m
         V::parameter(vr!(k_stop), 1e9, "N/m", "Nonlinear: end-stop stiffness at xP = 0 and xP = l")
-            .positive(),
-        V::parameter(vr!(d_stop), 1e6, "N.s/m", "Nonlinear: end-stop damping").non_negative(),
+            .range(1.0, 1e16),
+        V::parameter(vr!(d_stop), 1e6, "N.s/m", "Nonlinear: end-stop damping").range(0.0, 1e12),
         V::boolean(
             vr!(obstacle),
             Causality::Parameter,
@@ -164,6 +170,7 @@ pub fn variables() -> Vec<V> {
             "m",
             "Nonlinear: load position xL below which the obstacle is in contact",
         )
+        .range(-20.0, 20.0) // within a stroke of the cylinder
         .display("mm"),
         V::parameter(
             vr!(k_obstacle),
@@ -171,16 +178,16 @@ pub fn variables() -> Vec<V> {
             "N/m",
             "Nonlinear: obstacle stiffness; default F0/1 cm (the default load deforms it 1 cm)",
         )
-        .positive(),
+        .range(1.0, 1e16),
         V::parameter(vr!(d_obstacle), 3.2e5, "N.s/m", "Nonlinear: obstacle damping")
-            .non_negative(),
+            .range(0.0, 1e12),
         V::parameter(
             vr!(sigma_xp),
             0.0,
             "m",
             "Nonlinear: standard deviation of white noise on xp (0: none)",
         )
-        .non_negative()
+        .range(0.0, 1.0) // noise: up to a stroke, the supply pressure, 1000 g
         .display("mm"),
         V::parameter(
             vr!(sigma_pLe),
@@ -188,7 +195,7 @@ pub fn variables() -> Vec<V> {
             "Pa",
             "Nonlinear: standard deviation of white noise on pLe (0: none)",
         )
-        .non_negative()
+        .range(0.0, 1e9)
         .display("MPa"),
         V::parameter(
             vr!(sigma_aL),
@@ -196,7 +203,7 @@ pub fn variables() -> Vec<V> {
             "m/s2",
             "Nonlinear: standard deviation of white noise on aL (0: none)",
         )
-        .non_negative(),
+        .range(0.0, 1e4),
         V::integer(
             vr!(seed),
             Causality::Parameter,

@@ -1,6 +1,6 @@
 //! The typed model description: what an FMU says about itself.
 
-use crate::variable::{Causality, Initial, Kind, Variable};
+use crate::variable::{Causality, DependencyKind, Initial, Kind, Variable};
 use crate::{guid, units, xml};
 
 #[derive(Clone, Debug, PartialEq)]
@@ -53,6 +53,19 @@ impl ModelDescription {
             Causality::CalculatedParameter => true,
             _ => false,
         })
+    }
+
+    /// 1-based indices of the inputs `v` feeds through from, with their kinds
+    /// (ModelStructure/Outputs `dependencies`, `dependenciesKind`).
+    pub fn dependencies(&self, v: &Variable) -> Vec<(usize, DependencyKind)> {
+        let mut deps: Vec<_> = (v.feedthrough.iter())
+            .filter_map(|&(input, kind)| {
+                let i = self.variables.iter().position(|w| w.name == input)?;
+                Some((i + 1, kind))
+            })
+            .collect();
+        deps.sort_by_key(|&(i, _)| i);
+        deps
     }
 
     fn indices(&self, keep: impl Fn(&Variable) -> bool) -> Vec<usize> {
@@ -115,6 +128,17 @@ impl ModelDescription {
                 && let Err(e) = v.check(s)
             {
                 out.push(format!("start value: {e}"));
+            }
+            if !v.feedthrough.is_empty() && v.causality != Causality::Output {
+                out.push(format!("{}: only an output can feed through from inputs", v.name));
+            }
+            for (input, _) in v.feedthrough {
+                if !self
+                    .by_name(input)
+                    .is_some_and(|i| i.causality == Causality::Input)
+                {
+                    out.push(format!("{}: feeds through from {input}, which is no input", v.name));
+                }
             }
         }
         out

@@ -5,10 +5,12 @@
 pub mod description;
 pub mod guid;
 pub mod html;
+pub mod number;
 pub mod package;
 pub mod units;
 pub mod variable;
 pub mod xml;
 
 pub use description::{DefaultExperiment, ModelDescription};
-pub use variable::{Bound, Causality, Initial, Kind, Variability, Variable};
+pub use number::Num;
+pub use variable::{Bound, Causality, DependencyKind, Initial, Kind, Variability, Variable};

@@ -1,6 +1,8 @@
 //! One row of a model's variable table: everything the model description,
 //! the run-time checks and the C header know about a variable.
 
+use crate::number::Num;
+
 /// FMI 2.0 causality (§2.2.7 of the standard).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Causality {
@@ -27,6 +29,22 @@ pub enum Initial {
     Exact,
     Approx,
     Calculated,
+}
+
+/// How an output depends on an input it feeds through from (FMI 2.0
+/// `dependenciesKind`, §2.2.8).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DependencyKind {
+    /// Any dependence.
+    Dependent,
+    /// Linear with a constant coefficient.
+    Constant,
+    /// Linear with a coefficient that depends on fixed parameters only.
+    Fixed,
+    /// Linear with a coefficient that depends on tunable parameters too.
+    Tunable,
+    /// Linear with a coefficient that changes only at events.
+    Discrete,
 }
 
 /// A bound of a variable's admissible range.
@@ -66,6 +84,10 @@ pub struct Variable {
     pub start: Option<f64>,
     pub min: Option<Bound>,
     pub max: Option<Bound>,
+    /// Outputs: the inputs whose current value the output depends on
+    /// directly, without a step (direct feedthrough), by name. Empty: the
+    /// output depends on no input until the next step.
+    pub feedthrough: &'static [(&'static str, DependencyKind)],
 }
 
 impl Variable {
@@ -90,6 +112,7 @@ impl Variable {
             start,
             min: None,
             max: None,
+            feedthrough: &[],
         }
     }
 
@@ -158,6 +181,7 @@ impl Variable {
                 value: items.len() as f64,
                 inclusive: true,
             }),
+            feedthrough: &[],
         }
     }
 
@@ -215,7 +239,14 @@ impl Variable {
             start,
             min: None,
             max: None,
+            feedthrough: &[],
         }
+    }
+
+    /// An output that depends directly on these inputs (see `feedthrough`).
+    pub fn feeds_through(mut self, inputs: &'static [(&'static str, DependencyKind)]) -> Self {
+        self.feedthrough = inputs;
+        self
     }
 
     pub fn tunable(mut self) -> Self {
@@ -251,6 +282,15 @@ impl Variable {
         v
     }
 
+    /// Admissible values are also `<= value`.
+    pub fn max_bound(mut self, value: f64) -> Self {
+        self.max = Some(Bound {
+            value,
+            inclusive: true,
+        });
+        self
+    }
+
     pub fn min_bound(mut self, value: f64, inclusive: bool) -> Self {
         self.min = Some(Bound { value, inclusive });
         self
@@ -273,8 +313,9 @@ impl Variable {
 
     /// Why `value` is not admissible for this variable, if it is not.
     pub fn check(&self, value: f64) -> Result<(), String> {
+        let x = Num(value);
         if !value.is_finite() {
-            return Err(format!("{} = {value} is not a finite number", self.name));
+            return Err(format!("{} = {x} is not a finite number", self.name));
         }
         let below = self
             .min
@@ -284,13 +325,16 @@ impl Variable {
             .is_some_and(|b| value > b.value || (!b.inclusive && value == b.value));
         if below || above {
             return Err(format!(
-                "{} = {value} is out of range: {}",
+                "{} = {x} is out of range: {}",
                 self.name,
                 self.range_text()
             ));
         }
         if matches!(self.kind, Kind::Integer | Kind::Enumeration { .. }) && value.fract() != 0.0 {
-            return Err(format!("{} = {value} is not an integer", self.name));
+            return Err(format!("{} = {x} is not an integer", self.name));
+        }
+        if self.kind == Kind::Boolean && value != 0.0 && value != 1.0 {
+            return Err(format!("{} = {x} is not a Boolean (0 or 1)", self.name));
         }
         Ok(())
     }
@@ -301,19 +345,19 @@ impl Variable {
             (Some(lo), Some(hi)) => format!(
                 "must be in {}{}, {}{}",
                 if lo.inclusive { "[" } else { "(" },
-                lo.value,
-                hi.value,
+                Num(lo.value),
+                Num(hi.value),
                 if hi.inclusive { "]" } else { ")" }
             ),
             (Some(lo), None) => format!(
                 "must be {} {}",
                 if lo.inclusive { ">=" } else { ">" },
-                lo.value
+                Num(lo.value)
             ),
             (None, Some(hi)) => format!(
                 "must be {} {}",
                 if hi.inclusive { "<=" } else { "<" },
-                hi.value
+                Num(hi.value)
             ),
             (None, None) => "any finite number".to_string(),
         }

@@ -5,7 +5,7 @@
 use serde::Serialize;
 
 use crate::description::ModelDescription;
-use crate::variable::{Causality, Initial, Kind, Variability, Variable};
+use crate::variable::{Causality, DependencyKind, Initial, Kind, Variability, Variable};
 
 /// An xs:double that reads back bit-exact: Rust's shortest round-trip form,
 /// plain for magnitudes in [1e-3, 1e7), with exponent otherwise; INF, -INF
@@ -282,10 +282,37 @@ impl Unknowns {
     fn is_empty(&self) -> bool {
         self.unknowns.is_empty()
     }
+    /// Unknowns without `dependencies`: each depends on every known.
     fn of(indices: Vec<usize>) -> Self {
         Unknowns {
-            unknowns: indices.into_iter().map(|index| Unknown { index }).collect(),
+            unknowns: (indices.into_iter())
+                .map(|index| Unknown {
+                    index,
+                    dependencies: None,
+                    dependencies_kind: None,
+                })
+                .collect(),
         }
+    }
+
+    /// The outputs with their exact `dependencies` on the inputs (an empty
+    /// list: no direct feedthrough).
+    fn outputs(md: &ModelDescription) -> Self {
+        let unknowns = (md.outputs().into_iter())
+            .map(|index| {
+                let deps = md.dependencies(&md.variables[index - 1]);
+                let list = |f: &dyn Fn(&(usize, DependencyKind)) -> String| {
+                    deps.iter().map(f).collect::<Vec<_>>().join(" ")
+                };
+                Unknown {
+                    index,
+                    dependencies: Some(list(&|(i, _)| i.to_string())),
+                    dependencies_kind: (!deps.is_empty())
+                        .then(|| list(&|(_, k)| dependency_kind(*k).to_string())),
+                }
+            })
+            .collect();
+        Unknowns { unknowns }
     }
 }
 
@@ -293,6 +320,20 @@ impl Unknowns {
 struct Unknown {
     #[serde(rename = "@index")]
     index: usize,
+    #[serde(rename = "@dependencies", skip_serializing_if = "Option::is_none")]
+    dependencies: Option<String>,
+    #[serde(rename = "@dependenciesKind", skip_serializing_if = "Option::is_none")]
+    dependencies_kind: Option<String>,
+}
+
+fn dependency_kind(k: DependencyKind) -> &'static str {
+    match k {
+        DependencyKind::Dependent => "dependent",
+        DependencyKind::Constant => "constant",
+        DependencyKind::Fixed => "fixed",
+        DependencyKind::Tunable => "tunable",
+        DependencyKind::Discrete => "discrete",
+    }
 }
 
 fn causality(c: Causality) -> &'static str {
@@ -448,7 +489,7 @@ pub fn to_xml(md: &ModelDescription, guid: &str) -> String {
             variables: md.variables.iter().map(scalar_variable).collect(),
         },
         model_structure: ModelStructure {
-            outputs: Unknowns::of(md.outputs()),
+            outputs: Unknowns::outputs(md),
             initial_unknowns: Unknowns::of(md.initial_unknowns()),
         },
     };

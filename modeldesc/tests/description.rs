@@ -2,7 +2,7 @@
 //! description with every kind of variable.
 
 use modeldesc::package::fmu_bytes;
-use modeldesc::{Causality, DefaultExperiment, ModelDescription, Variable as V};
+use modeldesc::{Causality, DefaultExperiment, DependencyKind, ModelDescription, Variable as V};
 
 const MODES: &[(&str, &str)] = &[("slow", "the slow one"), ("fast", "the fast one")];
 
@@ -13,7 +13,9 @@ fn description() -> ModelDescription {
         version: "1.0",
         variables: vec![
             V::input((0, "u"), 0.0, "1", "input"),
-            V::output((1, "p"), "Pa", "pressure").display("MPa"),
+            V::output((1, "p"), "Pa", "pressure")
+                .display("MPa")
+                .feeds_through(&[("u", DependencyKind::Fixed)]),
             V::parameter((2, "k"), 1.2272e-2, "m2", "area").positive(),
             V::parameter((3, "m"), 6.0e4, "kg", "mass")
                 .positive()
@@ -63,14 +65,22 @@ fn xml_has_the_schema_order_and_no_empty_attributes() {
         .map(|e| xml.find(e).unwrap_or_else(|| panic!("{e} missing")))
         .collect();
     assert!(at.windows(2).all(|w| w[0] < w[1]), "{at:?}");
-    assert!(!xml.contains("=\"\""), "an empty attribute was written");
+    // The one empty attribute with a meaning: an output that depends on no input.
+    let nonempty = xml.replace(" dependencies=\"\"", "");
+    assert!(!nonempty.contains("=\"\""), "an empty attribute was written");
     assert!(xml.contains("description=\"a probe &lt;with&gt; &amp; &quot;specials&quot;\""));
     assert!(xml.contains("<Real unit=\"m2\" start=\"0.012272\" min=\"0\"/>"));
     assert!(xml.contains("<Enumeration declaredType=\"Mode\" start=\"2\" min=\"1\" max=\"2\"/>"));
     assert!(xml.contains("<Item name=\"fast\" value=\"2\" description=\"the fast one\"/>"));
     assert!(xml.contains("variability=\"tunable\""));
     assert!(xml.contains("<DisplayUnit name=\"MPa\" factor=\"1e-6\"/>"));
-    assert!(xml.contains("<Outputs>\n      <Unknown index=\"2\"/>"));
+    // Outputs with their exact dependencies on the inputs; initial unknowns
+    // without (they depend on inputs and parameters: every known).
+    assert!(xml.contains(
+        "<Outputs>\n      <Unknown index=\"2\" dependencies=\"1\" dependenciesKind=\"fixed\"/>\n      \
+         <Unknown index=\"6\" dependencies=\"\"/>"
+    ));
+    assert!(xml.contains("<InitialUnknowns>\n      <Unknown index=\"2\"/>"));
 }
 
 #[test]
@@ -91,6 +101,12 @@ fn problems_are_found() {
     assert!(p.contains("duplicate variable name p"), "{p}");
     assert!(p.contains("share value reference 1"), "{p}");
     assert!(p.contains("unit furlong is not defined"), "{p}");
+    let mut md = description();
+    md.variables[1].feedthrough = &[("k", DependencyKind::Dependent)];
+    md.variables[2].feedthrough = &[("u", DependencyKind::Dependent)];
+    let p = md.problems().join("\n");
+    assert!(p.contains("p: feeds through from k, which is no input"), "{p}");
+    assert!(p.contains("k: only an output can feed through"), "{p}");
 }
 
 #[test]

@@ -2,6 +2,7 @@
 //! ones (§1.4), read from the values and checked together.
 
 use fmi2::Values;
+use modeldesc::Num;
 
 use crate::parameters::Parameters;
 use crate::vr;
@@ -32,7 +33,7 @@ fn positive(name: &str, x: f64) -> Result<(), String> {
     if x.is_finite() && x > 0.0 {
         Ok(())
     } else {
-        Err(format!("{name} = {x} is out of range: must be > 0"))
+        Err(format!("{name} = {} is out of range: must be > 0", Num(x)))
     }
 }
 
@@ -40,7 +41,7 @@ fn non_negative(name: &str, x: f64) -> Result<(), String> {
     if x.is_finite() && x >= 0.0 {
         Ok(())
     } else {
-        Err(format!("{name} = {x} is out of range: must be >= 0"))
+        Err(format!("{name} = {} is out of range: must be >= 0", Num(x)))
     }
 }
 
@@ -88,13 +89,14 @@ impl NonlinearParameters {
         if !(p.ps.is_finite() && p.ps > p.pt) {
             return Err(format!(
                 "ps = {} is out of range: must be > pt = {}",
-                p.ps, p.pt
+                Num(p.ps),
+                Num(p.pt)
             ));
         }
         if !(0.0..1.0).contains(&p.overlap) {
             return Err(format!(
                 "overlap = {} is out of range: must be in [0, 1)",
-                p.overlap
+                Num(p.overlap)
             ));
         }
         if !p.x_obstacle.is_finite() || !p.f0.is_finite() {
@@ -106,8 +108,10 @@ impl NonlinearParameters {
         if !(lo..=hi).contains(&p.f0) {
             return Err(format!(
                 "F0 = {} is out of range: the cylinder holds a static load in \
-                 [A1 pt - A2 ps, A1 ps - A2 pt] = [{lo}, {hi}] N",
-                p.f0
+                 [A1 pt - A2 ps, A1 ps - A2 pt] = [{}, {}] N",
+                Num(p.f0),
+                Num(lo),
+                Num(hi)
             ));
         }
         Ok(p)
