@@ -277,7 +277,8 @@ fmi2Component fmi2Instantiate(fmi2String instanceName,
 
 /**
  * # Safety
- * `c` must be NULL or an instance not yet freed.
+ * No other thread may use `c` during the call. NULL, foreign and already
+ * freed pointers are ignored.
  */
 void fmi2FreeInstance(fmi2Component c);
 

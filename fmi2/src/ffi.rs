@@ -4,9 +4,11 @@
 //! state machine, logs failures and stops panics at the border.
 #![allow(non_snake_case)]
 
+use std::collections::BTreeSet;
 use std::ffi::{CStr, c_char, c_int};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
+use std::sync::Mutex;
 
 use crate::instance::{CallResult, Component, Failure};
 use crate::logger::Logger;
@@ -15,36 +17,72 @@ use crate::types::*;
 use crate::values::ScalarType;
 use crate::{ModelType, export_hook};
 
-/// Tags a live instance; cleared when it is freed.
-const INSTANCE_MAGIC: u64 = 0x4352_414e_4549_4e53; // "CRANEINS"
-/// Tags a live FMU state object.
-const STATE_MAGIC: u64 = 0x4352_414e_4553_5454; // "CRANESTT"
+/// The addresses of the live objects of one kind this library handed out.
+/// A pointer is dereferenced only after it was found here, so NULL, foreign
+/// and freed pointers are refused without reading the memory they point to
+/// (after a free the memory may belong to someone else).
+struct Registry(Mutex<BTreeSet<usize>>);
+
+impl Registry {
+    const fn new() -> Self {
+        Registry(Mutex::new(BTreeSet::new()))
+    }
+
+    fn set(&self) -> std::sync::MutexGuard<'_, BTreeSet<usize>> {
+        // A panic while the lock is held cannot leave the set inconsistent.
+        self.0.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    fn insert<T>(&self, p: *mut T) {
+        self.set().insert(p as usize);
+    }
+
+    fn contains<T>(&self, p: *const T) -> bool {
+        !p.is_null() && self.set().contains(&(p as usize))
+    }
+
+    /// Whether `p` was live; it is not any more.
+    fn remove<T>(&self, p: *const T) -> bool {
+        !p.is_null() && self.set().remove(&(p as usize))
+    }
+}
+
+/// The live instances (from fmi2Instantiate, not yet freed).
+static INSTANCES: Registry = Registry::new();
+/// The live FMU state objects.
+static STATES: Registry = Registry::new();
 
 struct Handle {
-    magic: u64,
     inner: Box<dyn Component>,
 }
 
 /// What `fmi2GetFMUstate` hands out.
 struct FmuState {
-    magic: u64,
     bytes: Vec<u8>,
+}
+
+/// A new FMU state object holding `bytes`, registered as live.
+fn new_fmu_state(bytes: Vec<u8>) -> fmi2FMUstate {
+    let p = Box::into_raw(Box::new(FmuState { bytes }));
+    STATES.insert(p);
+    p.cast()
 }
 
 fn model_type() -> &'static ModelType {
     export_hook()
 }
 
-/// The instance behind `c`, if `c` is one.
+/// The instance behind `c`, if `c` is a live one.
 ///
 /// # Safety
-/// `c` must be NULL or a pointer returned by `fmi2Instantiate` that was not freed.
+/// No other thread may free `c` or use it during the call (FMI 2.0: one
+/// thread at a time per instance). NULL, foreign and freed pointers are
+/// refused without being read.
 unsafe fn handle<'a>(c: fmi2Component) -> Option<&'a mut Handle> {
     let h = c.cast::<Handle>();
-    // SAFETY: non-NULL pointers come from fmi2Instantiate per the caller's contract.
-    (!h.is_null())
-        .then(|| unsafe { &mut *h })
-        .filter(|h| h.magic == INSTANCE_MAGIC)
+    // SAFETY: registered pointers come from Box::into_raw in fmi2Instantiate
+    // and are unregistered before they are freed.
+    INSTANCES.contains(h).then(|| unsafe { &mut *h })
 }
 
 fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
@@ -166,21 +204,23 @@ fn not_supported(what: &str) -> CallResult {
     Err(Failure::usage(format!("not supported: {what}")))
 }
 
-/// The FMU state object behind `s`, if it is one.
+/// The FMU state object behind `s`, if it is a live one.
 ///
 /// # Safety
-/// `s` must be NULL or a pointer from `fmi2GetFMUstate`/`fmi2DeSerializeFMUstate` not yet freed.
+/// No other thread may free `s` during the call. NULL, foreign and freed
+/// pointers are refused without being read.
 unsafe fn fmu_state<'a>(s: fmi2FMUstate) -> Result<&'a mut FmuState, Failure> {
     let p = s.cast::<FmuState>();
-    // SAFETY: per this function's contract.
-    (!p.is_null())
+    // SAFETY: registered pointers come from Box::into_raw in `new_fmu_state`
+    // and are unregistered before they are freed.
+    STATES
+        .contains(p)
         .then(|| unsafe { &mut *p })
-        .filter(|s| s.magic == STATE_MAGIC)
-        .ok_or_else(|| {
-            Failure::usage(
-                "FMUstate is NULL or not an FMU state of this library (or already freed)",
-            )
-        })
+        .ok_or_else(not_a_state)
+}
+
+fn not_a_state() -> Failure {
+    Failure::usage("FMUstate is NULL or not an FMU state of this library (or already freed)")
 }
 
 // ----- Inquire platform and version ---------------------------------------
@@ -247,26 +287,23 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 .log(Status::Error, &format!("fmi2Instantiate: {message}"));
             return None;
         }
-        Some(
-            Box::into_raw(Box::new(Handle {
-                magic: INSTANCE_MAGIC,
-                inner,
-            }))
-            .cast(),
-        )
+        let h = Box::into_raw(Box::new(Handle { inner }));
+        INSTANCES.insert(h);
+        Some(h.cast())
     });
     made.ok().flatten().unwrap_or(ptr::null_mut())
 }
 
 /// # Safety
-/// `c` must be NULL or an instance not yet freed.
+/// No other thread may use `c` during the call. NULL, foreign and already
+/// freed pointers are ignored.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    // SAFETY: per this function's contract.
-    if let Some(h) = unsafe { handle(c) } {
-        h.magic = 0;
-        // SAFETY: the pointer came from Box::into_raw in fmi2Instantiate.
-        let owned = unsafe { Box::from_raw(c.cast::<Handle>()) };
+    let h = c.cast::<Handle>();
+    if INSTANCES.remove(h) {
+        // SAFETY: the pointer was live: it came from Box::into_raw in
+        // fmi2Instantiate, and it is no longer registered, so never freed twice.
+        let owned = unsafe { Box::from_raw(h) };
         let _ = catch_unwind(AssertUnwindSafe(move || drop(owned)));
     }
 }
@@ -578,11 +615,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
             let slot = out(FMUstate, "FMUstate")?;
             let bytes = i.save_state()?;
             if slot.is_null() {
-                *slot = Box::into_raw(Box::new(FmuState {
-                    magic: STATE_MAGIC,
-                    bytes,
-                }))
-                .cast();
+                *slot = new_fmu_state(bytes);
             } else {
                 fmu_state(*slot)?.bytes = bytes;
             }
@@ -613,8 +646,13 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
         boundary(c, "fmi2FreeFMUstate", Call::FmuState, |_| {
             let slot = out(FMUstate, "FMUstate")?;
             if !slot.is_null() {
-                fmu_state(*slot)?.magic = 0;
-                drop(Box::from_raw((*slot).cast::<FmuState>()));
+                let p = (*slot).cast::<FmuState>();
+                if !STATES.remove(p) {
+                    return Err(not_a_state());
+                }
+                // SAFETY: `p` was live (from `new_fmu_state`) and is no longer
+                // registered, so it is freed exactly once.
+                drop(Box::from_raw(p));
                 *slot = ptr::null_mut();
             }
             Ok(Status::Ok)
@@ -678,11 +716,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
             let bytes = slice(serializedState.cast::<u8>(), size, "serializedState")?;
             i.check_state(bytes)?;
             if slot.is_null() {
-                *slot = Box::into_raw(Box::new(FmuState {
-                    magic: STATE_MAGIC,
-                    bytes: bytes.to_vec(),
-                }))
-                .cast();
+                *slot = new_fmu_state(bytes.to_vec());
             } else {
                 fmu_state(*slot)?.bytes = bytes.to_vec();
             }

@@ -2,7 +2,7 @@
 //! stepping rules, FMU state) over a `Model`, in safe Rust. The C boundary
 //! (`ffi`) turns pointers into slices and calls the `Component` methods.
 
-use modeldesc::ModelDescription;
+use modeldesc::{Causality, ModelDescription, Num};
 
 use crate::logger::Logger;
 use crate::model::{Experiment, Model, StepFailure};
@@ -30,8 +30,39 @@ impl Failure {
 
 pub type CallResult = Result<Status, Failure>;
 
-/// Relative tolerance on the communication point (DESIGN: ~1e-9).
+/// Relative tolerance on the communication point.
 const TIME_TOLERANCE: f64 = 1e-9;
+/// ... but at most this fraction of the step: a mismatch is time the model
+/// catches up in the step (a sampled controller takes every sample due), so
+/// it must stay small against h whatever the time's magnitude.
+const TIME_TOLERANCE_OF_STEP: f64 = 1e-3;
+/// ... and at least this many units in the last place of the time, so a
+/// master's rounding of t is always tolerated.
+const TIME_TOLERANCE_ULPS: f64 = 4.0;
+
+/// The relative tolerances `fmi2SetupExperiment` accepts; beyond them the
+/// tolerance is clamped with a warning. Below 1e-14 an error estimate in
+/// double precision is rounding noise (and can overflow the step-size
+/// control); above 0.1 it controls nothing.
+pub const TOLERANCE_RANGE: (f64, f64) = (1e-14, 0.1);
+
+/// The spacing of doubles at `x` (unit in the last place).
+fn ulp(x: f64) -> f64 {
+    let a = x.abs();
+    if a.is_finite() {
+        f64::from_bits(a.to_bits() + 1) - a
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// How far a communication point may be from the FMU's time `time` for a
+/// step of `h`.
+fn time_tolerance(time: f64, h: f64) -> f64 {
+    (TIME_TOLERANCE * time.abs().max(1.0))
+        .min(TIME_TOLERANCE_OF_STEP * h)
+        .max(TIME_TOLERANCE_ULPS * ulp(time))
+}
 
 /// The object-safe face of an instance that the C boundary calls.
 pub trait Component: Send {
@@ -133,6 +164,33 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// The first Real output of `values` that is not finite, as an error
+    /// message naming it.
+    fn non_finite_output(&self, values: &Values) -> Option<String> {
+        (self.table.outputs.iter())
+            .find(|&&(vr, _)| !values.real(vr).is_finite())
+            .map(|&(vr, name)| format!("{name} = {}", Num(values.real(vr))))
+    }
+
+    /// Check restored values as `set` checks values, and the outputs they
+    /// give as `get` does; `model` is the restored model, if any.
+    fn check_restored(&self, values: &Values, model: Option<&mut M>) -> Result<(), String> {
+        for v in &self.table.variables {
+            if matches!(v.causality, Causality::Input | Causality::Parameter) {
+                v.check(values.real(v.value_reference))
+                    .map_err(|e| format!("FMU state holds {e}"))?;
+            }
+        }
+        if let Some(m) = model {
+            let mut outputs = values.clone();
+            m.outputs(&mut outputs);
+            if let Some(bad) = self.non_finite_output(&outputs) {
+                return Err(format!("FMU state gives {bad}"));
+            }
+        }
+        Ok(())
+    }
+
     fn variable_of(&self, ty: ScalarType, vr: u32) -> Result<&modeldesc::Variable, Failure> {
         let v = self
             .table
@@ -199,26 +257,45 @@ impl<M: Model> Component for Instance<M> {
     ) -> CallResult {
         if let Some(tol) = tolerance.filter(|t| !(t.is_finite() && *t > 0.0)) {
             return Err(Failure::usage(format!(
-                "tolerance = {tol} must be a finite number > 0"
+                "tolerance = {} must be a finite number > 0",
+                Num(tol)
             )));
         }
         if !start.is_finite() {
             return Err(Failure::usage(format!(
-                "startTime = {start} must be finite"
+                "startTime = {} must be finite",
+                Num(start)
             )));
         }
         if let Some(stop) = stop.filter(|s| !(s.is_finite() && *s >= start)) {
             return Err(Failure::usage(format!(
-                "stopTime = {stop} must be finite and >= startTime = {start}"
+                "stopTime = {} must be finite and >= startTime = {}",
+                Num(stop),
+                Num(start)
             )));
         }
+        let (lo, hi) = TOLERANCE_RANGE;
+        let clamped = tolerance.map(|t| t.clamp(lo, hi));
         self.experiment = Experiment {
-            tolerance,
+            tolerance: clamped,
             start_time: start,
         };
         self.stop_time = stop;
         self.time = start;
-        Ok(Status::Ok)
+        match (tolerance, clamped) {
+            (Some(asked), Some(used)) if asked != used => Err(Failure {
+                status: Status::Warning,
+                message: format!(
+                    "tolerance = {} is outside [{}, {}], where a relative tolerance means \
+                     something in double precision: using {}",
+                    Num(asked),
+                    Num(lo),
+                    Num(hi),
+                    Num(used)
+                ),
+            }),
+            _ => Ok(Status::Ok),
+        }
     }
 
     fn enter_initialization_mode(&mut self) -> CallResult {
@@ -230,7 +307,14 @@ impl<M: Model> Component for Instance<M> {
         // Always rebuilt from the final parameter values.
         self.model = None;
         self.outputs_fresh = false;
-        self.model()?;
+        self.refresh_outputs()?;
+        if let Some(bad) = self.non_finite_output(&self.values) {
+            self.model = None;
+            self.outputs_fresh = false;
+            return Err(Failure::usage(format!(
+                "invalid parameters: with these parameters and inputs the initial {bad}"
+            )));
+        }
         self.time = self.experiment.start_time;
         self.state = State::StepComplete;
         Ok(Status::Ok)
@@ -257,6 +341,16 @@ impl<M: Model> Component for Instance<M> {
             self.variable_of(ty, vr)?;
         }
         self.refresh_outputs()?;
+        // Never hand out a non-finite number (an output the model cannot
+        // represent with these parameters and inputs): nothing is written.
+        if let Some(&vr) = vrs.iter().find(|&&vr| !self.values.real(vr).is_finite()) {
+            let name = self.table.get(vr).map_or("?", |v| v.name);
+            return Err(Failure::usage(format!(
+                "{name} = {} is not a finite number: the model cannot represent it with these \
+                 parameters and inputs; nothing was written",
+                Num(self.values.real(vr))
+            )));
+        }
         for (i, &vr) in vrs.iter().enumerate() {
             sink(i, self.values.real(vr));
         }
@@ -285,7 +379,19 @@ impl<M: Model> Component for Instance<M> {
                 .model
                 .as_mut()
                 .expect("a model exists after initialization");
-            if let Err(e) = model.retune(&self.values) {
+            let retuned = model.retune(&self.values).and_then(|()| {
+                let mut probe = self.values.clone();
+                model.outputs(&mut probe);
+                (self.table.outputs.iter())
+                    .find(|&&(vr, _)| !probe.real(vr).is_finite())
+                    .map_or(Ok(()), |&(vr, name)| {
+                        Err(format!(
+                            "with these parameters {name} = {}",
+                            Num(probe.real(vr))
+                        ))
+                    })
+            });
+            if let Err(e) = retuned {
                 self.values = old.expect("kept for a retune");
                 model
                     .retune(&self.values)
@@ -299,20 +405,33 @@ impl<M: Model> Component for Instance<M> {
     fn do_step(&mut self, t: f64, h: f64) -> CallResult {
         if !(h.is_finite() && h > 0.0) {
             return Err(Failure::usage(format!(
-                "communicationStepSize = {h} must be a finite number > 0"
+                "communicationStepSize = {} must be a finite number > 0",
+                Num(h)
             )));
         }
-        let tol = TIME_TOLERANCE * self.time.abs().max(1.0);
+        let tol = time_tolerance(self.time, h);
         if !t.is_finite() || (t - self.time).abs() > tol {
             return Err(Failure::usage(format!(
-                "currentCommunicationPoint = {t} does not match the FMU's time {}",
-                self.time
+                "currentCommunicationPoint = {} does not match the FMU's time {} \
+                 (tolerance {} for this step)",
+                Num(t),
+                Num(self.time),
+                Num(tol)
+            )));
+        }
+        if !(t + h > t) {
+            return Err(Failure::usage(format!(
+                "communicationStepSize = {} is below the time resolution at t = {}: \
+                 t + h == t, the time would not advance",
+                Num(h),
+                Num(t)
             )));
         }
         if let Some(stop) = self.stop_time.filter(|&stop| t + h > stop + tol) {
             return Err(Failure::usage(format!(
-                "a step to {} would pass stopTime = {stop}",
-                t + h
+                "a step to {} would pass stopTime = {}",
+                Num(t + h),
+                Num(stop)
             )));
         }
         let model = self
@@ -326,14 +445,12 @@ impl<M: Model> Component for Instance<M> {
                 self.outputs_fresh = true;
                 // Never hand out NaN: a step that leaves the representable
                 // range (absurd but finite inputs, parameters or h) is an error.
-                let bad =
-                    (self.table.outputs.iter()).find(|&&(vr, _)| !self.values.real(vr).is_finite());
-                if let Some(&(vr, name)) = bad {
+                if let Some(bad) = self.non_finite_output(&self.values) {
                     let message = format!(
-                        "the step from t = {t} to {} gave {name} = {}: inputs, parameters or step size are \
+                        "the step from t = {} to {} gave {bad}: inputs, parameters or step size are \
                          beyond what the model can represent; reset or restore a saved FMU state",
-                        t + h,
-                        self.values.real(vr)
+                        Num(t),
+                        Num(t + h),
                     );
                     return Err(self.model_error(message));
                 }
@@ -379,11 +496,23 @@ impl<M: Model> Component for Instance<M> {
                 .values
                 .from_slice(&r.f64s()?)
                 .ok_or("FMU state has another number of variables")?;
+            if !(time.is_finite() && start_time.is_finite()) {
+                return Err("FMU state holds a non-finite time".into());
+            }
+            let (lo, hi) = TOLERANCE_RANGE;
+            if tolerance.is_some_and(|t| !(lo..=hi).contains(&t)) {
+                return Err("FMU state holds a tolerance out of range".into());
+            }
+            if stop_time.is_some_and(|s| !(s.is_finite() && s >= start_time)) {
+                return Err("FMU state holds a stop time before its start time".into());
+            }
+            // The values as a set would check them, before a model sees them.
+            self.check_restored(&values, None)?;
             let experiment = Experiment {
                 tolerance,
                 start_time,
             };
-            let model = if r.bool()? {
+            let mut model = if r.bool()? {
                 let mut m = M::new(&values, &experiment)?;
                 let mut inner = StateReader::new(r.bytes()?);
                 m.load(&mut inner)?;
@@ -393,6 +522,7 @@ impl<M: Model> Component for Instance<M> {
                 None
             };
             r.finish()?;
+            self.check_restored(&values, model.as_mut())?;
             // Stepping and retuning rely on a model after initialization;
             // only hand-made bytes (with a valid checksum) can lack one.
             if model.is_none() && matches!(state, State::StepComplete | State::StepFailed) {
