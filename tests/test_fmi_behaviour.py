@@ -3,6 +3,7 @@ input (error status, a log message naming the problem, the process
 survives, the instance stays usable or at least freeable). The generic tests
 run on every FMU in conftest.FMI_FMUS; the plant-specific ones follow."""
 import random
+import re
 import struct
 import threading
 
@@ -344,3 +345,215 @@ def test_plant_setup_experiment_refuses_bad_times(plant):
     assert fmu.getRealStatus(2) == pytest.approx(2.0 + H)  # fmi2LastSuccessfulTime
     fmu.freeInstance()
 
+
+
+# ----- boundaries a hostile importer probes ----------------------------------------
+
+
+def no_long_numbers(text):
+    """Numbers in messages are compact (1e308, not 309 digits)."""
+    assert not re.search(r"\d{20}", text), text
+
+
+@pytest.mark.parametrize("fmu_id, name, value, shown", [
+    ("CranePlant", "A1", 1e300, "1e300"),
+    ("CranePlant", "M2", 1e-300, "1e-300"),
+    ("CranePlant", "wv", 1e12, "1e12"),
+    ("CranePlant", "f", 1e308, "1e308"),
+    ("CraneController", "T", 5e-324, "5e-324"),
+    ("CraneController", "wa", 1e308, "1e308"),
+    ("CraneController", "Kx", 5e-324, "5e-324"),
+])
+def test_physically_impossible_values_are_refused_naming_the_range(unpacked, fmu_id, name, value, shown):
+    u = unpacked(next(c for c in FMI_FMUS if c.id == fmu_id))
+    fmu = u.slave()
+    text = expect_error(fmu, lambda: fmu.setReal([u.vr[name]], [value]), f"{name} = {shown}", "out of range", "must be in [")
+    no_long_numbers(text)
+    # refused, not stored: the instance initializes and runs on the defaults
+    initialize(fmu)
+    assert np.array_equal(generic_run(u, fmu, 10, H), fresh_run(u, 10))
+    fmu.freeInstance()
+
+
+def test_plant_retune_to_a_denormal_mass_is_refused(plant):
+    fmu = plant.slave()
+    initialize(fmu)
+    text = expect_error(fmu, lambda: fmu.setReal([plant.vr["M2"]], [5e-324]), "M2 = 5e-324", "out of range")
+    no_long_numbers(text)
+    assert fmu.getReal([plant.vr["M2"]]) == [6.0e4]
+    fmu.doStep(0.0, H)
+    fmu.freeInstance()
+
+
+def test_plant_annulus_larger_than_the_piston_is_refused_at_exit(plant):
+    fmu = plant.slave()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.setReal([plant.vr["A2"]], [2e-2])  # in its own range, but above A1 = 1.2272e-2
+    expect_error(fmu, fmu.exitInitializationMode, "A2 = 0.02", "A1")
+    fmu.setReal([plant.vr["A2"]], [8e-3])
+    fmu.exitInitializationMode()
+    fmu.doStep(0.0, H)
+    fmu.freeInstance()
+
+
+def test_controller_catch_up_is_bounded_whatever_the_time(unpacked):
+    """At startTime 1e15 a 1e-9 t tolerance admitted a communication point
+    1e6 s ahead, and the identification caught up 5e7 samples in one call
+    (14.7 s). The tolerance is now bounded by the step: refused at once."""
+    import time
+    u = unpacked(FMI_FMUS[1])
+    fmu = u.slave()
+    initialize(fmu, start=1e15)
+    t0 = time.perf_counter()
+    expect_error(fmu, lambda: fmu.doStep(1e15 + 1e6, 1.0), "currentCommunicationPoint", "1e15")
+    for k in range(3):
+        fmu.doStep(1e15 + k, 1.0)  # 50 samples of T = 0.02 s each
+    assert time.perf_counter() - t0 < 1.0
+    fmu.freeInstance()
+
+
+@cases
+def test_a_step_below_the_time_resolution_is_refused(case, unpacked):
+    u = unpacked(case)
+    fmu = u.slave()
+    initialize(fmu, start=1e17)
+    text = expect_error(fmu, lambda: fmu.doStep(1e17, 1.0), "time resolution", "t = 1e17")
+    no_long_numbers(text)
+    assert fmu.getRealStatus(2) == 1e17  # fmi2LastSuccessfulTime: not advanced
+    fmu.doStep(1e17, 16.0)
+    assert fmu.getRealStatus(2) == 1e17 + 16.0
+    fmu.freeInstance()
+
+
+def test_plant_meaningless_tolerance_is_clamped_with_a_warning(plant):
+    """A tolerance of 1e-300 made the nonlinear plant's error estimate
+    overflow ("state became non-finite"); it is clamped to 1e-14."""
+    fmu = plant.slave()
+    fmu.setupExperiment(tolerance=1e-300, startTime=0.0)  # fmi2Warning: fmpy goes on
+    assert any(s == 1 and "using 1e-14" in m for s, _, m in fmu.log.messages), fmu.log.messages
+    fmu.enterInitializationMode()
+    fmu.setInteger([plant.vr["model"]], [2])
+    fmu.setReal([plant.vr["u"]], [0.5])
+    fmu.exitInitializationMode()
+    for k in range(5):
+        fmu.doStep(k * H, H)
+    assert np.all(np.isfinite(fmu.getReal([plant.vr["xp"], plant.vr["pLe"]])))
+    fmu.freeInstance()
+
+
+def reseal(data, payload_edit):
+    """The sealed state format of fmi2/src/snapshot.rs with the payload
+    changed by payload_edit(bytearray) and the checksum recomputed."""
+    assert data[:8] == b"CRANEFMU"
+    pos = 12
+    (n,) = struct.unpack_from("<Q", data, pos)
+    guid = data[pos + 8 : pos + 8 + n]
+    pos += 8 + n
+    (m,) = struct.unpack_from("<Q", data, pos)
+    payload = bytearray(data[pos + 8 : pos + 8 + m])
+    payload_edit(payload)
+    body = data[:12] + struct.pack("<Q", len(guid)) + guid + struct.pack("<Q", len(payload)) + bytes(payload)
+    h = 0x6C62272E07BB014262B821756295C58D
+    for b in body:
+        h = ((h ^ b) * 0x0000000001000000000000000000013B) % (1 << 128)
+    return body + h.to_bytes(16, "little")
+
+
+# Instance::payload: mode u64, time, start f64, (bool, f64) tolerance,
+# (bool, f64) stop time, then the values: u64 count and one f64 per value reference.
+VALUES_AT = 8 + 8 + 8 + 9 + 9 + 8
+
+
+@cases
+def test_a_crafted_state_with_invalid_values_is_refused(case, unpacked):
+    u = unpacked(case)
+    fmu = u.slave()
+    initialize(fmu)
+    generic_run(u, fmu, 20, H)
+    state = fmu.getFMUstate()
+    data = fmu.serializeFMUstate(state)
+    fmu.freeFMUstate(state)
+    expected = generic_run(u, fmu, 20, H, k0=20)
+    state = fmu.deSerializeFMUstate(data)
+    fmu.setFMUstate(state)
+    fmu.freeFMUstate(state)
+
+    def setting(name, value):
+        return lambda p: struct.pack_into("<d", p, VALUES_AT + 8 * u.vr[name], value)
+
+    first_in = next(iter(case.inputs))
+    for name, value, why in [
+        (first_in, float("nan"), f"{first_in} = NaN is not a finite number"),
+        ("M1", -1.0, "M1 = -1 is out of range"),
+        ("M1", 1e300, "M1 = 1e300 is out of range"),
+    ]:
+        bad = reseal(data, setting(name, value))
+        text = expect_error(fmu, lambda: fmu.deSerializeFMUstate(bad), "cannot restore FMU state", why)
+        no_long_numbers(text)
+    # left as it was: it continues like the uninterrupted run
+    assert np.array_equal(generic_run(u, fmu, 20, H, k0=20), expected)
+    fmu.freeInstance()
+
+
+def measured_feedthrough(u, fmu):
+    """{output: {input: changed}} measured through the C API: each input set
+    to another value, the outputs read without a step."""
+    md = u.md
+    inputs = [v for v in md.modelVariables if v.causality == "input"]
+    outputs = [v for v in md.modelVariables if v.causality == "output"]
+
+    def get(v):
+        if v.type == "Real":
+            return fmu.getReal([v.valueReference])[0]
+        if v.type == "Boolean":
+            return fmu.getBoolean([v.valueReference])[0]
+        return fmu.getInteger([v.valueReference])[0]
+
+    def put(v, x):
+        if v.type == "Real":
+            fmu.setReal([v.valueReference], [x])
+        elif v.type == "Boolean":
+            fmu.setBoolean([v.valueReference], [bool(x)])
+        else:
+            fmu.setInteger([v.valueReference], [int(x)])
+
+    found = {}
+    for i in inputs:
+        before = {o.name: get(o) for o in outputs}
+        old = get(i)
+        put(i, (not old) if i.type == "Boolean" else old + 0.37 * max(1.0, abs(old)) + 1e3 * (i.name == "f"))
+        after = {o.name: get(o) for o in outputs}
+        put(i, old)
+        assert {o.name: get(o) for o in outputs} == before
+        for o in outputs:
+            found.setdefault(o.name, {})[i.name] = after[o.name] != before[o.name]
+    return found
+
+
+@pytest.mark.parametrize("case, start", [
+    (FMI_FMUS[0], {}),
+    (FMI_FMUS[0], {"model": 2}),
+    (FMI_FMUS[0], {"model": 2, "obstacle": 1, "sigma_aL": 0.05}),
+    (FMI_FMUS[1], {}),
+    (FMI_FMUS[1], {"mode": 4}),
+], ids=["plant", "plant-nonlinear", "plant-nonlinear-noise", "controller", "controller-lqg"])
+def test_declared_dependencies_are_the_measured_feedthrough(unpacked, case, start):
+    u = unpacked(case)
+    declared = {o.variable.name: {d.name for d in o.dependencies} for o in u.md.outputs}
+    fmu = u.slave()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    for name, value in start.items():
+        v = u.by_name[name]
+        if v.type == "Real":
+            fmu.setReal([v.valueReference], [value])
+        elif v.type == "Boolean":
+            fmu.setBoolean([v.valueReference], [bool(value)])
+        else:
+            fmu.setInteger([v.valueReference], [value])
+    fmu.exitInitializationMode()
+    generic_run(u, fmu, 50, H)  # away from rest
+    for o, deps in measured_feedthrough(u, fmu).items():
+        assert {i for i, changed in deps.items() if changed} == declared[o], o
+    fmu.freeInstance()

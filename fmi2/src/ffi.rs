@@ -43,7 +43,14 @@ impl Registry {
 
     /// Whether `p` was live; it is not any more.
     fn remove<T>(&self, p: *const T) -> bool {
-        !p.is_null() && self.set().remove(&(p as usize))
+        let mut set = self.set();
+        let was = !p.is_null() && set.remove(&(p as usize));
+        if set.is_empty() {
+            // Free the set's node too: a static is never dropped, and a
+            // library unloaded with dlclose would leak it.
+            *set = BTreeSet::new();
+        }
+        was
     }
 }
 

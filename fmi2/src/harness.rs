@@ -38,9 +38,8 @@ pub struct Fmu {
 unsafe impl Send for Fmu {}
 
 // The FMU-state methods take raw state pointers on purpose: the tests hand
-// them NULL and foreign pointers to check that the library refuses them. The
-// library checks a state object's tag before use; a dangling pointer would
-// still be undefined behaviour, which no test passes.
+// them NULL, foreign and freed pointers to check that the library refuses
+// them: it dereferences only pointers in its registry of live state objects.
 #[allow(clippy::not_unsafe_ptr_arg_deref)]
 impl Fmu {
     pub fn instantiate(name: &CStr, ty: fmi2Type, guid: &CStr) -> Option<Fmu> {

@@ -93,9 +93,13 @@ pub trait Component: Send {
     fn save_state(&mut self) -> Result<Vec<u8>, Failure>;
     /// Restore from sealed bytes; on any problem nothing changes.
     fn restore_state(&mut self, bytes: &[u8]) -> CallResult;
-    /// Check sealed bytes (integrity, format, GUID) without applying them.
+    /// Check sealed bytes (integrity, format, GUID, the values as a restore
+    /// checks them) without applying them.
     fn check_state(&self, bytes: &[u8]) -> CallResult;
 }
+
+/// What an FMU state restores: mode, time, experiment, stop time, values, model.
+type Restored<M> = (State, f64, Experiment, Option<f64>, Values, Option<M>);
 
 pub struct Instance<M: Model> {
     logger: Logger,
@@ -189,6 +193,61 @@ impl<M: Model> Instance<M> {
             }
         }
         Ok(())
+    }
+
+    /// What sealed FMU-state bytes restore, checked as `set` and `get`
+    /// check values, before anything of the instance changes.
+    fn decode(&self, bytes: &[u8]) -> Result<Restored<M>, Failure> {
+        let payload = snapshot::open(&self.guid, bytes).map_err(Failure::usage)?;
+        let decoded = || -> Result<Restored<M>, String> {
+            let mut r = StateReader::new(payload);
+            let state = u8::try_from(r.u64()?).ok().and_then(State::from_code);
+            let state = state
+                .filter(|s| *s != State::Fatal)
+                .ok_or("FMU state holds an invalid mode")?;
+            let time = r.f64()?;
+            let start_time = r.f64()?;
+            let tolerance = r.bool()?.then_some(r.f64()?);
+            let stop_time = r.bool()?.then_some(r.f64()?);
+            let values = self
+                .values
+                .from_slice(&r.f64s()?)
+                .ok_or("FMU state has another number of variables")?;
+            if !(time.is_finite() && start_time.is_finite()) {
+                return Err("FMU state holds a non-finite time".into());
+            }
+            let (lo, hi) = TOLERANCE_RANGE;
+            if tolerance.is_some_and(|t| !(lo..=hi).contains(&t)) {
+                return Err("FMU state holds a tolerance out of range".into());
+            }
+            if stop_time.is_some_and(|s| !(s.is_finite() && s >= start_time)) {
+                return Err("FMU state holds a stop time before its start time".into());
+            }
+            // The values as a set would check them, before a model sees them.
+            self.check_restored(&values, None)?;
+            let experiment = Experiment {
+                tolerance,
+                start_time,
+            };
+            let mut model = if r.bool()? {
+                let mut m = M::new(&values, &experiment)?;
+                let mut inner = StateReader::new(r.bytes()?);
+                m.load(&mut inner)?;
+                inner.finish()?;
+                Some(m)
+            } else {
+                None
+            };
+            r.finish()?;
+            self.check_restored(&values, model.as_mut())?;
+            // Stepping and retuning rely on a model after initialization;
+            // only hand-made bytes (with a valid checksum) can lack one.
+            if model.is_none() && matches!(state, State::StepComplete | State::StepFailed) {
+                return Err(format!("FMU state in mode {state:?} has no model state"));
+            }
+            Ok((state, time, experiment, stop_time, values, model))
+        };
+        decoded().map_err(|e| Failure::usage(format!("cannot restore FMU state: {e}")))
     }
 
     fn variable_of(&self, ty: ScalarType, vr: u32) -> Result<&modeldesc::Variable, Failure> {
@@ -476,61 +535,12 @@ impl<M: Model> Component for Instance<M> {
     }
 
     fn check_state(&self, bytes: &[u8]) -> CallResult {
-        snapshot::open(&self.guid, bytes).map_err(Failure::usage)?;
+        self.decode(bytes)?;
         Ok(Status::Ok)
     }
 
     fn restore_state(&mut self, bytes: &[u8]) -> CallResult {
-        let payload = snapshot::open(&self.guid, bytes).map_err(Failure::usage)?;
-        let restored = (|| -> Result<_, String> {
-            let mut r = StateReader::new(payload);
-            let state = u8::try_from(r.u64()?).ok().and_then(State::from_code);
-            let state = state
-                .filter(|s| *s != State::Fatal)
-                .ok_or("FMU state holds an invalid mode")?;
-            let time = r.f64()?;
-            let start_time = r.f64()?;
-            let tolerance = r.bool()?.then_some(r.f64()?);
-            let stop_time = r.bool()?.then_some(r.f64()?);
-            let values = self
-                .values
-                .from_slice(&r.f64s()?)
-                .ok_or("FMU state has another number of variables")?;
-            if !(time.is_finite() && start_time.is_finite()) {
-                return Err("FMU state holds a non-finite time".into());
-            }
-            let (lo, hi) = TOLERANCE_RANGE;
-            if tolerance.is_some_and(|t| !(lo..=hi).contains(&t)) {
-                return Err("FMU state holds a tolerance out of range".into());
-            }
-            if stop_time.is_some_and(|s| !(s.is_finite() && s >= start_time)) {
-                return Err("FMU state holds a stop time before its start time".into());
-            }
-            // The values as a set would check them, before a model sees them.
-            self.check_restored(&values, None)?;
-            let experiment = Experiment {
-                tolerance,
-                start_time,
-            };
-            let mut model = if r.bool()? {
-                let mut m = M::new(&values, &experiment)?;
-                let mut inner = StateReader::new(r.bytes()?);
-                m.load(&mut inner)?;
-                inner.finish()?;
-                Some(m)
-            } else {
-                None
-            };
-            r.finish()?;
-            self.check_restored(&values, model.as_mut())?;
-            // Stepping and retuning rely on a model after initialization;
-            // only hand-made bytes (with a valid checksum) can lack one.
-            if model.is_none() && matches!(state, State::StepComplete | State::StepFailed) {
-                return Err(format!("FMU state in mode {state:?} has no model state"));
-            }
-            Ok((state, time, experiment, stop_time, values, model))
-        })()
-        .map_err(|e| Failure::usage(format!("cannot restore FMU state: {e}")))?;
+        let restored = self.decode(bytes)?;
         (
             self.state,
             self.time,

@@ -3,7 +3,7 @@
 //! the exported C functions.
 #![allow(non_upper_case_globals)]
 
-use modeldesc::{Causality, DefaultExperiment, ModelDescription, Variable as V};
+use modeldesc::{Causality, DefaultExperiment, DependencyKind, ModelDescription, Variable as V};
 
 use crate::instance::{Component, Instance};
 use crate::logger::Logger;
@@ -19,6 +19,7 @@ mod vr {
     pub const T: u32 = 2;
     pub const y0: u32 = 3;
     pub const on: u32 = 4;
+    pub const expu: u32 = 5;
 }
 
 struct Lag {
@@ -40,6 +41,9 @@ impl Model for Lag {
                     .tunable(),
                 V::parameter((vr::y0, "y0"), 0.0, "1", "initial output").range(-10.0, 10.0),
                 V::boolean((vr::on, "on"), Causality::Input, Some(true), "input on"),
+                // exp(u) feeds through from u, and overflows for u > 709.
+                V::output((vr::expu, "expu"), "1", "exp(u)")
+                    .feeds_through(&[("u", DependencyKind::Dependent)]),
             ],
             log_categories: crate::LOG_CATEGORIES,
             default_experiment: DefaultExperiment {
@@ -87,6 +91,7 @@ impl Model for Lag {
 
     fn outputs(&mut self, values: &mut Values) {
         values.set(vr::y, self.y);
+        values.set(vr::expu, values.real(vr::u).exp());
     }
 
     fn save(&self, w: &mut StateWriter) {
@@ -456,13 +461,59 @@ mod c_abi {
     }
 }
 
+/// After fmi2FreeInstance / fmi2FreeFMUstate the pointers are no longer
+/// live: calls with them are refused without reading the freed memory (the
+/// registry is consulted first; valgrind checks this from C).
+#[test]
+fn freed_pointers_are_refused_without_being_read() {
+    use crate::ffi::*;
+    unsafe {
+        let c = c_abi_instantiate();
+        assert_eq!(fmi2EnterInitializationMode(c), 0);
+        assert_eq!(fmi2ExitInitializationMode(c), 0);
+        let mut s: crate::types::fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(fmi2GetFMUstate(c, &mut s), 0);
+        let dangling = s;
+        assert_eq!(fmi2FreeFMUstate(c, &mut s), 0);
+        assert_eq!(fmi2SetFMUstate(c, dangling), 3, "a freed FMU state");
+        let mut again = dangling;
+        assert_eq!(fmi2FreeFMUstate(c, &mut again), 3, "freed twice");
+        fmi2FreeInstance(c);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.1, 0), 3, "a freed instance");
+        assert_eq!(fmi2Reset(c), 3);
+        fmi2FreeInstance(c); // twice: ignored
+    }
+}
+
+fn c_abi_instantiate() -> crate::types::fmi2Component {
+    let guid = std::ffi::CString::new(Lag::description().guid()).unwrap();
+    let functions = crate::types::fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    };
+    unsafe {
+        crate::ffi::fmi2Instantiate(
+            c"lag".as_ptr(),
+            crate::types::FMI2_CO_SIMULATION,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &functions,
+            0,
+            0,
+        )
+    }
+}
+
 /// `header::check` accepts exactly the header that names each variable once
 /// with its value reference, and says what disagrees otherwise.
 #[test]
 fn header_check_names_every_disagreement() {
     let md = Lag::description();
     let good = "#define Lag_vr_u 0\n#define Lag_vr_y 1\n  #define Lag_vr_T 2\n\
-                #define Lag_vr_y0 3\n#define Lag_vr_on 4\n#define OTHER_vr_x 9\n";
+                #define Lag_vr_y0 3\n#define Lag_vr_on 4\n#define Lag_vr_expu 5\n#define OTHER_vr_x 9\n";
     assert_eq!(crate::header::check(&md, good), Ok(()));
     let wrong = good.replace("Lag_vr_y 1", "Lag_vr_y 7");
     let e = crate::header::check(&md, &wrong).unwrap_err();
@@ -481,4 +532,197 @@ fn header_check_names_every_disagreement() {
     );
     let e = crate::header::check(&md, "#define Lag_vr_u x\n").unwrap_err();
     assert!(e.contains("not a plain integer"), "{e}");
+}
+
+// ----- Boundaries a hostile importer probes -------------------------------
+
+fn running_from(start: f64) -> Instance<Lag> {
+    let mut i = instance();
+    i.setup_experiment(None, start, None).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    i
+}
+
+/// The communication point's tolerance is bounded by the step, not by t:
+/// at t = 1e15 the old 1e-9 t admitted a point 1e6 s ahead, which a sampled
+/// model then caught up in one call. Rounding (a few ulp) still passes.
+#[test]
+fn the_communication_point_tolerance_scales_with_the_step_not_the_time() {
+    let mut i = running_from(1e15);
+    let e = i.do_step(1e15 + 1e6, 1.0).unwrap_err();
+    assert!(
+        e.message.contains("does not match the FMU's time 1e15"),
+        "{}",
+        e.message
+    );
+    let e = i.do_step(1e15 + 2.0, 1.0).unwrap_err();
+    assert!(
+        e.message.contains("currentCommunicationPoint"),
+        "{}",
+        e.message
+    );
+    i.do_step(1e15 + 0.125, 1.0).unwrap(); // one ulp off
+    assert_eq!(i.time(), 1e15 + 1.125);
+    // At ordinary times 1e-9 relative, as before; with a short step 0.1 % of h.
+    let mut i = running();
+    assert!(i.do_step(2e-9, 0.1).is_err());
+    i.do_step(5e-10, 0.1).unwrap();
+    let mut i = running_from(1e3);
+    assert!(
+        i.do_step(1e3 + 5e-7, 1e-4).is_err(),
+        "1e-9 t, but more than 0.1 % of h"
+    );
+    i.do_step(1e3 + 5e-8, 1e-4).unwrap();
+}
+
+/// A step below the time resolution (t + h == t) would not advance time.
+#[test]
+fn a_step_below_the_time_resolution_is_refused() {
+    let mut i = running_from(1e17);
+    let e = i.do_step(1e17, 1.0).unwrap_err();
+    assert_eq!(e.status, Status::Error);
+    assert!(
+        e.message.contains("below the time resolution at t = 1e17"),
+        "{}",
+        e.message
+    );
+    assert_eq!(i.state(), State::StepComplete, "refused, nothing changed");
+    i.do_step(1e17, 16.0).unwrap();
+    assert_eq!(i.time(), 1e17 + 16.0);
+}
+
+/// fmi2GetReal never hands out a non-finite value with fmi2OK: in
+/// initialization mode exp(1000) is refused naming the variable, and
+/// nothing is written; the finite ones can still be read.
+#[test]
+fn a_non_finite_value_is_never_handed_out() {
+    let mut i = instance();
+    set(&mut i, vr::u, 1000.0).unwrap();
+    i.enter_initialization_mode().unwrap();
+    let mut out = [7.0, 7.0];
+    let e = i
+        .get(ScalarType::Real, &[vr::y, vr::expu], &mut |k, x| out[k] = x)
+        .unwrap_err();
+    assert_eq!(e.status, Status::Error);
+    assert!(
+        e.message.contains("expu = inf is not a finite number"),
+        "{}",
+        e.message
+    );
+    assert_eq!(out, [7.0, 7.0]);
+    assert_eq!(get(&mut i, vr::y), 0.0);
+    // Leaving initialization mode with a non-finite output is refused too,
+    // naming it; the instance stays in initialization mode.
+    let e = i.exit_initialization_mode().unwrap_err();
+    assert!(e.message.contains("expu = inf"), "{}", e.message);
+    assert_eq!(i.state(), State::InitializationMode);
+    set(&mut i, vr::u, 1.0).unwrap();
+    i.exit_initialization_mode().unwrap();
+    assert_eq!(get(&mut i, vr::expu), 1f64.exp());
+    // After initialization an input that overflows exp(u) is refused at get.
+    set(&mut i, vr::u, 800.0).unwrap();
+    assert!(
+        i.get(ScalarType::Real, &[vr::expu], &mut |_, _| ())
+            .is_err()
+    );
+    assert_eq!(i.state(), State::StepComplete);
+}
+
+/// A tolerance where double precision cannot follow is clamped, with a warning.
+#[test]
+fn a_meaningless_tolerance_is_clamped_with_a_warning() {
+    let mut i = instance();
+    let e = i.setup_experiment(Some(1e-300), 0.0, None).unwrap_err();
+    assert_eq!(e.status, Status::Warning);
+    assert!(
+        e.message.contains("tolerance = 1e-300") && e.message.contains("using 1e-14"),
+        "{}",
+        e.message
+    );
+    let e = i.setup_experiment(Some(1e300), 0.0, None).unwrap_err();
+    assert!(e.message.contains("using 0.1"), "{}", e.message);
+    assert_eq!(
+        i.setup_experiment(Some(1e-8), 0.0, None).unwrap(),
+        Status::Ok
+    );
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+}
+
+/// Sealed bytes (valid header and checksum) of a hand-written Lag state:
+/// mode `state`, t = 0, the start values changed by `edit`, and the model
+/// state `y` if given.
+fn crafted_state(state: State, edit: impl Fn(&mut Values), y: Option<f64>) -> Vec<u8> {
+    let md = Lag::description();
+    let mut values = crate::values::Table::new(&md).start_values();
+    edit(&mut values);
+    let mut w = StateWriter::default();
+    w.u64(state as u64);
+    w.f64(0.0);
+    w.f64(0.0);
+    w.bool(false);
+    w.f64(0.0);
+    w.bool(false);
+    w.f64(0.0);
+    w.f64s(values.as_slice());
+    w.bool(y.is_some());
+    if let Some(y) = y {
+        let mut inner = StateWriter::default();
+        inner.f64(y);
+        w.bytes(&inner.into_bytes());
+    }
+    crate::snapshot::seal(&md.guid(), &w.into_bytes())
+}
+
+/// A restored FMU state passes the checks a set does (finite, range,
+/// integer, Boolean) and the outputs it gives must be finite; otherwise it
+/// is refused with the reason and the instance is as it was.
+#[test]
+fn a_restored_state_is_checked_like_set_values() {
+    let mut i = running();
+    set(&mut i, vr::u, 1.0).unwrap();
+    i.do_step(0.0, 0.2).unwrap();
+    let y = get(&mut i, vr::y);
+    let ok = crafted_state(State::StepComplete, |_| (), Some(0.5));
+    for (bytes, why) in [
+        (
+            crafted_state(State::InitializationMode, |v| v.set(vr::u, f64::NAN), None),
+            "u = NaN is not a finite number",
+        ),
+        (
+            crafted_state(State::Instantiated, |v| v.set(vr::T, -1.0), None),
+            "T = -1 is out of range: must be > 0",
+        ),
+        (
+            crafted_state(State::Instantiated, |v| v.set(vr::y0, 1e300), None),
+            "y0 = 1e300 is out of range",
+        ),
+        (
+            crafted_state(State::Instantiated, |v| v.set(vr::on, 0.5), None),
+            "on = 0.5 is not a Boolean",
+        ),
+        (
+            crafted_state(State::StepComplete, |_| (), Some(f64::NAN)),
+            "FMU state gives y = NaN",
+        ),
+        (
+            crafted_state(State::StepComplete, |v| v.set(vr::u, 800.0), Some(0.5)),
+            "FMU state gives expu = inf",
+        ),
+        (
+            crafted_state(State::StepComplete, |v| v.set(vr::y0, 6.0), Some(0.5)),
+            "y0 = 6 must be <= 5",
+        ),
+    ] {
+        let e = i.restore_state(&bytes).unwrap_err();
+        assert_eq!(e.status, Status::Error);
+        assert!(e.message.contains(why), "{why}: {}", e.message);
+        assert_eq!(
+            (i.state(), i.time(), get(&mut i, vr::y)),
+            (State::StepComplete, 0.2, y)
+        );
+    }
+    i.restore_state(&ok).unwrap();
+    assert_eq!((i.time(), get(&mut i, vr::y)), (0.0, 0.5));
 }

@@ -428,8 +428,8 @@ fn a_null_instance_is_an_error_everywhere() {
 fn a_foreign_instance_pointer_is_refused() {
     let mut foreign = [0u64; 8];
     let c: fmi2Component = foreign.as_mut_ptr().cast();
-    // SAFETY: `c` points to 64 readable, writable, aligned bytes, more than an
-    // instance handle; the library reads its tag and finds no instance.
+    // SAFETY: `c` points to 64 readable, writable, aligned bytes; the library
+    // finds it in no registry of its live instances and does not read it.
     let statuses = unsafe {
         fmi2FreeInstance(c);
         [

@@ -130,14 +130,20 @@ impl ModelDescription {
                 out.push(format!("start value: {e}"));
             }
             if !v.feedthrough.is_empty() && v.causality != Causality::Output {
-                out.push(format!("{}: only an output can feed through from inputs", v.name));
+                out.push(format!(
+                    "{}: only an output can feed through from inputs",
+                    v.name
+                ));
             }
             for (input, _) in v.feedthrough {
                 if !self
                     .by_name(input)
                     .is_some_and(|i| i.causality == Causality::Input)
                 {
-                    out.push(format!("{}: feeds through from {input}, which is no input", v.name));
+                    out.push(format!(
+                        "{}: feeds through from {input}, which is no input",
+                        v.name
+                    ));
                 }
             }
         }

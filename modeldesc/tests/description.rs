@@ -67,7 +67,10 @@ fn xml_has_the_schema_order_and_no_empty_attributes() {
     assert!(at.windows(2).all(|w| w[0] < w[1]), "{at:?}");
     // The one empty attribute with a meaning: an output that depends on no input.
     let nonempty = xml.replace(" dependencies=\"\"", "");
-    assert!(!nonempty.contains("=\"\""), "an empty attribute was written");
+    assert!(
+        !nonempty.contains("=\"\""),
+        "an empty attribute was written"
+    );
     assert!(xml.contains("description=\"a probe &lt;with&gt; &amp; &quot;specials&quot;\""));
     assert!(xml.contains("<Real unit=\"m2\" start=\"0.012272\" min=\"0\"/>"));
     assert!(xml.contains("<Enumeration declaredType=\"Mode\" start=\"2\" min=\"1\" max=\"2\"/>"));
@@ -105,7 +108,10 @@ fn problems_are_found() {
     md.variables[1].feedthrough = &[("k", DependencyKind::Dependent)];
     md.variables[2].feedthrough = &[("u", DependencyKind::Dependent)];
     let p = md.problems().join("\n");
-    assert!(p.contains("p: feeds through from k, which is no input"), "{p}");
+    assert!(
+        p.contains("p: feeds through from k, which is no input"),
+        "{p}"
+    );
     assert!(p.contains("k: only an output can feed through"), "{p}");
 }
 

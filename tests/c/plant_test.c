@@ -302,12 +302,24 @@ static void test_fmu_state(const char *guid, const fmi2CallbackFunctions *cb) {
     /* Get into an existing state object overwrites it. */
     CHECK_STATUS(fmi2GetFMUstate(c, &copy), fmi2OK);
 
+    {
+        /* A freed state object is refused without reading the freed memory
+           (valgrind would report an invalid read). */
+        fmi2FMUstate dangling = copy, again = copy;
+        CHECK_STATUS(fmi2FreeFMUstate(c, &copy), fmi2OK);
+        CHECK_STATUS(fmi2SetFMUstate(c, dangling), fmi2Error);
+        CHECK_STATUS(fmi2FreeFMUstate(c, &again), fmi2Error);
+    }
     CHECK_STATUS(fmi2FreeFMUstate(c, &saved), fmi2OK);
     CHECK(saved == NULL);
-    CHECK_STATUS(fmi2FreeFMUstate(c, &copy), fmi2OK);
     CHECK_STATUS(fmi2FreeFMUstate(c, &copy), fmi2OK); /* NULL: nothing to do */
     free(bytes);
     CHECK_STATUS(fmi2Terminate(c), fmi2OK);
+    fmi2FreeInstance(c);
+    /* Calls after free are undefined by the standard; this library refuses
+       them without reading the freed instance (valgrind checks that). */
+    CHECK_STATUS(fmi2DoStep(c, 0.0, 1e-3, fmi2True), fmi2Error);
+    CHECK_STATUS(fmi2Reset(c), fmi2Error);
     fmi2FreeInstance(c);
 }
 
