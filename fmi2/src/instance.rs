@@ -478,7 +478,7 @@ impl<M: Model> Component for Instance<M> {
                 Num(tol)
             )));
         }
-        if !(t + h > t) {
+        if t + h <= t {
             return Err(Failure::usage(format!(
                 "communicationStepSize = {} is below the time resolution at t = {}: \
                  t + h == t, the time would not advance",
