@@ -844,7 +844,14 @@ fn corrupted_or_foreign_serialized_state_is_refused() {
 /// Sealed bytes (valid header and checksum) of a hand-written payload in the
 /// layout of `Instance::payload`: mode `state`, t = 0, no model state.
 fn hand_made_state(state: u64) -> Vec<u8> {
+    hand_made_state_with(state, |_| ())
+}
+
+/// As `hand_made_state`, with the start values changed by `edit`.
+fn hand_made_state_with(state: u64, edit: impl Fn(&mut fmi2::Values)) -> Vec<u8> {
     let md = CranePlant::description();
+    let mut values = fmi2::values::Table::new(&md).start_values();
+    edit(&mut values);
     let mut w = fmi2::StateWriter::default();
     w.u64(state);
     w.f64(0.0); // time
@@ -853,7 +860,7 @@ fn hand_made_state(state: u64) -> Vec<u8> {
     w.f64(0.0); // no tolerance
     w.bool(false);
     w.f64(0.0); // no stop time
-    w.f64s(fmi2::values::Table::new(&md).start_values().as_slice());
+    w.f64s(values.as_slice());
     w.bool(false); // no model state
     fmi2::snapshot::seal(&md.guid(), &w.into_bytes())
 }
@@ -971,4 +978,86 @@ fn debug_logging_categories_are_checked() {
 fn a_step_that_makes_the_state_non_finite_is_an_error() {
     let fmu = running();
     assert_eq!(fmu.step(0.0, 1e300), ERROR);
+}
+
+// ----- Boundaries a hostile importer probes -------------------------------------
+
+/// A crafted state (valid seal) whose values fmi2SetReal would refuse is
+/// refused at deserialization and at restore; the instance is unchanged.
+#[test]
+fn a_crafted_state_with_values_a_set_refuses_is_refused() {
+    let fmu = in_state(S::StepComplete);
+    for (v, x) in [
+        (vr::u, f64::NAN),
+        (vr::M1, -1.0),
+        (vr::A1, 1e300),
+        (vr::model, 3.0),
+    ] {
+        let bytes = hand_made_state_with(1, |values| values.set(v, x));
+        let mut slot = ptr::null_mut();
+        assert_eq!(fmu.deserialize(&bytes, &mut slot), ERROR, "vr {v} = {x}");
+        assert!(slot.is_null());
+    }
+    assert_eq!(fmu.step(1e-3, 1e-3), OK, "unchanged: still stepping");
+}
+
+/// Physically impossible parameters and inputs are refused when set.
+#[test]
+fn values_beyond_physics_are_refused_at_set() {
+    let fmu = new();
+    for (v, bad) in [
+        (vr::A1, 1e300),
+        (vr::M2, 1e-300),
+        (vr::M2, 5e-324),
+        (vr::wv, 1e12),
+        (vr::f, 1e308),
+        (vr::K, 1e20),
+    ] {
+        assert_eq!(fmu.set(&[v], &[bad]), ERROR, "vr {v} = {bad}");
+    }
+    fmu.initialize();
+    assert_eq!(
+        fmu.set(&[vr::M2], &[5e-324]),
+        ERROR,
+        "retune to a denormal mass"
+    );
+    assert_eq!(fmu.get1(vr::M2), 6e4);
+    assert_eq!(fmu.step(0.0, 1e-3), OK);
+}
+
+/// The declared ModelStructure dependencies are the feedthrough measured
+/// through the C API: each input changed, every Real output read without a
+/// step, in both variants.
+#[test]
+fn declared_dependencies_are_the_measured_feedthrough() {
+    use modeldesc::{Causality, Kind};
+    let md = CranePlant::description();
+    let inputs: Vec<_> = (md.variables.iter())
+        .filter(|v| v.causality == Causality::Input)
+        .collect();
+    let outputs: Vec<_> = (md.variables.iter())
+        .filter(|v| v.causality == Causality::Output && matches!(v.kind, Kind::Real { .. }))
+        .collect();
+    let out_vrs: Vec<u32> = outputs.iter().map(|v| v.value_reference).collect();
+    for model in [1, 2] {
+        let fmu = new();
+        assert_eq!(fmu.set_integer(&[vr::model], &[model]), OK);
+        fmu.initialize();
+        assert_eq!(fmu.set(&[vr::u, vr::f], &[0.4, 1e3]), OK);
+        let t = fmu.steps(0.0, 50, 1e-3);
+        for i in &inputs {
+            let before = fmu.get(&out_vrs).unwrap();
+            let old = fmu.get1(i.value_reference);
+            assert_eq!(fmu.set(&[i.value_reference], &[old * 1.5 + 0.1]), OK);
+            let after = fmu.get(&out_vrs).unwrap();
+            assert_eq!(fmu.set(&[i.value_reference], &[old]), OK);
+            for (k, o) in outputs.iter().enumerate() {
+                let declared = (md.dependencies(o).iter())
+                    .any(|&(index, _)| md.variables[index - 1].name == i.name);
+                let changed = before[k].to_bits() != after[k].to_bits();
+                assert_eq!(changed, declared, "model {model}: {} <- {}", o.name, i.name);
+            }
+        }
+        assert_eq!(fmu.step(t, 1e-3), OK);
+    }
 }
