@@ -478,6 +478,13 @@ impl<M: Model> Component for Instance<M> {
                 Num(tol)
             )));
         }
+        if !(t + h).is_finite() {
+            return Err(Failure::usage(format!(
+                "a step from t = {} by communicationStepSize = {} would end at an infinite time",
+                Num(t),
+                Num(h)
+            )));
+        }
         if t + h <= t {
             return Err(Failure::usage(format!(
                 "communicationStepSize = {} is below the time resolution at t = {}: \

@@ -590,6 +590,10 @@ fn a_step_below_the_time_resolution_is_refused() {
     assert_eq!(i.state(), State::StepComplete, "refused, nothing changed");
     i.do_step(1e17, 16.0).unwrap();
     assert_eq!(i.time(), 1e17 + 16.0);
+    // Nor may a step end at an infinite time.
+    let mut i = running_from(1.7e308);
+    let e = i.do_step(1.7e308, 1e308).unwrap_err();
+    assert!(e.message.contains("infinite time"), "{}", e.message);
 }
 
 /// fmi2GetReal never hands out a non-finite value with fmi2OK: in
