@@ -176,23 +176,25 @@ impl<M: Model> Instance<M> {
             .map(|&(vr, name)| format!("{name} = {}", Num(values.real(vr))))
     }
 
-    /// Check restored values as `set` checks values, and the outputs they
-    /// give as `get` does; `model` is the restored model, if any.
-    fn check_restored(&self, values: &Values, model: Option<&mut M>) -> Result<(), String> {
+    /// Check restored values as `set` checks values.
+    fn check_restored_values(&self, values: &Values) -> Result<(), String> {
         for v in &self.table.variables {
             if matches!(v.causality, Causality::Input | Causality::Parameter) {
                 v.check(values.real(v.value_reference))
-                    .map_err(|e| format!("FMU state holds {e}"))?;
-            }
-        }
-        if let Some(m) = model {
-            let mut outputs = values.clone();
-            m.outputs(&mut outputs);
-            if let Some(bad) = self.non_finite_output(&outputs) {
-                return Err(format!("FMU state gives {bad}"));
+                    .map_err(|e| format!("FMU state holds a value fmi2SetReal refuses: {e}"))?;
             }
         }
         Ok(())
+    }
+
+    /// Check the outputs a restored model gives as `get` checks them.
+    fn check_restored_outputs(&self, values: &Values, model: &mut M) -> Result<(), String> {
+        let mut outputs = values.clone();
+        model.outputs(&mut outputs);
+        match self.non_finite_output(&outputs) {
+            Some(bad) => Err(format!("FMU state gives {bad}")),
+            None => Ok(()),
+        }
     }
 
     /// What sealed FMU-state bytes restore, checked as `set` and `get`
@@ -224,7 +226,7 @@ impl<M: Model> Instance<M> {
                 return Err("FMU state holds a stop time before its start time".into());
             }
             // The values as a set would check them, before a model sees them.
-            self.check_restored(&values, None)?;
+            self.check_restored_values(&values)?;
             let experiment = Experiment {
                 tolerance,
                 start_time,
@@ -239,7 +241,9 @@ impl<M: Model> Instance<M> {
                 None
             };
             r.finish()?;
-            self.check_restored(&values, model.as_mut())?;
+            if let Some(m) = model.as_mut() {
+                self.check_restored_outputs(&values, m)?;
+            }
             // Stepping and retuning rely on a model after initialization;
             // only hand-made bytes (with a valid checksum) can lack one.
             if model.is_none() && matches!(state, State::StepComplete | State::StepFailed) {
