@@ -30,7 +30,7 @@ impl Failure {
 
 pub type CallResult = Result<Status, Failure>;
 
-/// Relative tolerance on the communication point.
+/// Relative tolerance on the communication point (DESIGN: ~1e-9).
 const TIME_TOLERANCE: f64 = 1e-9;
 /// ... but at most this fraction of the step: a mismatch is time the model
 /// catches up in the step (a sampled controller takes every sample due), so

@@ -204,12 +204,10 @@ impl Model for CraneController {
         let longest = MAX_SAMPLES_PER_STEP as f64 * s.rls.sampling_interval;
         if h > longest {
             return Err(StepFailure::Discard(format!(
-                "communicationStepSize = {} s is longer than the controller samples in one step \
-                 ({MAX_SAMPLES_PER_STEP} identification samples of T = {} s, i.e. {} s); \
+                "communicationStepSize = {h} s is longer than the controller samples in one step \
+                 ({MAX_SAMPLES_PER_STEP} identification samples of T = {} s, i.e. {longest} s); \
                  the controller is meant for steps up to about T",
-                modeldesc::Num(h),
-                modeldesc::Num(s.rls.sampling_interval),
-                modeldesc::Num(longest)
+                s.rls.sampling_interval
             )));
         }
         let (xr, xp) = (values.real(vr::xr), values.real(vr::xp));

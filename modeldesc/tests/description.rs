@@ -2,7 +2,7 @@
 //! description with every kind of variable.
 
 use modeldesc::package::fmu_bytes;
-use modeldesc::{Causality, DefaultExperiment, DependencyKind, ModelDescription, Variable as V};
+use modeldesc::{Causality, DefaultExperiment, ModelDescription, Variable as V};
 
 const MODES: &[(&str, &str)] = &[("slow", "the slow one"), ("fast", "the fast one")];
 
@@ -15,7 +15,7 @@ fn description() -> ModelDescription {
             V::input((0, "u"), 0.0, "1", "input"),
             V::output((1, "p"), "Pa", "pressure")
                 .display("MPa")
-                .feeds_through(&[("u", DependencyKind::Fixed)]),
+                .feeds_through(&[("u", modeldesc::DependencyKind::Fixed)]),
             V::parameter((2, "k"), 1.2272e-2, "m2", "area").positive(),
             V::parameter((3, "m"), 6.0e4, "kg", "mass")
                 .positive()
@@ -105,8 +105,8 @@ fn problems_are_found() {
     assert!(p.contains("share value reference 1"), "{p}");
     assert!(p.contains("unit furlong is not defined"), "{p}");
     let mut md = description();
-    md.variables[1].feedthrough = &[("k", DependencyKind::Dependent)];
-    md.variables[2].feedthrough = &[("u", DependencyKind::Dependent)];
+    md.variables[1].feedthrough = &[("k", modeldesc::DependencyKind::Dependent)];
+    md.variables[2].feedthrough = &[("u", modeldesc::DependencyKind::Dependent)];
     let p = md.problems().join("\n");
     assert!(
         p.contains("p: feeds through from k, which is no input"),
