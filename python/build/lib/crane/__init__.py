@@ -1,1 +1,0 @@
-"""Python side of the crane FMUs: oracles, co-simulation helpers, plots."""
