@@ -228,7 +228,30 @@ def refined(A, G, Q, X0, steps=4):
     return X
 
 
-COND_LIMIT = 1e7
+EPS = np.finfo(float).eps
+SCIPY_RTOL = 1e-8
+
+
+def conditioning_bound(n, kappa):
+    """The relative (Frobenius) error a correct double-precision solution
+    of an n x n CARE may have: n * kappa * eps, kappa = cond_2(X).
+
+    Why: both solvers take X from a linear solve against a basis of the
+    stable invariant subspace of the Hamiltonian (scipy: X = U21 U11^-1 from
+    the ordered Schur form; Rust: [W12; W22 + I] X = -[W11 + I; W21] after
+    the sign iteration). An orthonormal basis is [I; X] U11 with
+    U11^T (I + X^2) U11 = I, so the singular values of U11 are
+    1 / sqrt(1 + lambda_i(X)^2) and cond(U11) <= cond(X). A backward-stable
+    solve of order n perturbs its coefficients by gamma_n ~ n u (u = eps/2)
+    relatively, which moves X by up to gamma_n * cond relatively; the other
+    factor 2 (n u -> n eps) is for the basis itself, which is only accurate
+    to the same order, and the symmetrization. Newton refinement in double
+    (Rust) cannot do better than its residual's rounding noise, which is of
+    that size again. Measured on the seeded cases below: at most 0.018 of
+    the bound for the Rust solver, 0.009 for scipy's (on this machine;
+    scipy's moves with the CPU's BLAS kernels, which is why scipy is only the
+    judge where the bound itself is below its tolerance)."""
+    return n * kappa * EPS
 
 
 def pole_error(a, b):
@@ -261,12 +284,23 @@ def poles_agree(M, b, rtol=1e-8):
 
 def check_against_scipy(A, B, Q, R, X, closed_loop_poles):
     """X from the Rust solver for 0 = A'X + XA + Q - X B R^-1 B' X against
-    scipy (1e-8 relative) and the poles of A - G X against python-control's
-    (closed_loop_poles()). Returns (relative difference, ill-conditioned
-    record or None)."""
+    scipy and the poles of A - G X against python-control's
+    (closed_loop_poles()). Returns (relative difference to scipy,
+    ill-conditioned record or None).
+
+    Well conditioned (2 * conditioning_bound < SCIPY_RTOL: two correct
+    double-precision solvers agree within 1e-8): X within 1e-8 of scipy.
+    Otherwise scipy is no judge (its answer differs between CPUs by about
+    cond * eps), and X must be within conditioning_bound of a long-double
+    Newton refinement of scipy's solution. That reference sits at its own
+    (long-double) noise floor, which for cond(X) ~ 1e8 is ~1e-9..1e-8
+    relative, not 1e-19: so it is refined from the Rust solution too, the
+    two references must agree within 0.1 of the bound, and their distance
+    counts against the Rust solution (e_r + e_ref < bound)."""
     X_s = sl.solve_continuous_are(A, B, Q, R)
     G = B @ np.linalg.solve(R, B.T)
     e = rel(X, X_s)
+    n = A.shape[0]
     xn = np.linalg.norm(X)
     res = A.T @ X + X @ A + Q - X @ G @ X
     assert np.linalg.norm(res) / (np.linalg.norm(Q) + 2 * np.linalg.norm(A) * xn + np.linalg.norm(G) * xn**2) < 1e-12
@@ -275,29 +309,32 @@ def check_against_scipy(A, B, Q, R, X, closed_loop_poles):
     ev = np.linalg.eigvals(A - G @ X)
     assert ev.real.max() < 0
     e_c = np.asarray(closed_loop_poles())
-    if np.linalg.cond(X_s) < COND_LIMIT:
-        assert e < 1e-8, (A.shape, e)
+    kappa = float(np.linalg.cond(X_s))
+    bound = conditioning_bound(n, kappa)
+    if 2 * bound < SCIPY_RTOL:
+        assert e < SCIPY_RTOL, (A.shape, e)
         poles_agree(A - G @ X, e_c)
         return e, None
-    # Ill-conditioned: two double-precision solvers may differ by about
-    # cond(X) * eps, so besides the 1e-8 against scipy (met on these seeds:
-    # 4.1e-9 at worst) both are judged against a long-double refinement.
     X_t = refined(A, G, Q, X_s)
+    X_t2 = refined(A, G, Q, X)
+    e_ref = float(np.linalg.norm(X_t2 - X_t) / np.linalg.norm(X_t))
+    assert e_ref < 0.1 * bound, (A.shape, e_ref, bound)
     e_r, e_s = (float(np.linalg.norm(Y - X_t) / np.linalg.norm(X_t)) for Y in (X, X_s))
-    assert e < 1e-8, (A.shape, e)
-    assert e_r < max(1e-8, 2 * e_s), (A.shape, e_r, e_s)
+    assert e_r + e_ref < bound, (A.shape, kappa, e_r, e_ref, bound)
     d_r = poles_agree(A - G @ X, e_c)
     d_c = poles_agree((A - G @ X_t).astype(float), e_c)
-    return e, (A.shape[0], float(np.linalg.cond(X_s)), e, e_r, e_s, d_r, d_c)
+    return e, (n, kappa, e, e_r, bound, e_r / bound, e_s / bound, e_ref, d_r, d_c)
 
 
 def test_random_systems_agree_with_scipy_and_python_control():
     """50 seeded random problems (n = 1..10, m = 1..3) as LQ problems (vs
-    lqr) and, transposed, as Kalman problems (vs lqe), all within 1e-8 of
-    scipy. Where cond(X) >= 1e7, 1e-8 between two double-precision solvers
-    is near the problem's conditioning; there the Rust solution must also
-    be at least as close as scipy's (within 2x, or 1e-8) to a long-double
-    refinement."""
+    lqr) and, transposed, as Kalman problems (vs lqe). Well-conditioned
+    ones (n cond(X) eps < 5e-9) within 1e-8 of scipy; the others (13 of
+    the 100, cond(X) up to 6e9) within n cond(X) eps (conditioning_bound)
+    of a long-double refinement, since there two correct double-precision
+    solvers may differ by more than 1e-8 (on an Intel Xeon scipy's answer
+    for the n = 7 case with cond 1.5e8 is 1.3e-8 from the Rust one). Both
+    kinds must occur, so neither judge is vacuous."""
     import control
 
     g = np.random.default_rng(20261213)
@@ -321,8 +358,8 @@ def test_random_systems_agree_with_scipy_and_python_control():
         worst = max(worst, e) if bad is None else worst
         ill += [("Kalman",) + bad] if bad else []
     print(f"50 random systems as LQ and Kalman problems, n = 1..10: max rel. difference to scipy "
-          f"{worst:.2e} where cond(X) < {COND_LIMIT:.0e}")
+          f"{worst:.2e} where 2 n cond(X) eps < {SCIPY_RTOL:.0e} ({100 - len(ill)} of 100)")
     for c in ill:
-        print("  ill-conditioned %s n %d cond %.1e: vs scipy %.1e, rust vs refined %.1e, scipy vs refined %.1e; "
-              "poles rust %.1e, python-control %.1e" % c)
-
+        print("  ill-conditioned %s n %d cond %.1e: vs scipy %.1e, rust vs refined %.1e, bound n cond eps %.1e "
+              "(rust %.1e of it, scipy %.1e); references agree to %.1e; poles rust %.1e, python-control %.1e" % c)
+    assert ill and len(ill) < 100
