@@ -329,7 +329,7 @@ def check_against_scipy(A, B, Q, R, X, closed_loop_poles):
 def test_random_systems_agree_with_scipy_and_python_control():
     """50 seeded random problems (n = 1..10, m = 1..3) as LQ problems (vs
     lqr) and, transposed, as Kalman problems (vs lqe). Well-conditioned
-    ones (n cond(X) eps < 5e-9) within 1e-8 of scipy; the others (13 of
+    ones (n cond(X) eps < 5e-9) within 1e-8 of scipy; the others (11 of
     the 100, cond(X) up to 6e9) within n cond(X) eps (conditioning_bound)
     of a long-double refinement, since there two correct double-precision
     solvers may differ by more than 1e-8 (on an Intel Xeon scipy's answer
