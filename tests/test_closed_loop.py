@@ -52,6 +52,8 @@ def assert_steps_settle(r, final_error=1e-3):
         if r["time"][k0] < 10.0:
             continue
         m = step_metrics(r, k0, k1)
+        print(f"step at {r['time'][k0]:.0f} s: settling {m['settling_time']:.3f} s (< 8), final error "
+              f"{m['final_error']:.2e} m (< {final_error:.0e}), overshoot {m['overshoot']:.4f} (<= {bound:.4f})")
         assert m["settling_time"] < 8.0, m
         assert abs(m["final_error"]) < final_error, m
         assert m["overshoot"] <= bound, (m, bound)
@@ -180,9 +182,16 @@ def test_position_loop_matches_58_from_python_control():
     _, y58 = control.step_response(control.tf([1 / WA, 1], [1 / WA**2, 2 * ZA / WA, 1]), t)
     err_full = np.abs(xp - y_full).max()
     err58 = np.abs(xp - y58).max()
-    print(f"max |xp - python-control loop| = {err_full:.4f}, max |xp - (58)| = {err58:.4f} of the step")
+    # How far the loop may be from (58): as far as the python-control loop
+    # is (the oracle's deviation, 0.17 here), plus what the simulated loop
+    # may differ from that oracle (0.02); was a fitted 0.25. It follows from
+    # err_full < 0.02 (triangle inequality): it says what "near (58)" means,
+    # the judge is the oracle comparison.
+    dev_pc = np.abs(y_full - y58).max()
+    print(f"max |xp - python-control loop| = {err_full:.4f}, max |xp - (58)| = {err58:.4f} of the step "
+          f"(python-control loop vs (58): {dev_pc:.4f})")
     assert err_full < 0.02
-    assert err58 < 0.25
+    assert err58 < dev_pc + 0.02
 
 
 def test_position_loop_is_58_when_slow_against_the_resonance():
@@ -211,9 +220,14 @@ def test_position_loop_is_58_when_slow_against_the_resonance():
     _, y58 = control.step_response(control.tf([1 / wa, 1], [1 / wa**2, 2 * ZA / wa, 1]), t)
     _, y_full = control.step_response(_python_control_loop(kx, w0, z0, kp1, wa), t)
     err58, err_full = np.abs(xp - y58).max(), np.abs(xp - y_full).max()
-    print(f"wa = {wa}: max |xp - (58)| = {err58:.4f}, max |xp - python-control loop| = {err_full:.4f} of the step")
+    dev_pc = np.abs(y_full - y58).max()
+    print(f"wa = {wa}: max |xp - (58)| = {err58:.4f}, max |xp - python-control loop| = {err_full:.4f} of the step "
+          f"(python-control loop vs (58): {dev_pc:.4f})")
     assert err_full < 0.01
-    assert err58 < 0.035
+    # (58) within the oracle's deviation from it plus the simulated loop's
+    # allowed distance to the oracle (was a fitted 0.035, measured 0.0295);
+    # follows from err_full < 0.01, the oracle comparison is the judge.
+    assert err58 < dev_pc + 0.01
 
 
 def test_adaptive_estimates_on_the_nonlinear_plant():
@@ -250,6 +264,8 @@ def test_load_change_is_followed(z0e):
     w = r["controller.w0_hat"]
     assert abs(w[int(19.9 / H)] / old - 1) < 0.05
     late = w[int(35.0 / H):]
+    print(f"z0e {z0e}: max |xp - 0.4| {np.abs(r['plant.xp'] - 0.4).max():.4f} m, max end-of-level error "
+          f"{np.abs(r['plant.xp'][[int((k + 0.99) / H) for k in range(21, 40)]] - r['controller.xr'][[int((k + 0.99) / H) for k in range(21, 40)]]).max():.2e} m")
     print(f"z0e {z0e}: w0_hat/old - 1 at 19.9 s = {w[int(19.9 / H)] / old - 1:+.4f}, "
           f"w0_hat/new - 1 over 35-40 s = {(late / new - 1).min():+.4f}..{(late / new - 1).max():+.4f}")
     bound = 0.05
@@ -266,6 +282,8 @@ def test_saturation_no_windup_and_estimates_hold():
     lim = r["controller.limited"][k0:] > 0.5
     assert lim.sum() * H > 0.5, "the large step must limit the command"
     m = step_metrics(r, k0, len(r))
+    print(f"saturated step: limited {lim.sum() * H:.2f} s, overshoot {m['overshoot']:.4f} (<= "
+          f"{design_overshoot(WA, ZA) + 0.03:.4f}), final error {m['final_error']:.2e} m (< 1e-3)")
     assert m["overshoot"] <= design_overshoot(WA, ZA) + 0.03, m
     assert abs(m["final_error"]) < 1e-3
     assert np.abs(r["controller.u"]).max() <= 0.9 + 1e-12
@@ -297,6 +315,8 @@ def test_fmpy_and_libcosim_agree(plant_start, controller_start, active):
     assert a.dtype.names == b.dtype.names
     # Both importers really ran the mode asked for (libcosim ignores Enumerations).
     assert a["controller.active_mode"][-1] == b["controller.active_mode"][-1] == active
+    worst = max((np.abs(a[n][1:] - b[n][1:]).max() / max(1.0, np.abs(a[n]).max()), n) for n in a.dtype.names)
+    print(f"fmpy vs libcosim: max |difference| / scale {worst[0]:.2e} ({worst[1]}; bound 1e-9)")
     for n in a.dtype.names:
         scale = max(1.0, np.abs(a[n]).max())
         d = np.abs(a[n][1:] - b[n][1:]).max()

@@ -51,6 +51,10 @@ def test_rls_invariants_and_no_drift_without_excitation(seed):
     # The reference is constant from t = 10 s; once the motion has died out
     # (t = 20 s) there is no excitation: 30 s without drift.
     k10 = int(20.0 / H)
+    print(f"seed {seed}: trace Px/Gmax {r['controller.trace_Px'].max() / GAMMA_MAX['x']:.6f}, trace Pp/Gmax "
+          f"{r['controller.trace_Pp'].max() / GAMMA_MAX['p']:.6f}; drift 20-50 s: "
+          + ", ".join(f"{n} {np.abs(r['controller.' + n][k10:] / r['controller.' + n][k10] - 1).max():.2e}"
+                      for n in ("Kx_hat", "w0_hat", "z0_hat", "Kp1_hat")) + " (< 1e-2)")
     for name in ("Kx_hat", "w0_hat", "z0_hat", "Kp1_hat"):
         v = r["controller." + name][k10:]
         drift = np.abs(v / v[0] - 1).max()
@@ -66,6 +70,8 @@ def test_gain_outputs_follow_63_69():
     k1 = wa / r["controller.Kx_hat"]
     z0 = np.clip(r["controller.z0_hat"], 0, z0e)
     k3 = 2 * (z0e - z0) / (r["controller.w0_hat"] * k1 * r["controller.Kp1_hat"])
+    print(f"K1 vs (63): max rel. difference {np.abs(r['controller.K1'] / k1 - 1).max():.1e}; K3 vs (69): "
+          f"max |difference| / |K3| {(np.abs(r['controller.K3'] - k3) / np.abs(k3).max()).max():.1e}")
     assert np.allclose(r["controller.K1"], k1, rtol=1e-12)
     assert np.allclose(r["controller.K3"], k3, rtol=1e-9)
     # Fixed mode: the given model.
@@ -101,6 +107,11 @@ def test_linearized_nonlinear_oracle_is_the_linear_model_at_its_assumptions():
     A, b, _ = truth.linearize(0.4, p)
     A_lin, B_lin, _, _ = lm.state_space()
     scale = np.abs(A_lin).max(axis=1, keepdims=True)
+    tv = truth.true_values(0.4, p)
+    w0, z0 = lm.resonance()
+    print(f"linearized oracle vs linear model: A {(np.abs(A - A_lin) / scale).max():.1e}, b "
+          f"{np.abs(b / B_lin[:, 0] - 1)[B_lin[:, 0] != 0].max():.1e}, w0 {tv['w0'] / w0 - 1:.1e}, "
+          f"z0 {tv['z0'] / z0 - 1:.1e}, Kx {tv['Kx'] / lm.velocity_gain() - 1:.1e}")
     assert (np.abs(A - A_lin) / scale).max() < 1e-6
     assert np.allclose(b, B_lin[:, 0], rtol=1e-6)
     tv = truth.true_values(0.4, p)

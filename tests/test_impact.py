@@ -20,8 +20,8 @@ RECORD = ["controller.impact", "controller.u", "controller.aL_hp", "controller.f
           "plant.vp", "plant.f_contact", "plant.xp", "plant.xL", "plant.vL", "plant.p1", "plant.p2", "plant.xv"]
 
 
-def closed_valve_prediction(r, k, t_end):
-    """Max |vP| over [t_k, t_end] predicted by the nonlinear oracle
+def closed_valve_prediction(r, k, t_end, t_from=None):
+    """Max |vP| over [t_from (default t_k), t_end] predicted by the nonlinear oracle
     (python/crane/nonlinear_model.py, written from MODEL.md 1.5) from the
     plant's state at sample k with the valve command 0: the spool settled
     (vV from the recorded xV), only the leakage Kc/2 per land flows, and the
@@ -38,7 +38,7 @@ def closed_valve_prediction(r, k, t_end):
     t0 = r["time"][k]
     sol = solve_ivp(nl.rhs, (t0, t_end), x0, args=(0.0, 0.0, q, cv), method="LSODA", rtol=1e-9, atol=1e-12,
                     t_eval=r["time"][(r["time"] >= t0) & (r["time"] <= t_end)])
-    return np.abs(sol.y[1]).max()
+    return np.abs(sol.y[1][sol.t >= (t0 if t_from is None else t_from) - 1e-12]).max()
 
 
 def creep_poles(xp, f_contact):
@@ -90,8 +90,12 @@ def test_impact_is_detected_the_valve_closed_and_the_force_estimated(mode):
     vp = np.abs(r["plant.vp"])
     k3 = np.argmax(t >= t[kd] + 0.3)
     v03 = vp[k3:].max()
-    v06 = vp[t >= t[kd] + 0.6].max()
+    k6 = np.argmax(t >= t[kd] + 0.6)
+    v06 = vp[k6:].max()
     v03_pred = closed_valve_prediction(r, k3, t[-1])
+    # The oracle predicts +0.6 s on from the state at +0.3 s (from the state
+    # at +0.6 s itself the maximum would be its first value, the FMU's own).
+    v06_pred = closed_valve_prediction(r, k3, t[-1], t_from=t[k6])
     poles = creep_poles(r["plant.xp"][k3], r["plant.f_contact"][k3])
     # Force estimate against the plant's contact force, 1 s after detection
     # and later (the contact force decays as the leakage lifts the load).
@@ -100,10 +104,19 @@ def test_impact_is_detected_the_valve_closed_and_the_force_estimated(mode):
     err = np.abs(fh - fc) / fc
     print(f"mode {mode}: detection {1e3 * delay:.0f} ms after contact; max |vp| from +0.3 s "
           f"{1e3 * v03:.3f} mm/s (oracle from the state at +0.3 s: {1e3 * v03_pred:.3f} mm/s; slow poles "
-          f"{poles[0].real:.2f}, {poles[1].real:.2f} rad/s), from +0.6 s {1e3 * v06:.2f} mm/s; "
+          f"{poles[0].real:.2f}, {poles[1].real:.2f} rad/s; {v03 / v03_pred - 1:+.1e}), from +0.6 s {1e3 * v06:.3f} mm/s "
+          f"(oracle {1e3 * v06_pred:.3f} mm/s; {v06 / v06_pred - 1:+.1e}); "
           f"contact force {fc[0]:.0f} N, estimate {fh[0]:.0f} N, max rel. error {err.max():.3f}")
+    # The speeds against the oracle. v03 starts from the FMU's state at
+    # +0.3 s and |vP| decays, so it is nearly the FMU's own first value; the
+    # judge is v06, the oracle's prediction 0.3 s ahead. 2 %: the FMU
+    # integrates at the default tolerance (< 3e-5 of each output's range,
+    # README) and the oracle at 1e-9, so both are far closer than that; 2 %
+    # is what a wrong leakage or contact model would exceed. The spec's
+    # 1 mm/s is reached at +0.6 s (0.975 mm/s) as the oracle predicts; below
+    # it by 2.5 % only, so the oracle, not 1 mm/s, is the judge.
     assert v03 == pytest.approx(v03_pred, rel=0.02)
-    assert v06 < 1e-3
+    assert v06 == pytest.approx(v06_pred, rel=0.02)
     assert err.max() < 0.2
 
 

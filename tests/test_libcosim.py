@@ -95,6 +95,7 @@ def test_libcosim_constant_input_agrees_with_fmpy_and_oracle(plant):
     # a uniform h = 1e-3: the ulp-level step differences hardly matter
     assert_agree(ys, fmpy_run(plant, u, libcosim_times=False), 1e-11)
     assert_agree(ys, lm.simulate(u, np.zeros(N), 1e-3)[1:], 1e-9)
+    print(f"xp travel {ys[-1, 0] - 0.4:.5f} m vs Kx u t {lm.velocity_gain() * 0.3:.5f} m")
     assert ys[-1, 0] - 0.4 == pytest.approx(lm.velocity_gain() * 0.3 * 1.0, rel=0.2)
 
 

@@ -33,6 +33,9 @@ def test_steps_settle_with_zero_error(plant):
             # No limit cycle: over the last 5 s the error creeps to zero from
             # one side (|e| ≤ 2.5e-5 m at 5 s, monotone), it does not cross.
             last = e[i + 1 - int(round(5.0 / H)):i + 1]
+            print(f"  last 5 s: max |e| {np.max(np.abs(last)):.2e} m (< 5e-5), sign changes "
+                  f"{np.count_nonzero(np.sign(last) != np.sign(err))}, max increase of |e| "
+                  f"{np.diff(np.abs(last)).max():.1e}")
             assert np.all(np.sign(last) == np.sign(err)), (last.min(), last.max())
             assert np.max(np.abs(last)) < 5e-5
             assert np.all(np.diff(np.abs(last)) <= 1e-12)
@@ -64,13 +67,29 @@ def test_resonance_is_damped_against_p_control():
 
 
 def test_no_windup_under_saturation():
-    """A 0.3 m step saturates the valve for about 2 s; with the integrator
-    held while the limit is active the overshoot stays small."""
+    """A 0.3 m step saturates the valve for 3.6 s. The integrator x9 of (28)
+    holds while the limit is active, so when the limit releases it still has
+    its value from before the step, which is also its final value (the
+    plant integrates; no load changes): from the release on, the error
+    xr - xp must integrate to zero, the overshoot's area paying back the
+    approach's. A wound-up integrator would carry the error area of the
+    limited phase (0.58 m s here) and pay that back instead. Asserted:
+    |area after the release| < 1 % of the area while limited (measured
+    3.5e-5 of it: one sample, h e(release), of the discrete integrator).
+    The overshoot (2.9 mm, 1 % of the step) is the LQ loop's response from
+    the release state, printed, not a requirement."""
     r = run({}, {"mode": 4, "u_max": 0.5}, 20.0, lambda t: 0.4 if t < 1 else 0.7)
     assert r["controller.limited"].sum() * H > 1.0
+    limited = np.nonzero(r["controller.limited"] > 0.5)[0]
+    assert len(limited) == limited[-1] - limited[0] + 1  # one limited phase
+    e = r["controller.xr"] - r["plant.xp"]
+    area_limited = e[limited].sum() * H
+    area_after = e[limited[-1] + 1:].sum() * H
     over = r["plant.xp"].max() - 0.7
-    print(f"saturated for {r['controller.limited'].sum() * H:.2f} s, overshoot {1e3 * over:.2f} mm")
-    assert over < 0.01 * 0.3
+    print(f"saturated for {r['controller.limited'].sum() * H:.2f} s, overshoot {1e3 * over:.2f} mm, "
+          f"final error {abs(r['plant.xp'][-1] - 0.7):.1e} m; error area while limited {area_limited:.4f} m s, "
+          f"after the release {area_after:.2e} m s ({abs(area_after) / area_limited:.1e} of it)")
+    assert abs(area_after) < 0.01 * area_limited
     assert abs(r["plant.xp"][-1] - 0.7) < 1e-5
 
 

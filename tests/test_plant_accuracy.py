@@ -108,9 +108,20 @@ def test_simulate_fmu_constant_input_and_start_values_match_oracle(plant):
     ref = lm.simulate(np.full(n, -0.3), np.zeros(n), h, p)
     ys = np.column_stack([res[name] for name in OUTPUTS])
     assert_matches_oracle(ys, ref, p.xp0, "simulate_fmu constant")
-    # the piston moves at about Kx u once the transients are over (23)
-    v = (ref[-1, 0] - ref[-101, 0]) / (100 * h)
-    assert v == pytest.approx(lm.velocity_gain(p) * -0.3, rel=1e-2)
+    # The piston moves at Kx u (23) once the transients are over: the
+    # oracle run for 6 s, the speed over its last 0.5 s. From rest the
+    # speed's deviation starts at -Kx u; the slowest mode that is not the
+    # integrator (the resonance, sigma = 1.29 1/s at M2 = 1.2e5) has decayed
+    # by exp(-sigma 5.5 s) = 8e-4 when the window opens, which bounds what
+    # is left of it. (At 2 s, the FMU run's length, 0.84 % was left.)
+    n6 = int(round(6.0 / h))
+    ref6 = lm.simulate(np.full(n6, -0.3), np.zeros(n6), h, p)
+    v = (ref6[-1, 0] - ref6[-101, 0]) / (100 * h)
+    sigma = min(-e.real for e in np.linalg.eigvals(lm.state_space(p)[0]) if e.real < -1e-6)
+    bound = np.exp(-sigma * (6.0 - 100 * h))
+    print(f"piston speed {v:.6f} m/s vs Kx u {lm.velocity_gain(p) * -0.3:.6f} ({v / (lm.velocity_gain(p) * -0.3) - 1:+.1e}, "
+          f"bound {bound:.1e} from sigma {sigma:.3f} 1/s)")
+    assert v == pytest.approx(lm.velocity_gain(p) * -0.3, rel=bound)
 
 
 def teardown_module():

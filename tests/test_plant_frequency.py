@@ -67,6 +67,8 @@ def test_bode_from_cosimulated_sines(plant, w):
     C = lm.state_space()[2]
     z = np.exp(1j * w * h)
     G_d = C @ np.linalg.solve(z * np.eye(8) - Ad, Bd[:, 0])
+    print(f"w {w}: |G_sampled/G_d - 1| {np.max(np.abs(G_sampled / G_d - 1)):.1e}, |G/G_oracle - 1| "
+          f"{np.max(np.abs(G_sampled / (np.sinc(w * h / 2 / np.pi) * np.exp(-0.5j * w * h)) / lm.frequency_response(w)[0] - 1)):.1e}")
     assert np.max(np.abs(G_sampled / G_d - 1)) < 1e-5, (G_sampled, G_d)
     # 2. the continuous response: remove the hold's sinc and half-step delay
     G = G_sampled / (np.sinc(w * h / 2 / np.pi) * np.exp(-0.5j * w * h))
@@ -111,6 +113,8 @@ def test_resonance_moves_with_load_mass(plant, M2):
     z0 = -pair[0].real / w0
     w_oracle, z_oracle = lm.resonance(oracle_params(M2=M2))
     FIGURES[("w0", M2)] = w0
+    print(f"M2 {M2:.3g}: w0 {w0:.4f} (table {RESONANCE_TABLE[M2]}, {w0 / RESONANCE_TABLE[M2] - 1:+.2e}), "
+          f"vs oracle w0 {w0 / w_oracle - 1:+.1e}, z0 {z0 / z_oracle - 1:+.1e}")
     assert w0 == pytest.approx(RESONANCE_TABLE[M2], rel=0.01)
     assert w0 == pytest.approx(w_oracle, rel=1e-6)
     assert z0 == pytest.approx(z_oracle, rel=1e-4)
@@ -128,6 +132,8 @@ def test_m2_is_tunable_during_a_run(plant):
     first, x1 = lm.simulate_from(lm.initial_state(p0), u[:n1], f[:n1], h, p0)
     second, _ = lm.simulate_from(x1, u[n1:], f[n1:], h, p1)
     ref = np.vstack([first[:n1], second])
+    print("M2 retuned: relative errors", rel_err(ys[:, 0] - p0.xp0, ref[:, 0] - p0.xp0), rel_err(ys[:, 1], ref[:, 1]),
+          rel_err(ys[:, 2], ref[:, 2]))
     assert rel_err(ys[:, 0] - p0.xp0, ref[:, 0] - p0.xp0) < 1e-9
     assert rel_err(ys[:, 1], ref[:, 1]) < 1e-9
     assert rel_err(ys[:, 2], ref[:, 2]) < 1e-9

@@ -74,7 +74,12 @@ def run(plant, u, f, h, params=None, tolerance=None, outputs=nm.OUTPUTS, model=N
 # 5 s: valve step into the end stop at l, a command inside the dead band,
 # lowering onto the obstacle, rest on it, an external force step.
 SCENARIO = dict(xp0=0.7, obstacle=True, x_obstacle=0.66)
-ACCURACY_TOLERANCE = 1e-8  # fmi2SetupExperiment tolerance of the FMU runs
+# fmi2SetupExperiment tolerance of the FMU runs judged against 1e-6 of each
+# output's range (the accuracy goal). At 1e-8 the goal was met with a margin
+# of only 1.8-1.9 (5.2e-7 in vp at 0.1 ms steps), and an error-controlled
+# integrator's global error is not bounded by its tolerance, nor the same
+# step sequence on every libm; at 1e-9 the worst is 1.9e-7 (margin 5).
+ACCURACY_TOLERANCE = 1e-9
 
 
 def scenario(h):
@@ -122,6 +127,7 @@ def test_1ms_and_01ms_agree_within_the_tolerance(plant):
         ys, _ = run(plant, u, f, h, SCENARIO, tolerance=ACCURACY_TOLERANCE)
         runs.append(ys[:: int(round(1e-3 / h))])
     err = relative_errors(runs[1], runs[0])
+    print("1 ms vs 0.1 ms: max relative difference", err.max())
     assert np.all(err < 1e-6), dict(zip(nm.OUTPUTS, err))
 
 
@@ -129,6 +135,7 @@ def test_default_tolerance_is_sensible(plant, radau_reference):
     _, u, f = scenario(1e-3)
     ys, steps = run(plant, u, f, 1e-3, SCENARIO)
     err = relative_errors(ys, radau_reference)
+    print("default tolerance: max relative error", err.max())
     assert np.all(err < 3e-5), dict(zip(nm.OUTPUTS, err))
     assert steps.min() >= 1
 
@@ -140,7 +147,7 @@ def sine_response(plant, model, w, params=None, amplitude=2e-3):
     """Complex gain u -> (xp, pLe, aL) from a co-simulated sine, fitted over
     the last two periods after the transients (offset and drift removed)."""
     h = 1e-3
-    settle, periods = 5.0, 2
+    settle, periods = 8.0, 2
     n = int(round((settle + periods * 2 * math.pi / w) / h))
     t = np.arange(n) * h
     u = amplitude * np.sin(w * t)
@@ -159,24 +166,48 @@ def sine_response(plant, model, w, params=None, amplitude=2e-3):
 def test_small_signal_frequency_response_matches_linear(plant, w):
     """Dead band off, around the rest point. With the default dead volumes
     (0.1 l each, +2 %/+3 % capacitance against (6)) the resonance sits 0.4 %
-    lower, which near 20.55 rad/s shows as 4.9 degrees of phase: gains
-    agree within 5 % (0.6 % at the resonance), phases within 6 degrees. With the dead volumes -> 0
-    (V1 = A1 xP, V2 = A2 (l - xP), exactly (6) at xp0 = l/2) the complex
-    responses agree within 5 %."""
+    lower, which near 20.55 rad/s shows as 4.9 degrees of phase. The
+    nonlinear/linear ratio is judged against the same ratio of the
+    nonlinear oracle linearized at rest (crane.truth, overlap removed) and
+    the linear model: within 0.5 degrees and 1 % (measured: 0.025 degrees;
+    0.47 % in gain at the resonance, the one figure above the fit's noise:
+    the small signal's own nonlinearity, the pressures swinging by ~2 % of
+    ps/2 there). Both are sine fits after 8 s (the lightly damped free
+    response has then fallen to exp(-zeta0 w0 8 s) = 1.2e-5; it is at most
+    60x the forced response, xP at 30 rad/s against xP at the resonance:
+    7e-4 of the fit, 0.04 degrees if it were all phase): 0.5 degrees is
+    10x that.
+    Gains also within 5 % of the linear variant outright. With the dead
+    volumes -> 0 (V1 = A1 xP, V2 = A2 (l - xP), exactly (6) at xp0 = l/2)
+    the complex responses agree within 5 %."""
+    from crane import truth
+
     g_lin = sine_response(plant, 1, w)
     g_nl = sine_response(plant, NONLINEAR, w)
     g_nl0 = sine_response(plant, NONLINEAR, w, {"V01": 1e-7, "V02": 1e-7})
     gain = np.abs(g_nl) / np.abs(g_lin) - 1
     phase = np.degrees(np.angle(g_nl / g_lin))
     dev0 = np.abs(g_nl0 - g_lin) / np.abs(g_lin)
-    print(f"w = {w}: |G| linear {np.abs(g_lin)}, gain deviation {gain}, "
-          f"phase deviation {phase} deg; without dead volumes {dev0}")
+    A, b, C = truth.linearize(nm.Parameters().xp0, nm.Parameters())
+    g_truth = np.vstack([C, A[3]]) @ np.linalg.solve(1j * w * np.eye(len(b)) - A, b)  # xP, pLe, aL = dvL/dt
+    g_model = lm.frequency_response(w)[0]
+    gain_pred = np.abs(g_truth) / np.abs(g_model) - 1
+    phase_pred = np.degrees(np.angle(g_truth / g_model))
+    print(f"w = {w}: |G| linear {np.abs(g_lin)}, gain deviation {gain} (oracle {gain_pred}), "
+          f"phase deviation {phase} deg (oracle {phase_pred}); without dead volumes {dev0}")
     assert np.all(np.abs(gain) < 0.05), gain
-    assert np.all(np.abs(phase) < 6.0), phase
+    assert np.all(np.abs(gain - gain_pred) < 0.01), (gain, gain_pred)
+    assert np.all(np.abs(phase - phase_pred) < 0.5), (phase, phase_pred)
     assert np.all(dev0 < 0.05), dev0
-    # The FMU's linear variant is the linear model (up to the half-step
-    # delay of the zero-order hold, w h / 2 = 0.6 degrees at 20 rad/s).
-    assert np.all(np.abs(g_lin - lm.frequency_response(w)[0]) < 0.02 * np.abs(g_lin))
+    # The FMU's linear variant is the linear model, once the zero-order
+    # hold is taken out (sinc(w h / 2) and the half-step delay w h / 2: 1.5 %
+    # of the gain at 30 rad/s): within 5e-3, 7x what the free response left
+    # after 8 s can do to the fit (7e-4, see above).
+    zoh = np.sinc(w * 1e-3 / 2 / np.pi) * np.exp(-0.5j * w * 1e-3)
+    d_lin = np.max(np.abs(g_lin - g_model * zoh) / np.abs(g_lin))
+    print(f"  FMU linear vs linear model x hold: {d_lin:.1e} (without the hold "
+          f"{np.max(np.abs(g_lin - g_model) / np.abs(g_lin)):.1e})")
+    assert d_lin < 5e-3
 
 
 # ----- effects ---------------------------------------------------------------
@@ -189,6 +220,9 @@ def test_end_stops_hold_the_piston_and_pressures_stay_bounded(plant):
                     outputs=("xp", "p1", "p2", "f_stop", "pLe"))
         xp, p1, p2 = ys[:, 0], ys[:, 1], ys[:, 2]
         assert np.all(np.isfinite(ys))
+        print(f"u = {u0}: xp {xp.min():.5f}..{xp.max():.5f}, final {xp[-1]:.6f} (stop {limit}), p "
+              f"{np.minimum(p1, p2).min():.3e}..{np.maximum(p1, p2).max():.3e} Pa, final max p {max(p1[-1], p2[-1]):.3e}, "
+              f"f_stop {ys[-1, 3]:.3e} N")
         assert np.all((xp > -2e-3) & (xp < 0.8 + 2e-3)), (xp.min(), xp.max())
         assert abs(xp[-1] - limit) < 1e-3  # at the stop, small penetration
         assert np.all((np.minimum(p1, p2) > -5e6) & (np.maximum(p1, p2) < 50e6))
@@ -201,21 +235,28 @@ def test_command_inside_the_dead_band_does_not_move_the_piston(plant):
     h = 1e-3
     u = np.r_[np.full(2000, 0.04), np.full(1000, 0.1)]  # overlap 0.05
     ys, _ = run(plant, u, np.zeros(len(u)), h, outputs=("xp", "xv"))
+    print(f"dead band: xv {ys[1999, 1]:.6f} (0.04), max |xp - 0.4| {np.max(np.abs(ys[:2001, 0] - 0.4)):.1e}, "
+          f"beyond {ys[-1, 0] - 0.4:.4f} m")
     assert abs(ys[1999, 1] - 0.04) < 1e-3
     assert np.max(np.abs(ys[:2001, 0] - 0.4)) < 1e-9
     assert ys[-1, 0] - 0.4 > 5e-3  # beyond the dead band it moves
 
 
 def test_pump_saturation_limits_the_piston_speed(plant):
-    h, n, q_pump = 1e-3, 2000, 0.8e-3
+    # 4 s: at 2 s the pressures were still settling (0.3 % off the
+    # continuity below), at 4 s 2e-6; the stop at 0.8 m is reached at 5.3 s.
+    h, n, q_pump = 1e-3, 4000, 0.8e-3
     ys, _ = run(plant, np.ones(n), np.zeros(n), h, {"q_pump": q_pump}, outputs=("vp", "p1"))
     vp, p1 = ys[-1]
     # Pump flow plus the spool's leakage into chamber 1 fills it (MODEL.md §1.5).
     leak = 0.5 * 2e-11 * (25e6 - 2 * p1)
-    assert abs(vp - (q_pump + leak) / A1) < 5e-3 * vp  # still settling at 2 s
-    # q_pump / A1, raised by the (large, Kc = 2e-11) spool leakage.
-    assert q_pump / A1 < vp < 1.2 * q_pump / A1
-    free, _ = run(plant, np.ones(n), np.zeros(n), h, outputs=("vp",))
+    print(f"pump: vp {vp:.6f} m/s, (q_pump + leak)/A1 {(q_pump + leak) / A1:.6f} ({vp / ((q_pump + leak) / A1) - 1:+.2e}), "
+          f"q_pump/A1 {q_pump / A1:.6f}")
+    assert abs(vp - (q_pump + leak) / A1) < 5e-3 * vp
+    # q_pump / A1, raised by the (large, Kc = 2e-11) spool leakage, by at
+    # most Kc ps / 2 (at p1 = 0).
+    assert q_pump / A1 < vp < (q_pump + 0.5 * 2e-11 * 25e6) / A1
+    free, _ = run(plant, np.ones(2000), np.zeros(2000), h, outputs=("vp",))
     assert free[-1, 0] > 1.5 * vp
 
 
@@ -249,6 +290,8 @@ def test_obstacle_stops_the_tip_and_the_contact_force_balances(plant):
     assert abs(ys[-1, 4]) < 1e-5  # at rest on the obstacle
     # Static balance of (1)+(2): the obstacle carries F0 + f - A1 pLe.
     expected = 48107.5 - A1 * ple
+    print(f"obstacle: f_contact {fc:.2f} N vs {expected:.2f} ({fc / expected - 1:+.1e}), xL error "
+          f"{xl - (x_obstacle - fc / 4.81075e6):.1e} m, vL {ys[-1, 4]:.1e}")
     assert abs(fc - expected) < 1e-3 * expected
     # The tip stops at x_obstacle minus the deformation f_contact / k_obstacle.
     deformation = fc / 4.81075e6
@@ -280,6 +323,8 @@ def test_noise_is_reproducible_and_has_the_set_deviation(plant):
     clean, _ = run(plant, np.zeros(10_000), np.zeros(10_000), 1e-3, outputs=("xp", "pLe", "aL"))
     noise = a - clean
     for j, s in enumerate(SIGMA.values()):
+        print(f"noise {j}: std/sigma - 1 {noise[:, j].std() / s - 1:+.4f} (< 0.05), mean/sigma "
+              f"{noise[:, j].mean() / s:+.4f} (< 0.05)")
         assert abs(noise[:, j].std() / s - 1) < 0.05, (j, noise[:, j].std(), s)
         assert abs(noise[:, j].mean()) < 0.05 * s
 
@@ -423,6 +468,8 @@ def test_runs_in_libcosim(plant):
     _, _, xp = series.time_series_real_samples(idx, plant.vr["xp"], from_step=1, sample_count=n)
     _, _, p1 = series.time_series_real_samples(idx, plant.vr["p1"], from_step=1, sample_count=n)
     ref, _ = run(plant, np.full(n, 0.5), np.zeros(n), 1e-3, outputs=("xp", "p1"))
+    print(f"libcosim vs fmpy: xp {np.max(np.abs(np.array(xp) - ref[1:, 0])):.1e} m, p1 "
+          f"{np.max(np.abs(np.array(p1) - ref[1:, 1])):.1e} Pa")
     assert np.max(np.abs(np.array(xp) - ref[1:, 0])) < 1e-8
     assert np.max(np.abs(np.array(p1) - ref[1:, 1])) < 1e-8 * 25e6
     assert min(p1) > 1e6  # absolute pressures
