@@ -235,8 +235,14 @@ def test_adaptive_estimates_on_the_nonlinear_plant():
     every 10 s, adaptive from 10 s, u_db = 0.05, identification frozen while
     |u| > 0.3 and 1 s after): the final ω0_hat, Kx_hat, Kp1_hat within 5 % of
     the nonlinear plant linearized at rest at the final position
-    (crane.truth). Measured: ω0 -4.4 %, Kx +3.4 %, Kp1 -2.8 %, ζ0 +8 %;
-    without the freeze ω0 -14 %, ζ0 +128 %."""
+    (crane.truth). Measured: ω0 -4.4 %, Kx +0.8 %, Kp1 -2.8 %, ζ0 +7.7 %;
+    without the freeze ω0 -14 %, ζ0 +128 %. The 5 % is the requirement
+    (README, Known limitations), not derived; ω0's margin is 1.14 and
+    Kp1's 1.8. The bias is physics (what the identifier saw while the
+    plant moved, against the plant at rest), and the run is deterministic
+    (no noise, fixed steps): between machines it moves at rounding level
+    (the C test's linux64/win64 comparison of an adaptive nonlinear run:
+    < 1e-9 of scale), far inside the 0.6 % of ω0 left to the bound."""
     from crane import demo_closed_loop as demo
     from crane import truth
 
@@ -272,6 +278,9 @@ def test_load_change_is_followed(z0e):
     assert np.abs(late / new - 1).max() < bound, (late.min(), late.max(), new)
     # Stable: the position stays near the reference band, the command bounded.
     assert np.abs(r["plant.xp"] - 0.4).max() < 0.1
+    # 0.99 s into each 1 s level (a 0.1 m step) the design loop (58) is
+    # still 4.0 mm off (its overshoot then); 5 mm is that plus the 1 mm
+    # settling band. Measured 2.0 / 2.6 mm (z0e 0.3 / 0.5).
     ends = [int((k + 0.99) / H) for k in range(21, 40)]
     assert np.abs(r["plant.xp"][ends] - r["controller.xr"][ends]).max() < 5e-3
 

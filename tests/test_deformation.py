@@ -34,6 +34,14 @@ def xl_error(plant, controller, stop=20.0):
 @pytest.mark.parametrize("plant", PLANTS)
 @pytest.mark.parametrize("name,cs", [("PID type", {"mode": 2}), ("LQG", {"mode": 4})])
 def test_compensation_removes_the_load_position_error(plant, name, cs):
+    """The compensation removes at least 90 % of the load-position error
+    (the requirement; not derived). What it leaves is the estimate's error:
+    PID type, Δx̂ = pLe/Kpx_hat, so the residual is (K/A1)/Kpx_hat - 1 of
+    the deflection (Kpx_hat -4.4 % on the linear plant: 4.6 % left; -8.2 %
+    on the nonlinear: 8.9 % left, margin 1.12); LQG, f_hat's bias (5.4 %
+    on the nonlinear plant, margin 1.86: the valve's flow gain at the
+    loaded pressure drop, README). Deterministic runs (no noise), so these
+    move between machines only at rounding level."""
     p = PLANTS[plant]
     off, r_off = xl_error(p, dict(cs, deformation_compensation=False))
     on, r = xl_error(p, dict(cs, deformation_compensation=True))
@@ -46,6 +54,8 @@ def test_compensation_removes_the_load_position_error(plant, name, cs):
           f"{100 * reduction:.2f} %; f_hat {r['controller.f_hat'][-1]:.0f} N vs A1 pLe {f_true:.0f} N; "
           f"Kpx_hat {r['controller.Kpx_hat'][-1]:.4g} Pa/m ({100 * (r['controller.Kpx_hat'][-1] / kpx - 1):+.1f} % vs K/A1)")
     f_off = 1.2272e-2 * r_off["plant.pLe"][-1]
+    print(f"  static deflection off {abs(off) / (f_off / 5e7) - 1:+.1e} against A1 pLe / K; A1 pLe / F - 1 "
+          f"{f_off / F - 1:+.1e}")
     assert abs(off) == pytest.approx(f_off / 5e7, rel=1e-3)
     if not p:
         assert f_off == pytest.approx(F, rel=1e-6)

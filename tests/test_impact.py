@@ -129,7 +129,11 @@ def test_force_criterion_detects_the_plants_soft_obstacle(mode):
     gently for the aL criterion (its |aL_hp| stays below normal operation's);
     the contact-force criterion (impact_force_threshold = 1 kN, where
     f_impact_hat stays below 0.2 N in normal operation with the plant's
-    parameters) detects it within 20 ms of the first contact."""
+    parameters) detects it within 20 ms of the first contact (the
+    requirement). Measured 15 ms (margin 1.33). The delay is counted in
+    whole 1 ms steps and would move by one only if f_impact_hat at the
+    crossing (1077 N against the 1 kN threshold) moved by ~8 %; between
+    machines it moves at rounding level."""
     runs = {}
     for name, extra in (("aL only", {}), ("force", {"impact_force_threshold": 1e3})):
         cs = {"u_db": 0.05, "mode": mode, "t_adapt": 0.0, **extra}

@@ -37,6 +37,9 @@ def test_steps_settle_with_zero_error(plant):
                   f"{np.count_nonzero(np.sign(last) != np.sign(err))}, max increase of |e| "
                   f"{np.diff(np.abs(last)).max():.1e}")
             assert np.all(np.sign(last) == np.sign(err)), (last.min(), last.max())
+            # 5e-5: the smallest amplitude of the limit cycle this guards
+            # against (0.05 mm). The creep measures 2.5e-5 at its start
+            # (margin 2.0); sign and monotony above are the sharper checks.
             assert np.max(np.abs(last)) < 5e-5
             assert np.all(np.diff(np.abs(last)) <= 1e-12)
 

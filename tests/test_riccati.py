@@ -143,10 +143,12 @@ def test_closed_loop_eigenvalues_agree_with_python_control():
     L_s = L / np.append(T_STATE, 100.0)
     _, _, e_lqr = control.lqr(Ab, Bb, Q1, np.eye(1))
     ev = np.linalg.eigvals(Ab - Bb @ L_s[None, :])
+    print(f"LQ poles vs lqr: max rel. difference {pole_error(ev, e_lqr):.1e}")
     assert np.allclose(np.sort_complex(ev), np.sort_complex(e_lqr), rtol=1e-8)
     K_s = K[:8, :2] * T_STATE[:, None] / T_OUT[None, :2]
     _, _, e_lqe = control.lqe(As, np.eye(8), Cs[:2], R1, np.diag([1e-4, 10.0]))
     ev = np.linalg.eigvals(As - K_s @ Cs[:2])
+    print(f"observer poles vs lqe: max rel. difference {pole_error(ev, e_lqe):.1e}")
     assert np.allclose(np.sort_complex(ev), np.sort_complex(e_lqe), rtol=1e-8)
     print("LQ poles (|s|, zeta):", [(round(abs(e), 2), round(-e.real / abs(e), 3)) for e in e_lqr if e.imag >= 0])
 
@@ -176,7 +178,9 @@ def test_design_s_and_p_agree_with_scipy(use_al, disturbance):
     Ao, Cu, r1, r2 = observer_model(use_al, disturbance)
     P_s = sl.solve_continuous_are(Ao.T, Cu.T, r1, r2)
     eS, eP = rel(S, S_s), rel(P, P_s)
-    print(f"aL {use_al}, f state {disturbance}: S rel. error {eS:.2e}, P rel. error {eP:.2e}")
+    print(f"aL {use_al}, f state {disturbance}: S rel. error {eS:.2e}, P rel. error {eP:.2e} "
+          f"(conditioning bound: S {conditioning_bound(len(S), subspace_condition(S_s)):.1e}, "
+          f"P {conditioning_bound(len(P), subspace_condition(P_s)):.1e})")
     assert eS < 1e-8 and eP < 1e-8
     assert np.array_equal(S, S.T) and np.array_equal(P, P.T)
 
@@ -229,28 +233,50 @@ def refined(A, G, Q, X0, steps=4):
 
 
 EPS = np.finfo(float).eps
+WORST_CHECKS = {}  # the random cases' worst residual, asymmetry, ... (printed)
 SCIPY_RTOL = 1e-8
 
 
-def conditioning_bound(n, kappa):
-    """The relative (Frobenius) error a correct double-precision solution
-    of an n x n CARE may have: n * kappa * eps, kappa = cond_2(X).
+def subspace_condition(X):
+    """kappa of X = U21 U11^-1 from an orthonormal basis U of the stable
+    invariant subspace: (1 + ||X||) sqrt(1 + ||X||^2) / ||X|| (2-norms).
 
-    Why: both solvers take X from a linear solve against a basis of the
-    stable invariant subspace of the Hamiltonian (scipy: X = U21 U11^-1 from
-    the ordered Schur form; Rust: [W12; W22 + I] X = -[W11 + I; W21] after
-    the sign iteration). An orthonormal basis is [I; X] U11 with
-    U11^T (I + X^2) U11 = I, so the singular values of U11 are
-    1 / sqrt(1 + lambda_i(X)^2) and cond(U11) <= cond(X). A backward-stable
-    solve of order n perturbs its coefficients by gamma_n ~ n u (u = eps/2)
-    relatively, which moves X by up to gamma_n * cond relatively; the other
-    factor 2 (n u -> n eps) is for the basis itself, which is only accurate
-    to the same order, and the symmetrization. Newton refinement in double
-    (Rust) cannot do better than its residual's rounding noise, which is of
-    that size again. Measured on the seeded cases below: at most 0.018 of
-    the bound for the Rust solver, 0.009 for scipy's (on this machine;
-    scipy's moves with the CPU's BLAS kernels, which is why scipy is only the
-    judge where the bound itself is below its tolerance)."""
+    U = [I; X] U11 with U11^T (I + X^2) U11 = I, so ||U11^-1|| =
+    sqrt(1 + ||X||^2). A relative perturbation e of U (||U|| = 1) moves X
+    by dX = (dU21 - X dU11) U11^-1, ||dX|| <= e (1 + ||X||) ||U11^-1||;
+    divided by ||X||, this kappa. It is ~||X|| for ||X|| >> 1 and
+    ~1/||X|| for ||X|| << 1, and does not depend on X's smallest
+    eigenvalue: cond(X) would call the report's observer design (P of
+    (40), cond 7e21, its R1 has zeros) hopeless, yet scipy and Rust agree
+    on it to 2e-12."""
+    x = np.linalg.norm(X, 2)
+    return (1 + x) * np.sqrt(1 + x**2) / x
+
+
+def conditioning_bound(n, kappa):
+    """The relative (Frobenius) error, growing with the conditioning, that
+    a correct double-precision solution of an n x n CARE may have:
+    n * kappa * eps, kappa = subspace_condition(X).
+
+    Why: both solvers take X from a basis of the stable invariant subspace
+    of the Hamiltonian (scipy: X = U21 U11^-1 from the ordered Schur form;
+    Rust: [W12; W22 + I] X = -[W11 + I; W21] after the sign iteration). A
+    backward-stable solve of order n perturbs its coefficients by gamma_n ~
+    n u (u = eps/2) relatively, which moves X by up to gamma_n kappa
+    relatively (subspace_condition); the other factor 2 (n u -> n eps) is
+    for the basis itself, taken as accurate to the same order (its own
+    sensitivity, ||H|| over the gap between H's stable and unstable
+    eigenvalues, is not in the bound), and the symmetrization. Newton
+    refinement in double (Rust) cannot do better than its residual's
+    rounding noise, which is of that size again. Where this bound is small
+    the basis's own sensitivity dominates (scipy at n = 1: 2.5e-15; the
+    report's S, poles from 2 to 1000 rad/s: 2.6e-13 between the solvers,
+    against a bound of 5.7e-15), so it is used only where it is large (>
+    5e-9); below, scipy within 1e-8 is the judge (measured at most 1.6e-11:
+    that 1e-8 is not derived, its margin is 650).
+    Measured on the seeded cases below: at most 0.04 of the bound for the
+    Rust solver with the reference's spread, 0.017 for scipy's (on this
+    machine; scipy's moves with the CPU's BLAS kernels)."""
     return n * kappa * EPS
 
 
@@ -293,7 +319,7 @@ def check_against_scipy(A, B, Q, R, X, closed_loop_poles):
     Otherwise scipy is no judge (its answer differs between CPUs by about
     cond * eps), and X must be within conditioning_bound of a long-double
     Newton refinement of scipy's solution. That reference sits at its own
-    (long-double) noise floor, which for cond(X) ~ 1e8 is ~1e-9..1e-8
+    (long-double) noise floor, which for ||X|| ~ 1e8 is ~1e-9..1e-8
     relative, not 1e-19: so it is refined from the Rust solution too, the
     two references must agree within 0.1 of the bound, and their distance
     counts against the Rust solution (e_r + e_ref < bound)."""
@@ -303,17 +329,22 @@ def check_against_scipy(A, B, Q, R, X, closed_loop_poles):
     n = A.shape[0]
     xn = np.linalg.norm(X)
     res = A.T @ X + X @ A + Q - X @ G @ X
-    assert np.linalg.norm(res) / (np.linalg.norm(Q) + 2 * np.linalg.norm(A) * xn + np.linalg.norm(G) * xn**2) < 1e-12
+    rr = np.linalg.norm(res) / (np.linalg.norm(Q) + 2 * np.linalg.norm(A) * xn + np.linalg.norm(G) * xn**2)
+    WORST_CHECKS["residual"] = max(WORST_CHECKS.get("residual", 0.0), rr)
+    WORST_CHECKS["asymmetry"] = max(WORST_CHECKS.get("asymmetry", 0.0), np.linalg.norm(X - X.T) / xn)
+    WORST_CHECKS["negative eigenvalue"] = max(WORST_CHECKS.get("negative eigenvalue", 0.0),
+                                              -np.linalg.eigvalsh((X + X.T) / 2).min() / xn)
+    assert rr < 1e-12
     assert np.linalg.norm(X - X.T) <= 1e-12 * xn
     assert np.linalg.eigvalsh((X + X.T) / 2).min() > -1e-10 * xn
     ev = np.linalg.eigvals(A - G @ X)
     assert ev.real.max() < 0
     e_c = np.asarray(closed_loop_poles())
-    kappa = float(np.linalg.cond(X_s))
+    kappa = float(subspace_condition(X_s))
     bound = conditioning_bound(n, kappa)
     if 2 * bound < SCIPY_RTOL:
         assert e < SCIPY_RTOL, (A.shape, e)
-        poles_agree(A - G @ X, e_c)
+        WORST_CHECKS["poles"] = max(WORST_CHECKS.get("poles", 0.0), poles_agree(A - G @ X, e_c))
         return e, None
     X_t = refined(A, G, Q, X_s)
     X_t2 = refined(A, G, Q, X)
@@ -329,12 +360,13 @@ def check_against_scipy(A, B, Q, R, X, closed_loop_poles):
 def test_random_systems_agree_with_scipy_and_python_control():
     """50 seeded random problems (n = 1..10, m = 1..3) as LQ problems (vs
     lqr) and, transposed, as Kalman problems (vs lqe). Well-conditioned
-    ones (n cond(X) eps < 5e-9) within 1e-8 of scipy; the others (11 of
-    the 100, cond(X) up to 6e9) within n cond(X) eps (conditioning_bound)
-    of a long-double refinement, since there two correct double-precision
-    solvers may differ by more than 1e-8 (on an Intel Xeon scipy's answer
-    for the n = 7 case with cond 1.5e8 is 1.3e-8 from the Rust one). Both
-    kinds must occur, so neither judge is vacuous."""
+    ones (n kappa eps < 5e-9, kappa = subspace_condition) within 1e-8 of
+    scipy; the others (3 of the 100, kappa up to 1.1e8) within n kappa eps
+    (conditioning_bound) of a long-double refinement, since there two
+    correct double-precision solvers may differ by more than 1e-8 (on an
+    Intel Xeon scipy's answer for the n = 7 case, kappa 1.1e8, cond(X)
+    1.5e8, is 1.3e-8 from the Rust one). Both kinds must occur, so neither
+    judge is vacuous."""
     import control
 
     g = np.random.default_rng(20261213)
@@ -358,8 +390,10 @@ def test_random_systems_agree_with_scipy_and_python_control():
         worst = max(worst, e) if bad is None else worst
         ill += [("Kalman",) + bad] if bad else []
     print(f"50 random systems as LQ and Kalman problems, n = 1..10: max rel. difference to scipy "
-          f"{worst:.2e} where 2 n cond(X) eps < {SCIPY_RTOL:.0e} ({100 - len(ill)} of 100)")
+          f"{worst:.2e} where 2 n kappa eps < {SCIPY_RTOL:.0e} ({100 - len(ill)} of 100)")
     for c in ill:
-        print("  ill-conditioned %s n %d cond %.1e: vs scipy %.1e, rust vs refined %.1e, bound n cond eps %.1e "
+        print("  ill-conditioned %s n %d kappa %.1e: vs scipy %.1e, rust vs refined %.1e, bound n kappa eps %.1e "
               "(rust %.1e of it, scipy %.1e); references agree to %.1e; poles rust %.1e, python-control %.1e" % c)
+    print("  worst over all cases (bounds 1e-12, 1e-12, 1e-10, 1e-8):",
+          {k: f"{v:.1e}" for k, v in WORST_CHECKS.items()})
     assert ill and len(ill) < 100
