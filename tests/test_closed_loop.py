@@ -133,8 +133,8 @@ def test_resonance_decays_faster_after_reference_steps():
             est = [r["controller." + n][k] for n in ("Kx_hat", "w0_hat", "z0_hat", "Kp1_hat")]
     poles = control.poles(_python_control_loop(*est))
     sigma_pc = max(-p.real for p in poles if p.imag > 0 and w0 / 2 < abs(p) < 2 * w0 and -p.real > 5)
-    print(f"free resonance decay after reference steps: P {np.round(rates['P'], 2)} 1/s (eigenvalue "
-          f"{sigma_p_true:.2f}), adaptive {np.round(rates['adaptive'], 1)} 1/s (python-control "
+    print(f"free resonance decay after reference steps: P {np.round(rates['P'], 4)} 1/s (eigenvalue "
+          f"{sigma_p_true:.4f}), adaptive {np.round(rates['adaptive'], 1)} 1/s (python-control "
           f"{sigma_pc:.1f}); ratio >= {min(rates['adaptive']) / max(rates['P']):.1f}")
     assert len(rates["P"]) == len(rates["adaptive"]) == 4
     assert np.allclose(rates["P"], sigma_p_true, rtol=0.05)

@@ -118,7 +118,7 @@ def test_linearized_nonlinear_oracle_is_the_linear_model_at_its_assumptions():
     tv = truth.true_values(0.4, p)
     w0, z0 = lm.resonance()
     print(f"linearized oracle vs linear model: A {(np.abs(A - A_lin) / scale).max():.1e}, b "
-          f"{np.abs(b / B_lin[:, 0] - 1)[B_lin[:, 0] != 0].max():.1e}, w0 {tv['w0'] / w0 - 1:.1e}, "
+          f"{np.abs(b[B_lin[:, 0] != 0] / B_lin[B_lin[:, 0] != 0, 0] - 1).max():.1e}, w0 {tv['w0'] / w0 - 1:.1e}, "
           f"z0 {tv['z0'] / z0 - 1:.1e}, Kx {tv['Kx'] / lm.velocity_gain() - 1:.1e}")
     assert (np.abs(A - A_lin) / scale).max() < 1e-6
     assert np.allclose(b, B_lin[:, 0], rtol=1e-6)

@@ -148,6 +148,11 @@ static void test_steady_velocity(const char *guid, const fmi2CallbackFunctions *
     CHECK(close_to(real(c, CranePlant_vr_xv), 1.0, 1e-9));
     printf("  steady state after 10 s of u = 1: vp = %.9g m/s (Kx = %.9g), pLe = %.6g Pa\n",
            real(c, CranePlant_vr_vp), Kx, real(c, CranePlant_vr_pLe));
+    printf("  relative to the bounds: vp/Kx - 1 = %.1e, vL/Kx - 1 = %.1e, pLe/(Bp Kx/A1) - 1 = %.1e, "
+           "aL = %.1e, xv - 1 = %.1e\n",
+           real(c, CranePlant_vr_vp) / Kx - 1.0, real(c, CranePlant_vr_vL) / Kx - 1.0,
+           real(c, CranePlant_vr_pLe) / (Bp * Kx / A1) - 1.0, real(c, CranePlant_vr_aL),
+           real(c, CranePlant_vr_xv) - 1.0);
     CHECK_STATUS(fmi2Terminate(c), fmi2OK);
     fmi2FreeInstance(c);
 }
