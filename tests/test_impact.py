@@ -109,10 +109,10 @@ def test_impact_is_detected_the_valve_closed_and_the_force_estimated(mode):
           f"contact force {fc[0]:.0f} N, estimate {fh[0]:.0f} N, max rel. error {err.max():.3f}")
     # The speeds against the oracle. v03 starts from the FMU's state at
     # +0.3 s and |vP| decays, so it is nearly the FMU's own first value; the
-    # judge is v06, the oracle's prediction 0.3 s ahead. 2 %: the FMU
-    # integrates at the default tolerance (< 3e-5 of each output's range,
-    # README) and the oracle at 1e-9, so both are far closer than that; 2 %
-    # is what a wrong leakage or contact model would exceed. The spec's
+    # judge is v06, the oracle's prediction 0.3 s ahead. 2 % is not
+    # derived: the FMU integrates at the default tolerance (< 3e-5 of each
+    # output's range, README) and the oracle at 1e-9, and they agree to
+    # 2e-8; any model error in leakage or contact shows far above that. The spec's
     # 1 mm/s is reached at +0.6 s (0.975 mm/s) as the oracle predicts; below
     # it by 2.5 % only, so the oracle, not 1 mm/s, is the judge.
     assert v03 == pytest.approx(v03_pred, rel=0.02)
