@@ -52,6 +52,8 @@ def assert_steps_settle(r, final_error=1e-3):
         if r["time"][k0] < 10.0:
             continue
         m = step_metrics(r, k0, k1)
+        print(f"step at {r['time'][k0]:.0f} s: settling {m['settling_time']:.3f} s (< 8), final error "
+              f"{m['final_error']:.2e} m (< {final_error:.0e}), overshoot {m['overshoot']:.4f} (<= {bound:.4f})")
         assert m["settling_time"] < 8.0, m
         assert abs(m["final_error"]) < final_error, m
         assert m["overshoot"] <= bound, (m, bound)
@@ -131,8 +133,8 @@ def test_resonance_decays_faster_after_reference_steps():
             est = [r["controller." + n][k] for n in ("Kx_hat", "w0_hat", "z0_hat", "Kp1_hat")]
     poles = control.poles(_python_control_loop(*est))
     sigma_pc = max(-p.real for p in poles if p.imag > 0 and w0 / 2 < abs(p) < 2 * w0 and -p.real > 5)
-    print(f"free resonance decay after reference steps: P {np.round(rates['P'], 2)} 1/s (eigenvalue "
-          f"{sigma_p_true:.2f}), adaptive {np.round(rates['adaptive'], 1)} 1/s (python-control "
+    print(f"free resonance decay after reference steps: P {np.round(rates['P'], 4)} 1/s (eigenvalue "
+          f"{sigma_p_true:.4f}), adaptive {np.round(rates['adaptive'], 1)} 1/s (python-control "
           f"{sigma_pc:.1f}); ratio >= {min(rates['adaptive']) / max(rates['P']):.1f}")
     assert len(rates["P"]) == len(rates["adaptive"]) == 4
     assert np.allclose(rates["P"], sigma_p_true, rtol=0.05)
@@ -180,9 +182,16 @@ def test_position_loop_matches_58_from_python_control():
     _, y58 = control.step_response(control.tf([1 / WA, 1], [1 / WA**2, 2 * ZA / WA, 1]), t)
     err_full = np.abs(xp - y_full).max()
     err58 = np.abs(xp - y58).max()
-    print(f"max |xp - python-control loop| = {err_full:.4f}, max |xp - (58)| = {err58:.4f} of the step")
+    # How far the loop may be from (58): as far as the python-control loop
+    # is (the oracle's deviation, 0.17 here), plus what the simulated loop
+    # may differ from that oracle (0.02); was a fitted 0.25. It follows from
+    # err_full < 0.02 (triangle inequality): it says what "near (58)" means,
+    # the judge is the oracle comparison.
+    dev_pc = np.abs(y_full - y58).max()
+    print(f"max |xp - python-control loop| = {err_full:.4f}, max |xp - (58)| = {err58:.4f} of the step "
+          f"(python-control loop vs (58): {dev_pc:.4f})")
     assert err_full < 0.02
-    assert err58 < 0.25
+    assert err58 < dev_pc + 0.02
 
 
 def test_position_loop_is_58_when_slow_against_the_resonance():
@@ -211,9 +220,14 @@ def test_position_loop_is_58_when_slow_against_the_resonance():
     _, y58 = control.step_response(control.tf([1 / wa, 1], [1 / wa**2, 2 * ZA / wa, 1]), t)
     _, y_full = control.step_response(_python_control_loop(kx, w0, z0, kp1, wa), t)
     err58, err_full = np.abs(xp - y58).max(), np.abs(xp - y_full).max()
-    print(f"wa = {wa}: max |xp - (58)| = {err58:.4f}, max |xp - python-control loop| = {err_full:.4f} of the step")
+    dev_pc = np.abs(y_full - y58).max()
+    print(f"wa = {wa}: max |xp - (58)| = {err58:.4f}, max |xp - python-control loop| = {err_full:.4f} of the step "
+          f"(python-control loop vs (58): {dev_pc:.4f})")
     assert err_full < 0.01
-    assert err58 < 0.035
+    # (58) within the oracle's deviation from it plus the simulated loop's
+    # allowed distance to the oracle (was a fitted 0.035, measured 0.0295);
+    # follows from err_full < 0.01, the oracle comparison is the judge.
+    assert err58 < dev_pc + 0.01
 
 
 def test_adaptive_estimates_on_the_nonlinear_plant():
@@ -221,8 +235,14 @@ def test_adaptive_estimates_on_the_nonlinear_plant():
     every 10 s, adaptive from 10 s, u_db = 0.05, identification frozen while
     |u| > 0.3 and 1 s after): the final ω0_hat, Kx_hat, Kp1_hat within 5 % of
     the nonlinear plant linearized at rest at the final position
-    (crane.truth). Measured: ω0 -4.4 %, Kx +3.4 %, Kp1 -2.8 %, ζ0 +8 %;
-    without the freeze ω0 -14 %, ζ0 +128 %."""
+    (crane.truth). Measured: ω0 -4.4 %, Kx +0.8 %, Kp1 -2.8 %, ζ0 +7.7 %;
+    without the freeze ω0 -14 %, ζ0 +128 %. The 5 % is the requirement
+    (README, Known limitations), not derived; ω0's margin is 1.14 and
+    Kp1's 1.8. The bias is physics (what the identifier saw while the
+    plant moved, against the plant at rest), and the run is deterministic
+    (no noise, fixed steps): between machines it moves at rounding level
+    (the C test's linux64/win64 comparison of an adaptive nonlinear run:
+    < 1e-9 of scale), far inside the 0.6 % of ω0 left to the bound."""
     from crane import demo_closed_loop as demo
     from crane import truth
 
@@ -250,12 +270,17 @@ def test_load_change_is_followed(z0e):
     w = r["controller.w0_hat"]
     assert abs(w[int(19.9 / H)] / old - 1) < 0.05
     late = w[int(35.0 / H):]
+    print(f"z0e {z0e}: max |xp - 0.4| {np.abs(r['plant.xp'] - 0.4).max():.4f} m, max end-of-level error "
+          f"{np.abs(r['plant.xp'][[int((k + 0.99) / H) for k in range(21, 40)]] - r['controller.xr'][[int((k + 0.99) / H) for k in range(21, 40)]]).max():.2e} m")
     print(f"z0e {z0e}: w0_hat/old - 1 at 19.9 s = {w[int(19.9 / H)] / old - 1:+.4f}, "
           f"w0_hat/new - 1 over 35-40 s = {(late / new - 1).min():+.4f}..{(late / new - 1).max():+.4f}")
     bound = 0.05
     assert np.abs(late / new - 1).max() < bound, (late.min(), late.max(), new)
     # Stable: the position stays near the reference band, the command bounded.
     assert np.abs(r["plant.xp"] - 0.4).max() < 0.1
+    # 0.99 s into each 1 s level (a 0.1 m step) the design loop (58) is
+    # still 4.0 mm off (its overshoot then); 5 mm is that plus the 1 mm
+    # settling band. Measured 2.0 / 2.6 mm (z0e 0.3 / 0.5).
     ends = [int((k + 0.99) / H) for k in range(21, 40)]
     assert np.abs(r["plant.xp"][ends] - r["controller.xr"][ends]).max() < 5e-3
 
@@ -266,6 +291,8 @@ def test_saturation_no_windup_and_estimates_hold():
     lim = r["controller.limited"][k0:] > 0.5
     assert lim.sum() * H > 0.5, "the large step must limit the command"
     m = step_metrics(r, k0, len(r))
+    print(f"saturated step: limited {lim.sum() * H:.2f} s, overshoot {m['overshoot']:.4f} (<= "
+          f"{design_overshoot(WA, ZA) + 0.03:.4f}), final error {m['final_error']:.2e} m (< 1e-3)")
     assert m["overshoot"] <= design_overshoot(WA, ZA) + 0.03, m
     assert abs(m["final_error"]) < 1e-3
     assert np.abs(r["controller.u"]).max() <= 0.9 + 1e-12
@@ -298,6 +325,8 @@ def test_fmpy_and_libcosim_agree(plant_start, controller_start, active):
     assert a.dtype.names == b.dtype.names
     # Both importers really ran the mode asked for (libcosim ignores Enumerations).
     assert a["controller.active_mode"][-1] == b["controller.active_mode"][-1] == active
+    worst = max((np.abs(a[n][1:] - b[n][1:]).max() / max(1.0, np.abs(a[n]).max()), n) for n in a.dtype.names)
+    print(f"fmpy vs libcosim: max |difference| / scale {worst[0]:.2e} ({worst[1]}; bound 1e-9)")
     for n in a.dtype.names:
         scale = max(1.0, np.abs(a[n]).max())
         d = np.abs(a[n][1:] - b[n][1:]).max()
