@@ -40,7 +40,7 @@ mod variables;
 pub mod vr;
 
 use fmi2::{Experiment, Model, StateReader, StateWriter, StepFailure, Values};
-use modeldesc::{DefaultExperiment, ModelDescription};
+use modeldesc::{DefaultExperiment, ModelDescription, Num};
 
 use crate::actuator::{Command, deadband_compensation};
 use crate::deformation::Deformation;
@@ -95,9 +95,12 @@ impl CraneController {
         let longest = MAX_SAMPLES_PER_STEP as f64 * t;
         if h > longest {
             return Err(StepFailure::Discard(format!(
-                "communicationStepSize = {h} s is longer than the controller samples in one step \
-                 ({MAX_SAMPLES_PER_STEP} identification samples of T = {t} s, i.e. {longest} s); \
-                 the controller is meant for steps up to about T"
+                "communicationStepSize = {} s is longer than the controller samples in one step \
+                 ({MAX_SAMPLES_PER_STEP} identification samples of T = {} s, i.e. {} s); \
+                 the controller is meant for steps up to about T",
+                Num(h),
+                Num(t),
+                Num(longest)
             )));
         }
         Ok(())
