@@ -87,6 +87,13 @@ impl ModelDescription {
     pub fn problems(&self) -> Vec<String> {
         let mut out = Vec::new();
         for (i, v) in self.variables.iter().enumerate() {
+            if v.name == "time" || v.value_reference == crate::xml3::TIME_VALUE_REFERENCE {
+                out.push(format!(
+                    "{}: the name time and value reference {} belong to FMI 3.0's independent variable",
+                    v.name,
+                    crate::xml3::TIME_VALUE_REFERENCE
+                ));
+            }
             for w in &self.variables[..i] {
                 if w.name == v.name {
                     out.push(format!("duplicate variable name {}", v.name));
@@ -158,5 +165,11 @@ impl ModelDescription {
     /// `modelDescription.xml` with the GUID filled in.
     pub fn to_xml(&self) -> String {
         xml::to_xml(self, &self.guid())
+    }
+
+    /// The FMI 3.0 `modelDescription.xml`; its instantiation token is the
+    /// GUID of the FMI 2.0 one, the hash of the same content.
+    pub fn to_xml3(&self) -> String {
+        crate::xml3::to_xml3(self, &self.guid())
     }
 }

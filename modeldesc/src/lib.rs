@@ -10,6 +10,7 @@ pub mod package;
 pub mod units;
 pub mod variable;
 pub mod xml;
+pub mod xml3;
 
 pub use description::{DefaultExperiment, ModelDescription};
 pub use number::Num;

@@ -24,11 +24,11 @@ pub fn xs_double(x: f64) -> String {
     }
 }
 
-fn opt_double(x: Option<f64>) -> Option<String> {
+pub(crate) fn opt_double(x: Option<f64>) -> Option<String> {
     x.map(xs_double)
 }
 
-fn boolean(b: bool) -> &'static str {
+pub(crate) fn boolean(b: bool) -> &'static str {
     if b { "true" } else { "false" }
 }
 
@@ -100,19 +100,19 @@ struct CoSimulation<'a> {
 }
 
 #[derive(Serialize)]
-struct UnitDefinitions {
+pub(crate) struct UnitDefinitions {
     #[serde(rename = "Unit")]
     units: Vec<UnitXml>,
 }
 
 impl UnitDefinitions {
-    fn is_empty(&self) -> bool {
+    pub(crate) fn is_empty(&self) -> bool {
         self.units.is_empty()
     }
 }
 
 #[derive(Serialize)]
-struct UnitXml {
+pub(crate) struct UnitXml {
     #[serde(rename = "@name")]
     name: &'static str,
     #[serde(rename = "BaseUnit")]
@@ -126,7 +126,7 @@ fn skip_zero(x: &i32) -> bool {
 }
 
 #[derive(Serialize)]
-struct BaseUnitXml {
+pub(crate) struct BaseUnitXml {
     #[serde(rename = "@kg", skip_serializing_if = "skip_zero")]
     kg: i32,
     #[serde(rename = "@m", skip_serializing_if = "skip_zero")]
@@ -138,7 +138,7 @@ struct BaseUnitXml {
 }
 
 #[derive(Serialize)]
-struct DisplayUnitXml {
+pub(crate) struct DisplayUnitXml {
     #[serde(rename = "@name")]
     name: &'static str,
     #[serde(rename = "@factor")]
@@ -182,13 +182,13 @@ struct Item {
 }
 
 #[derive(Serialize)]
-struct LogCategories<'a> {
+pub(crate) struct LogCategories<'a> {
     #[serde(rename = "Category")]
     categories: Vec<Category<'a>>,
 }
 
 #[derive(Serialize)]
-struct Category<'a> {
+pub(crate) struct Category<'a> {
     #[serde(rename = "@name")]
     name: &'a str,
     #[serde(rename = "@description")]
@@ -196,7 +196,7 @@ struct Category<'a> {
 }
 
 #[derive(Serialize)]
-struct DefaultExperiment {
+pub(crate) struct DefaultExperiment {
     #[serde(rename = "@startTime")]
     start_time: String,
     #[serde(rename = "@stopTime")]
@@ -326,7 +326,7 @@ struct Unknown {
     dependencies_kind: Option<String>,
 }
 
-fn dependency_kind(k: DependencyKind) -> &'static str {
+pub(crate) fn dependency_kind(k: DependencyKind) -> &'static str {
     match k {
         DependencyKind::Dependent => "dependent",
         DependencyKind::Constant => "constant",
@@ -336,7 +336,7 @@ fn dependency_kind(k: DependencyKind) -> &'static str {
     }
 }
 
-fn causality(c: Causality) -> &'static str {
+pub(crate) fn causality(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
         Causality::CalculatedParameter => "calculatedParameter",
@@ -346,7 +346,7 @@ fn causality(c: Causality) -> &'static str {
     }
 }
 
-fn variability(v: Variability) -> &'static str {
+pub(crate) fn variability(v: Variability) -> &'static str {
     match v {
         Variability::Constant => "constant",
         Variability::Fixed => "fixed",
@@ -430,26 +430,6 @@ fn type_definitions(md: &ModelDescription) -> TypeDefinitions {
 
 /// Serialize `md` with the given GUID (empty for the hash input).
 pub fn to_xml(md: &ModelDescription, guid: &str) -> String {
-    let units = md
-        .units()
-        .into_iter()
-        .map(|u| UnitXml {
-            name: u.name,
-            base: BaseUnitXml {
-                kg: u.base.kg,
-                m: u.base.m,
-                s: u.base.s,
-                rad: u.base.rad,
-            },
-            display: (u.display.iter())
-                .map(|d| DisplayUnitXml {
-                    name: d.name,
-                    factor: xs_double(d.factor),
-                })
-                .collect(),
-        })
-        .collect();
-    let e = &md.default_experiment;
     let root = Root {
         fmi_version: "2.0",
         model_name: md.model_identifier,
@@ -472,19 +452,10 @@ pub fn to_xml(md: &ModelDescription, guid: &str) -> String {
             serialize_state: "true",
             directional_derivative: "false",
         },
-        unit_definitions: UnitDefinitions { units },
+        unit_definitions: unit_definitions(md, &[]),
         type_definitions: type_definitions(md),
-        log_categories: LogCategories {
-            categories: (md.log_categories.iter())
-                .map(|&(name, description)| Category { name, description })
-                .collect(),
-        },
-        default_experiment: DefaultExperiment {
-            start_time: xs_double(e.start_time),
-            stop_time: xs_double(e.stop_time),
-            tolerance: xs_double(e.tolerance),
-            step_size: xs_double(e.step_size),
-        },
+        log_categories: log_categories(md),
+        default_experiment: default_experiment(md),
         model_variables: ModelVariables {
             variables: md.variables.iter().map(scalar_variable).collect(),
         },
@@ -493,6 +464,54 @@ pub fn to_xml(md: &ModelDescription, guid: &str) -> String {
             initial_unknowns: Unknowns::of(md.initial_unknowns()),
         },
     };
+    document(&root)
+}
+
+/// The units the variables name and the `extra` ones, with their display
+/// units (both versions).
+pub(crate) fn unit_definitions(md: &ModelDescription, extra: &[&str]) -> UnitDefinitions {
+    let named = md.units();
+    let units = (crate::units::UNITS.iter())
+        .filter(|u| named.iter().any(|n| n.name == u.name) || extra.contains(&u.name))
+        .map(|u| UnitXml {
+            name: u.name,
+            base: BaseUnitXml {
+                kg: u.base.kg,
+                m: u.base.m,
+                s: u.base.s,
+                rad: u.base.rad,
+            },
+            display: (u.display.iter())
+                .map(|d| DisplayUnitXml {
+                    name: d.name,
+                    factor: xs_double(d.factor),
+                })
+                .collect(),
+        })
+        .collect();
+    UnitDefinitions { units }
+}
+
+pub(crate) fn log_categories(md: &ModelDescription) -> LogCategories<'_> {
+    LogCategories {
+        categories: (md.log_categories.iter())
+            .map(|&(name, description)| Category { name, description })
+            .collect(),
+    }
+}
+
+pub(crate) fn default_experiment(md: &ModelDescription) -> DefaultExperiment {
+    let e = &md.default_experiment;
+    DefaultExperiment {
+        start_time: xs_double(e.start_time),
+        stop_time: xs_double(e.stop_time),
+        tolerance: xs_double(e.tolerance),
+        step_size: xs_double(e.step_size),
+    }
+}
+
+/// The XML document of a serializable root element, indented.
+pub(crate) fn document(root: &impl Serialize) -> String {
     let mut body = String::new();
     let mut ser = quick_xml::se::Serializer::new(&mut body);
     ser.indent(' ', 2);

@@ -139,3 +139,47 @@ fn the_package_is_reproducible_and_complete() {
     let page = modeldesc::html::documentation(&md, &[Platform::Linux64, Platform::Win64]);
     assert!(page.contains("binaries for linux64, win64"), "{page}");
 }
+
+#[test]
+fn the_fmi3_description_says_the_same_in_fmi3_terms() {
+    let md = description();
+    let xml = md.to_xml3();
+    for part in [
+        r#"fmiVersion="3.0""#,
+        &format!(r#"instantiationToken="{}""#, md.guid()),
+        r#"<Float64 name="time" valueReference="999999" description="Simulation time" causality="independent" variability="continuous" unit="s"/>"#,
+        r#"<Float64 name="u" valueReference="0""#,
+        r#"<Enumeration name="mode" valueReference="4""#,
+        r#"declaredType="Mode""#,
+        r#"<EnumerationType name="Mode">"#,
+        r#"<Boolean name="hit" valueReference="5""#,
+        r#"<Int32 name="n" valueReference="6""#,
+        r#"<Output valueReference="1" dependencies="0" dependenciesKind="fixed"/>"#,
+        r#"<Output valueReference="5" dependencies=""/>"#,
+        r#"<Unit name="s">"#,
+        r#"hasEventMode="false""#,
+        r#"providesIntermediateUpdate="false""#,
+    ] {
+        assert!(xml.contains(part), "{part} missing in\n{xml}");
+    }
+    assert!(!xml.contains("ScalarVariable") && !xml.contains("guid="));
+    // The FMI 2.0 description is unchanged by it: no `time` there.
+    assert!(!md.to_xml().contains(r#"name="time""#));
+}
+
+#[test]
+fn a_variable_may_not_take_fmi3_times_name_or_value_reference() {
+    let mut md = description();
+    md.variables.push(V::output((7, "time"), "s", "a clash"));
+    md.variables.push(V::output(
+        (modeldesc::xml3::TIME_VALUE_REFERENCE, "t2"),
+        "s",
+        "another",
+    ));
+    let p = md.problems().join("\n");
+    assert!(p.contains("time: the name time"), "{p}");
+    assert!(
+        p.contains("t2: the name time and value reference 999999"),
+        "{p}"
+    );
+}

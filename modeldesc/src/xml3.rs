@@ -1,0 +1,334 @@
+//! `modelDescription.xml` of FMI 3.0 (schema `fmiModelDescription`,
+//! fmiVersion 3.0) from the same typed description as the FMI 2.0 one:
+//! `<Float64>`, `<Int32>`, `<Boolean>`, `<Enumeration>` variables,
+//! `<EnumerationType>` definitions, an independent variable `time`, and
+//! ModelStructure by value reference. Units, log categories and the
+//! default experiment are written as for FMI 2.0.
+
+use serde::Serialize;
+
+use crate::description::ModelDescription;
+use crate::variable::{Causality, Initial, Kind, Variable};
+use crate::xml::{
+    DefaultExperiment, LogCategories, UnitDefinitions, boolean, causality, default_experiment,
+    dependency_kind, document, log_categories, opt_double, unit_definitions, variability,
+};
+
+/// The value reference of the independent variable `time`, which FMI 3.0
+/// requires and FMI 2.0 does not; no variable of the table may use it.
+pub const TIME_VALUE_REFERENCE: u32 = 999_999;
+
+#[derive(Serialize)]
+#[serde(rename = "fmiModelDescription")]
+struct Root<'a> {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: &'static str,
+    #[serde(rename = "@modelName")]
+    model_name: &'a str,
+    #[serde(rename = "@instantiationToken")]
+    instantiation_token: &'a str,
+    #[serde(rename = "@description")]
+    description: &'a str,
+    #[serde(rename = "@version")]
+    version: &'a str,
+    #[serde(rename = "@generationTool")]
+    generation_tool: &'static str,
+    #[serde(rename = "@variableNamingConvention")]
+    naming: &'static str,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: CoSimulation<'a>,
+    #[serde(
+        rename = "UnitDefinitions",
+        skip_serializing_if = "UnitDefinitions::is_empty"
+    )]
+    unit_definitions: UnitDefinitions,
+    #[serde(
+        rename = "TypeDefinitions",
+        skip_serializing_if = "TypeDefinitions::is_empty"
+    )]
+    type_definitions: TypeDefinitions,
+    #[serde(rename = "LogCategories")]
+    log_categories: LogCategories<'a>,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: DefaultExperiment,
+    #[serde(rename = "ModelVariables")]
+    model_variables: ModelVariables,
+    #[serde(rename = "ModelStructure")]
+    model_structure: ModelStructure,
+}
+
+#[derive(Serialize)]
+struct CoSimulation<'a> {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'a str,
+    #[serde(rename = "@needsExecutionTool")]
+    needs_execution_tool: &'static str,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    once_per_process: &'static str,
+    #[serde(rename = "@canGetAndSetFMUState")]
+    get_set_state: &'static str,
+    #[serde(rename = "@canSerializeFMUState")]
+    serialize_state: &'static str,
+    #[serde(rename = "@providesDirectionalDerivatives")]
+    directional_derivatives: &'static str,
+    #[serde(rename = "@providesAdjointDerivatives")]
+    adjoint_derivatives: &'static str,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+    variable_step: &'static str,
+    #[serde(rename = "@maxOutputDerivativeOrder")]
+    max_output_derivative_order: u32,
+    #[serde(rename = "@providesIntermediateUpdate")]
+    intermediate_update: &'static str,
+    #[serde(rename = "@mightReturnEarlyFromDoStep")]
+    early_return: &'static str,
+    #[serde(rename = "@hasEventMode")]
+    event_mode: &'static str,
+}
+
+#[derive(Serialize)]
+struct TypeDefinitions {
+    #[serde(rename = "EnumerationType")]
+    types: Vec<EnumerationType>,
+}
+
+impl TypeDefinitions {
+    fn is_empty(&self) -> bool {
+        self.types.is_empty()
+    }
+}
+
+#[derive(Serialize)]
+struct EnumerationType {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "Item")]
+    items: Vec<Item>,
+}
+
+#[derive(Serialize)]
+struct Item {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@value")]
+    value: usize,
+    #[serde(rename = "@description")]
+    description: &'static str,
+}
+
+#[derive(Serialize)]
+struct ModelVariables {
+    #[serde(rename = "$value")]
+    variables: Vec<VariableXml>,
+}
+
+/// One variable element; the element name is its type.
+#[derive(Serialize)]
+enum VariableXml {
+    Float64(Attributes),
+    Int32(Attributes),
+    Boolean(Attributes),
+    Enumeration(Attributes),
+}
+
+#[derive(Serialize)]
+struct Attributes {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@description", skip_serializing_if = "str::is_empty")]
+    description: &'static str,
+    #[serde(rename = "@causality")]
+    causality: &'static str,
+    #[serde(rename = "@variability")]
+    variability: &'static str,
+    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+    initial: Option<&'static str>,
+    #[serde(rename = "@declaredType", skip_serializing_if = "Option::is_none")]
+    declared_type: Option<&'static str>,
+    #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
+    unit: Option<&'static str>,
+    #[serde(rename = "@displayUnit", skip_serializing_if = "Option::is_none")]
+    display_unit: Option<&'static str>,
+    #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+    min: Option<String>,
+    #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+    max: Option<String>,
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<String>,
+}
+
+#[derive(Serialize)]
+struct ModelStructure {
+    #[serde(rename = "Output")]
+    outputs: Vec<Unknown>,
+    #[serde(rename = "InitialUnknown")]
+    initial_unknowns: Vec<Unknown>,
+}
+
+#[derive(Serialize)]
+struct Unknown {
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@dependencies", skip_serializing_if = "Option::is_none")]
+    dependencies: Option<String>,
+    #[serde(rename = "@dependenciesKind", skip_serializing_if = "Option::is_none")]
+    dependencies_kind: Option<String>,
+}
+
+fn variable(v: &Variable) -> VariableXml {
+    // `initial` is written only where the standard allows a choice.
+    let initial = match (v.causality, v.initial()) {
+        (Causality::Output | Causality::Local, Initial::Exact) => Some("exact"),
+        (Causality::CalculatedParameter, Initial::Approx) => Some("approx"),
+        _ => None,
+    };
+    let int = |x: f64| format!("{}", x as i64);
+    let mut a = Attributes {
+        name: v.name,
+        value_reference: v.value_reference,
+        description: v.description,
+        causality: causality(v.causality),
+        variability: variability(v.variability),
+        initial,
+        declared_type: None,
+        unit: None,
+        display_unit: None,
+        min: None,
+        max: None,
+        start: None,
+    };
+    match v.kind {
+        Kind::Real { unit, display_unit } => {
+            a.unit = unit;
+            a.display_unit = display_unit;
+            a.start = opt_double(v.start);
+            a.min = opt_double(v.min.map(|b| b.value));
+            a.max = opt_double(v.max.map(|b| b.value));
+            VariableXml::Float64(a)
+        }
+        Kind::Integer | Kind::Enumeration { .. } => {
+            a.start = v.start.map(int);
+            a.min = v.min.map(|b| int(b.value));
+            a.max = v.max.map(|b| int(b.value));
+            match v.kind {
+                Kind::Enumeration { type_name, .. } => {
+                    a.declared_type = Some(type_name);
+                    VariableXml::Enumeration(a)
+                }
+                _ => VariableXml::Int32(a),
+            }
+        }
+        Kind::Boolean => {
+            a.start = v.start.map(|s| boolean(s != 0.0).to_string());
+            VariableXml::Boolean(a)
+        }
+    }
+}
+
+fn time() -> VariableXml {
+    VariableXml::Float64(Attributes {
+        name: "time",
+        value_reference: TIME_VALUE_REFERENCE,
+        description: "Simulation time",
+        causality: "independent",
+        variability: "continuous",
+        initial: None,
+        declared_type: None,
+        unit: Some("s"),
+        display_unit: None,
+        min: None,
+        max: None,
+        start: None,
+    })
+}
+
+fn type_definitions(md: &ModelDescription) -> TypeDefinitions {
+    let mut types: Vec<EnumerationType> = Vec::new();
+    for v in &md.variables {
+        if let Kind::Enumeration { type_name, items } = v.kind
+            && !types.iter().any(|t| t.name == type_name)
+        {
+            let items = (items.iter().enumerate())
+                .map(|(i, &(name, description))| Item {
+                    name,
+                    value: i + 1,
+                    description,
+                })
+                .collect();
+            types.push(EnumerationType {
+                name: type_name,
+                items,
+            });
+        }
+    }
+    TypeDefinitions { types }
+}
+
+/// The outputs with their exact dependencies on the inputs (by value
+/// reference; an empty list: no direct feedthrough), and the initial
+/// unknowns, which depend on every known (no `dependencies`).
+fn model_structure(md: &ModelDescription) -> ModelStructure {
+    let vr = |index: usize| md.variables[index - 1].value_reference;
+    let outputs = (md.outputs().into_iter())
+        .map(|index| {
+            let deps = md.dependencies(&md.variables[index - 1]);
+            let list = |f: &dyn Fn(&(usize, crate::DependencyKind)) -> String| {
+                deps.iter().map(f).collect::<Vec<_>>().join(" ")
+            };
+            Unknown {
+                value_reference: vr(index),
+                dependencies: Some(list(&|(i, _)| vr(*i).to_string())),
+                dependencies_kind: (!deps.is_empty())
+                    .then(|| list(&|(_, k)| dependency_kind(*k).to_string())),
+            }
+        })
+        .collect();
+    let initial_unknowns = (md.initial_unknowns().into_iter())
+        .map(|index| Unknown {
+            value_reference: vr(index),
+            dependencies: None,
+            dependencies_kind: None,
+        })
+        .collect();
+    ModelStructure {
+        outputs,
+        initial_unknowns,
+    }
+}
+
+/// Serialize `md` as FMI 3.0 with the instantiation token `token`.
+pub fn to_xml3(md: &ModelDescription, token: &str) -> String {
+    let mut variables = vec![time()];
+    variables.extend(md.variables.iter().map(variable));
+    let root = Root {
+        fmi_version: "3.0",
+        model_name: md.model_identifier,
+        instantiation_token: token,
+        description: md.description,
+        version: md.version,
+        generation_tool: concat!("crane-fmu ", env!("CARGO_PKG_VERSION")),
+        naming: "flat",
+        co_simulation: CoSimulation {
+            model_identifier: md.model_identifier,
+            needs_execution_tool: "false",
+            once_per_process: "false",
+            get_set_state: "true",
+            serialize_state: "true",
+            directional_derivatives: "false",
+            adjoint_derivatives: "false",
+            variable_step: "true",
+            max_output_derivative_order: 0,
+            intermediate_update: "false",
+            early_return: "false",
+            event_mode: "false",
+        },
+        unit_definitions: unit_definitions(md, &["s"]), // the unit of `time`
+        type_definitions: type_definitions(md),
+        log_categories: log_categories(md),
+        default_experiment: default_experiment(md),
+        model_variables: ModelVariables { variables },
+        model_structure: model_structure(md),
+    };
+    document(&root)
+}
