@@ -172,7 +172,7 @@ struct EnumerationType {
 }
 
 #[derive(Serialize)]
-struct Item {
+pub(crate) struct Item {
     #[serde(rename = "@name")]
     name: &'static str,
     #[serde(rename = "@value")]
@@ -300,15 +300,11 @@ impl Unknowns {
     fn outputs(md: &ModelDescription) -> Self {
         let unknowns = (md.outputs().into_iter())
             .map(|index| {
-                let deps = md.dependencies(&md.variables[index - 1]);
-                let list = |f: &dyn Fn(&(usize, DependencyKind)) -> String| {
-                    deps.iter().map(f).collect::<Vec<_>>().join(" ")
-                };
+                let (dependencies, dependencies_kind) = dependency_lists(md, index, |i| i);
                 Unknown {
                     index,
-                    dependencies: Some(list(&|(i, _)| i.to_string())),
-                    dependencies_kind: (!deps.is_empty())
-                        .then(|| list(&|(_, k)| dependency_kind(*k).to_string())),
+                    dependencies: Some(dependencies),
+                    dependencies_kind,
                 }
             })
             .collect();
@@ -326,7 +322,24 @@ struct Unknown {
     dependencies_kind: Option<String>,
 }
 
-pub(crate) fn dependency_kind(k: DependencyKind) -> &'static str {
+/// The `dependencies` of the output at 1-based `index`, each known named by
+/// `name(index)` (an index in FMI 2.0, a value reference in FMI 3.0), and
+/// its `dependenciesKind` where there are any.
+pub(crate) fn dependency_lists<T: std::fmt::Display>(
+    md: &ModelDescription,
+    index: usize,
+    name: impl Fn(usize) -> T,
+) -> (String, Option<String>) {
+    let deps = md.dependencies(&md.variables[index - 1]);
+    let join = |f: &dyn Fn(&(usize, DependencyKind)) -> String| {
+        deps.iter().map(f).collect::<Vec<_>>().join(" ")
+    };
+    let names = join(&|(i, _)| name(*i).to_string());
+    let kinds = (!deps.is_empty()).then(|| join(&|(_, k)| dependency_kind(*k).to_string()));
+    (names, kinds)
+}
+
+fn dependency_kind(k: DependencyKind) -> &'static str {
     match k {
         DependencyKind::Dependent => "dependent",
         DependencyKind::Constant => "constant",
@@ -356,13 +369,17 @@ pub(crate) fn variability(v: Variability) -> &'static str {
     }
 }
 
-fn scalar_variable(v: &Variable) -> ScalarVariable {
-    // `initial` is written only where the standard allows a choice.
-    let initial = match (v.causality, v.initial()) {
+/// `initial`, written only where the standard allows a choice (both versions).
+pub(crate) fn initial_attribute(v: &Variable) -> Option<&'static str> {
+    match (v.causality, v.initial()) {
         (Causality::Output | Causality::Local, Initial::Exact) => Some("exact"),
         (Causality::CalculatedParameter, Initial::Approx) => Some("approx"),
         _ => None,
-    };
+    }
+}
+
+fn scalar_variable(v: &Variable) -> ScalarVariable {
+    let initial = initial_attribute(v);
     let int = |x: f64| format!("{}", x as i64);
     let typed = |declared_type| TypedXml {
         declared_type,
@@ -406,11 +423,12 @@ fn scalar_variable(v: &Variable) -> ScalarVariable {
     sv
 }
 
-fn type_definitions(md: &ModelDescription) -> TypeDefinitions {
-    let mut types: Vec<SimpleType> = Vec::new();
+/// Each enumeration type the variables use, once, with its items (values 1, 2, ...).
+pub(crate) fn enumeration_types(md: &ModelDescription) -> Vec<(&'static str, Vec<Item>)> {
+    let mut types: Vec<(&'static str, Vec<Item>)> = Vec::new();
     for v in &md.variables {
         if let Kind::Enumeration { type_name, items } = v.kind
-            && !types.iter().any(|t| t.name == type_name)
+            && !types.iter().any(|t| t.0 == type_name)
         {
             let items = (items.iter().enumerate())
                 .map(|(i, &(name, description))| Item {
@@ -419,12 +437,19 @@ fn type_definitions(md: &ModelDescription) -> TypeDefinitions {
                     description,
                 })
                 .collect();
-            types.push(SimpleType {
-                name: type_name,
-                enumeration: EnumerationType { items },
-            });
+            types.push((type_name, items));
         }
     }
+    types
+}
+
+fn type_definitions(md: &ModelDescription) -> TypeDefinitions {
+    let types = (enumeration_types(md).into_iter())
+        .map(|(name, items)| SimpleType {
+            name,
+            enumeration: EnumerationType { items },
+        })
+        .collect();
     TypeDefinitions { types }
 }
 

@@ -8,10 +8,11 @@
 use serde::Serialize;
 
 use crate::description::ModelDescription;
-use crate::variable::{Causality, Initial, Kind, Variable};
+use crate::variable::{Kind, Variable};
 use crate::xml::{
-    DefaultExperiment, LogCategories, UnitDefinitions, boolean, causality, default_experiment,
-    dependency_kind, document, log_categories, opt_double, unit_definitions, variability,
+    DefaultExperiment, Item, LogCategories, UnitDefinitions, boolean, causality,
+    default_experiment, dependency_lists, document, enumeration_types, initial_attribute,
+    log_categories, opt_double, unit_definitions, variability,
 };
 
 /// The value reference of the independent variable `time`, which FMI 3.0
@@ -106,16 +107,6 @@ struct EnumerationType {
 }
 
 #[derive(Serialize)]
-struct Item {
-    #[serde(rename = "@name")]
-    name: &'static str,
-    #[serde(rename = "@value")]
-    value: usize,
-    #[serde(rename = "@description")]
-    description: &'static str,
-}
-
-#[derive(Serialize)]
 struct ModelVariables {
     #[serde(rename = "$value")]
     variables: Vec<VariableXml>,
@@ -177,12 +168,7 @@ struct Unknown {
 }
 
 fn variable(v: &Variable) -> VariableXml {
-    // `initial` is written only where the standard allows a choice.
-    let initial = match (v.causality, v.initial()) {
-        (Causality::Output | Causality::Local, Initial::Exact) => Some("exact"),
-        (Causality::CalculatedParameter, Initial::Approx) => Some("approx"),
-        _ => None,
-    };
+    let initial = initial_attribute(v);
     let int = |x: f64| format!("{}", x as i64);
     let mut a = Attributes {
         name: v.name,
@@ -244,24 +230,9 @@ fn time() -> VariableXml {
 }
 
 fn type_definitions(md: &ModelDescription) -> TypeDefinitions {
-    let mut types: Vec<EnumerationType> = Vec::new();
-    for v in &md.variables {
-        if let Kind::Enumeration { type_name, items } = v.kind
-            && !types.iter().any(|t| t.name == type_name)
-        {
-            let items = (items.iter().enumerate())
-                .map(|(i, &(name, description))| Item {
-                    name,
-                    value: i + 1,
-                    description,
-                })
-                .collect();
-            types.push(EnumerationType {
-                name: type_name,
-                items,
-            });
-        }
-    }
+    let types = (enumeration_types(md).into_iter())
+        .map(|(name, items)| EnumerationType { name, items })
+        .collect();
     TypeDefinitions { types }
 }
 
@@ -272,15 +243,11 @@ fn model_structure(md: &ModelDescription) -> ModelStructure {
     let vr = |index: usize| md.variables[index - 1].value_reference;
     let outputs = (md.outputs().into_iter())
         .map(|index| {
-            let deps = md.dependencies(&md.variables[index - 1]);
-            let list = |f: &dyn Fn(&(usize, crate::DependencyKind)) -> String| {
-                deps.iter().map(f).collect::<Vec<_>>().join(" ")
-            };
+            let (dependencies, dependencies_kind) = dependency_lists(md, index, vr);
             Unknown {
                 value_reference: vr(index),
-                dependencies: Some(list(&|(i, _)| vr(*i).to_string())),
-                dependencies_kind: (!deps.is_empty())
-                    .then(|| list(&|(_, k)| dependency_kind(*k).to_string())),
+                dependencies: Some(dependencies),
+                dependencies_kind,
             }
         })
         .collect();
