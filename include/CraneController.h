@@ -578,6 +578,41 @@
 
 #define CraneController_vr_Kbar_f_aL 429
 
+/**
+ * Relative uncertainty of M2, M1, Bp in the contact-force estimate (1).
+ */
+#define CraneController_vr_impact_uncertainty 550
+
+/**
+ * Sensor noise on xp the force criterion's floor is derived from (m).
+ */
+#define CraneController_vr_impact_sigma_xp 551
+
+/**
+ * Sensor noise on pLe the force criterion's floor is derived from (Pa).
+ */
+#define CraneController_vr_impact_sigma_pLe 552
+
+/**
+ * Sensor noise on aL the force criterion's floor is derived from (m/s2).
+ */
+#define CraneController_vr_impact_sigma_aL 553
+
+/**
+ * Output: the force criterion's present threshold (N).
+ */
+#define CraneController_vr_f_impact_threshold 560
+
+/**
+ * Output: the detectability floor F_min (N).
+ */
+#define CraneController_vr_f_impact_min 561
+
+/**
+ * Output, Integer: what set the latch: 0 none, 1 the high-passed aL, 2 the force estimate.
+ */
+#define CraneController_vr_impact_cause 562
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus

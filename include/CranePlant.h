@@ -255,6 +255,16 @@
  */
 #define CranePlant_vr_p_cav 120
 
+/**
+ * Boolean: a pilot-operated check valve between each service port and its chamber.
+ */
+#define CranePlant_vr_load_holding 170
+
+/**
+ * Spool opening beyond the overlap that fully pilots a check valve open (1).
+ */
+#define CranePlant_vr_pilot_opening 171
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus

@@ -84,7 +84,9 @@ def _with_force_pulse(plant, controller, t_pulse=45.0):
     """The standard run plus a 0.05 s force pulse of 50 kN on the load at
     t_pulse (after the last reference step has settled): it rings the
     resonance directly, so its decay shows the damping the loop gives it."""
-    system = master.closed_loop(plant, controller)
+    # A force on the load is a contact to the impact detector's force
+    # criterion (docs/model.md §9); here it is the test's excitation.
+    system = master.closed_loop(plant, dict(controller, impact_force_threshold=0.0))
     system.inputs["plant.f"] = lambda t: 5e4 if t_pulse <= t < t_pulse + 0.05 else 0.0
     return master.run_fmpy(system, 50.0, H)
 

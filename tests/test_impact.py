@@ -55,8 +55,13 @@ def creep_poles(xp, f_contact):
     return sorted(np.linalg.eigvals(A), key=abs)[:2]
 
 
+# The report's §7 criterion alone: the contact-force criterion (on by
+# default) and the load-holding valve are tested in tests/test_impact_grid.py.
+AL_ONLY = {"impact_force_threshold": 0.0}
+
+
 def lower_onto_obstacle(mode, stop=4.0, events=()):
-    cs = {"u_db": 0.05, "mode": mode, "t_adapt": 0.0}
+    cs = {"u_db": 0.05, "mode": mode, "t_adapt": 0.0, **AL_ONLY}
     s = master.closed_loop(OBSTACLE, cs, xr=lambda t: 0.4 if t < 1 else 0.25, events=events)
     s.record = RECORD
     return master.run_fmpy(s, stop, H)
@@ -118,7 +123,11 @@ def test_force_criterion_detects_the_plants_soft_obstacle(mode):
     f_impact_hat stays below 0.2 N in normal operation with the plant's
     parameters) detects it within 20 ms of the first contact."""
     runs = {}
-    for name, extra in (("aL only", {}), ("force", {"impact_force_threshold": 1e3})):
+    # "force": the criterion as a fixed 1 kN threshold (no noise allowance,
+    # no model uncertainty), as this test was written for.
+    fixed = {"impact_force_threshold": 1e3, "impact_uncertainty": 0.0, "impact_sigma_xp": 0.0,
+             "impact_sigma_pLe": 0.0, "impact_sigma_aL": 0.0}
+    for name, extra in (("aL only", AL_ONLY), ("force", fixed)):
         cs = {"u_db": 0.05, "mode": mode, "t_adapt": 0.0, **extra}
         s = master.closed_loop(SOFT, cs, xr=lambda t: 0.4 if t < 1 else 0.25)
         s.record = RECORD

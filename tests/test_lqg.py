@@ -52,8 +52,10 @@ def test_resonance_is_damped_against_p_control():
     resonance without saturation; the decay ratio of successive peaks
     (half a period apart) of the deflection xp - xL about its final value."""
     res = {}
+    # The force step is the excitation, not a contact: the impact detector's
+    # force criterion (which counts f as one, docs/model.md §9) is off.
     for name, cs in [("P", {"mode": 1}), ("LQG", {"mode": 4})]:
-        s = master.closed_loop({}, cs, xr=lambda t: 0.4)
+        s = master.closed_loop({}, dict(cs, impact_force_threshold=0.0), xr=lambda t: 0.4)
         s.inputs["plant.f"] = lambda t: 2e3 if t >= 1.0 else 0.0
         s.record = ["plant.xL", "plant.xp"]
         r = master.run_fmpy(s, 6.0, H)

@@ -257,6 +257,51 @@ def test_obstacle_stops_the_tip_and_the_contact_force_balances(plant):
     assert ys[:, 1].min() == 0.0 and np.all(ys[:, 1] >= 0.0)
 
 
+# Onto a stiff obstacle with the valve open, then closed (from 1.2 s): the
+# load rests on the obstacle and the closed valve's leakage would let it creep.
+HOLD_OBSTACLE = {"obstacle": True, "x_obstacle": 0.35, "k_obstacle": 1e8, "d_obstacle": 2e6}
+
+
+def closing_on_the_obstacle(h=1e-3, n=8000):
+    u = np.where(np.arange(n) * h < 1.2, -0.5, 0.0)
+    return u, np.zeros(n)
+
+
+def test_load_holding_valves_agree_with_radau_reference(plant):
+    """The load-holding valves (docs/model.md §3.2) on: the FMU against the
+    oracle's Radau solution of the same equations, 4 s onto the obstacle
+    and held with the valve closed."""
+    u, f = closing_on_the_obstacle(n=4000)
+    params = dict(HOLD_OBSTACLE, load_holding=True)
+    ref = nm.simulate(u, f, 1e-3, nm.Parameters(**params), rtol=1e-12)
+    ys, _ = run(plant, u, f, 1e-3, params, tolerance=ACCURACY_TOLERANCE)
+    err = relative_errors(ys, ref)
+    print("load holding: max relative error per output:", dict(zip(nm.OUTPUTS, np.round(err, 10))))
+    assert np.all(err < 1e-6), dict(zip(nm.OUTPUTS, err))
+
+
+def test_load_holding_valves_stop_the_creep_of_a_closed_valve(plant):
+    """The load on the obstacle, valve closed: without load-holding valves
+    the leakage relaxes the pressures, the piston creeps up and lifts the
+    load off; with them the chamber that would drain is sealed (the other
+    fills through its check valve up to the leakage equilibrium, ps/2, and
+    then stops) and the load stays on the obstacle."""
+    u, f = closing_on_the_obstacle()
+    runs = {}
+    for holding in (False, True):
+        ys, _ = run(plant, u, f, 1e-3, dict(HOLD_OBSTACLE, load_holding=holding), outputs=("vp", "f_contact"))
+        assert ys[1300, 1] > 1e5  # pressed onto the obstacle when the valve closes
+        runs[holding] = ys
+    late = slice(3000, None)  # from 1.8 s after closing
+    v = {k: np.abs(y[late, 0]).max() for k, y in runs.items()}
+    fc = {k: y[-1, 1] for k, y in runs.items()}
+    print(f"from 1.8 s after closing: max |vp| {1e3 * v[False]:.3f} mm/s without load holding, "
+          f"{1e3 * v[True]:.3f} with; final contact force {fc[False]:.0f} N without, {fc[True]:.0f} N with")
+    assert v[True] < 0.2 * v[False] and v[True] < 1e-4
+    assert fc[False] < 1e-2 * runs[False][1300, 1]
+    assert fc[True] > 0.5 * runs[True][1300, 1]
+
+
 def test_default_obstacle_deforms_one_centimetre_under_the_default_load():
     p = nm.Parameters()
     assert abs(p.F0 / p.k_obstacle - 0.01) < 1e-6

@@ -1,10 +1,14 @@
-//! Impact detection, report §7: an impact shows up as
-//! high-frequency content in the load acceleration. aL is high-pass
-//! filtered (first order, corner 60 rad/s); when its magnitude exceeds a
-//! threshold an impact is detected, latched until `impact_reset`, and the
-//! controller closes the valve (u = 0). Optionally the contact-force
-//! estimate below is a second criterion: it sees contacts too gentle for
-//! the acceleration (a soft obstacle), given the plant's parameters.
+//! Impact detection, report §7, with two criteria and the rule "either":
+//!
+//! 1. the report's: aL high-pass filtered (first order, corner 60 rad/s)
+//!    beyond a threshold — a hard, sudden contact;
+//! 2. the contact-force estimate below beyond a floor that is derived from
+//!    the sensor noise and the model's uncertainty, so it sees soft contacts
+//!    (soil, timber) as well and raises no alarm on inertia it cannot tell
+//!    from a contact (docs/model.md §9).
+//!
+//! A detection is latched until `impact_reset`, and the controller closes
+//! the valve (u = 0).
 //!
 //! Contact force: the sum of (1) and (2) is
 //! M1 ẍP + M2 ẍL = A1 p1 − A2 p2 − Bp ẋP − (f_static − f_contact), so
@@ -17,9 +21,44 @@
 use crate::state_variable_filter::StateVariableFilter;
 use crane_model::Physical;
 
+/// Standard deviations of the noise on a Gaussian statistic that the force
+/// criterion's floor lies above: P(N(0,1) > 6) = 1e-9 per sample, and the
+/// filtered statistic has ~2e4 independent values in 10 minutes at
+/// w_force = 150 rad/s (two-sided: 4e-5 false alarms per 10 minutes).
+pub const NOISE_SIGMAS: f64 = 6.0;
+
+/// Default of `impact_force_threshold` (N), the floor of the force criterion
+/// without noise: 1 % of the default static load, for the forces (1)+(2)
+/// leave out on a real crane (seal friction, hoses, valve flow forces); on
+/// the simulated plant (1)+(2) is exact and the estimate stays below 1 N.
+pub const DEFAULT_FORCE_FLOOR: f64 = 500.0;
+
+/// Default of `impact_uncertainty`: the relative uncertainty of the load's
+/// inertia M2 aL in the estimate. The crane lifts loads that change M2 by
+/// ±50 % without the controller being told; 0.55 covers that with a 10 %
+/// margin.
+pub const DEFAULT_UNCERTAINTY: f64 = 0.55;
+
+/// The relative uncertainty of the cylinder's own terms M1 ap and Bp vp:
+/// piston mass and friction from the cylinder's data, to ±20 %.
+pub const PISTON_UNCERTAINTY: f64 = 0.2;
+
+/// Defaults of the sensor noise the floor is derived from (standard
+/// deviations per communication point): xp 0.1 mm, pLe 0.05 MPa, aL 0.05 m/s².
+pub const DEFAULT_SIGMA: [f64; 3] = [1e-4, 5e4, 0.05];
+
+/// The force criterion is armed this long (s) after the start: the filters start at the first sample, noise and all, and the
+/// plain mean f_static must forget that (to ~4 % at w_force = 150 rad/s).
+pub const ARM_TIME: f64 = 0.5;
+
+/// Filter time constants (1/w_force) before the static mean starts to learn.
+pub const SETTLE: f64 = 5.0;
+
 /// Default of `impact_threshold` (m/s²): the demo scenarios (steps of
 /// 0.2 m, adaptive and LQG, linear and nonlinear plant) peak at 0.78 m/s²
-/// in normal operation; 2.0 leaves a margin of 2.5.
+/// in normal operation, 1.13 m/s² with M2 50 % lighter; 2.0 leaves a
+/// margin of 2.5 (1.8). Sensor noise of 0.05 m/s² passes the high-pass
+/// almost whole: 6σ = 0.3 m/s².
 pub const DEFAULT_THRESHOLD: f64 = 2.0;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -33,8 +72,70 @@ pub struct ImpactSettings {
     pub w_force: f64,
     /// Corner of the slow low-pass that tracks the static force (rad/s).
     pub w_static: f64,
-    /// Threshold on the contact-force estimate (N); 0 = criterion off.
+    /// Floor of the force criterion without noise (N); 0 = criterion off.
     pub force_threshold: f64,
+    /// Relative uncertainty δ of M2, M1 and Bp in the force estimate.
+    pub uncertainty: f64,
+    /// Sensor noise (standard deviations) on xp (m), pLe (Pa), aL (m/s²).
+    pub sigma: [f64; 3],
+}
+
+/// What set the latch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cause {
+    None = 0,
+    /// The high-passed aL (criterion 1).
+    Acceleration = 1,
+    /// The contact-force estimate (criterion 2).
+    Force = 2,
+}
+
+impl ImpactSettings {
+    /// The noise gains Σ g_k² of the force filter's outputs (y, y', y'') for
+    /// white noise of unit variance per sample: the discrete filter's
+    /// impulse response, squared and summed.
+    pub fn noise_gains(&self, h: f64) -> [f64; 3] {
+        let mut f = StateVariableFilter::<3>::new(0.0, self.w_force, h);
+        f.update(0.0);
+        let mut g = [0.0; 3];
+        let n = ((60.0 / (self.w_force * h)).ceil() as usize).clamp(100, 1_000_000);
+        for k in 0..n {
+            let z = f.update(if k == 0 { 1.0 } else { 0.0 });
+            for i in 0..3 {
+                g[i] += z[i] * z[i];
+            }
+        }
+        g
+    }
+
+    /// The standard deviation (N) of the noise on the force statistic
+    /// (the estimate less δ times the inertial and friction terms, see
+    /// `ImpactDetector::step`): pressure noise through A1, aL noise through
+    /// (1 − δ) M2 (the part of it the uncertainty term leaves), xp noise
+    /// through (1 − δ) Bp and (1 − δ) M1 after one and two derivatives.
+    pub fn noise_std(&self, p: &Physical, h: f64) -> f64 {
+        let g = self.noise_gains(h);
+        let r = 1.0 - self.uncertainty.min(1.0);
+        let [sx, sp, sa] = self.sigma;
+        ((p.a1 * sp).powi(2) * g[0]
+            + (r * p.m2 * sa).powi(2) * g[0]
+            + (r * sx).powi(2) * (p.bp * p.bp * g[1] + p.m1 * p.m1 * g[2]))
+            .sqrt()
+    }
+
+    /// The floor of the force criterion (N): the absolute floor plus
+    /// NOISE_SIGMAS standard deviations of the noise.
+    pub fn force_floor(&self, p: &Physical, h: f64) -> f64 {
+        self.force_threshold + NOISE_SIGMAS * self.noise_std(p, h)
+    }
+
+    /// The detectability floor F_min (N): a contact force the criterion
+    /// sees even at the contact's onset, when all of the load's
+    /// deceleration comes from the contact and the uncertainty term takes
+    /// δ of it: floor / (1 − δ).
+    pub fn detectable_force(&self, p: &Physical, h: f64) -> f64 {
+        self.force_floor(p, h) / (1.0 - self.uncertainty).max(1e-3)
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -45,10 +146,26 @@ pub struct ImpactDetector {
     filters: Option<(f64, [StateVariableFilter<3>; 3])>,
     /// The latch: true from detection until reset.
     pub impact: bool,
+    /// What set it.
+    pub cause: Cause,
     /// The force the load puts on the cylinder, filtered (N).
     pub f_total: f64,
     /// Its slow mean before the contact (N), frozen while latched.
     pub f_static: f64,
+    /// The weight (in samples) that mean has gathered so far: it is the
+    /// weighted mean until the exponential tracker's memory 1/w_static is
+    /// reached; samples count less the less the model is to be trusted.
+    weight: f64,
+    /// Samples since the start (the filters settle before the mean learns).
+    samples: f64,
+    /// The bound on the model's error in f_total: δ M2 |aL| + 0.2 (M1 |ap|
+    /// + Bp |vp|), from the filtered signals (N).
+    pub uncertain: f64,
+    /// The same bound tracked as f_static is: the share of the model's
+    /// error that the static tracker may have taken up (N).
+    pub uncertain_static: f64,
+    /// The force criterion's floor for this step size (N), see `ImpactSettings`.
+    pub floor: f64,
     started: bool,
 }
 
@@ -59,8 +176,14 @@ impl Default for ImpactDetector {
             hp_in: 0.0,
             filters: None,
             impact: false,
+            cause: Cause::None,
             f_total: 0.0,
             f_static: 0.0,
+            weight: 0.0,
+            samples: 0.0,
+            uncertain: 0.0,
+            uncertain_static: 0.0,
+            floor: 0.0,
             started: false,
         }
     }
@@ -77,8 +200,16 @@ impl ImpactDetector {
         self.f_static - self.f_total
     }
 
-    /// One step with the samples at t. `reset` clears the latch (and keeps
-    /// the detection disarmed while it is true). Returns the latch.
+    /// The force threshold of the last step (N): the floor plus the bound
+    /// on the model's error in f_total and in f_static. The criterion is
+    /// |f̂_c| above it.
+    pub fn force_threshold(&self) -> f64 {
+        self.floor + self.uncertain + self.uncertain_static
+    }
+
+    /// One step with the samples at t. `reset` clears the latch and re-arms
+    /// the detection from the present force (while it is true the
+    /// detection stays disarmed). Returns the latch.
     #[allow(clippy::too_many_arguments)]
     pub fn step(
         &mut self,
@@ -113,6 +244,7 @@ impl ImpactDetector {
                 f[1].update(ple);
                 f[2].update(al);
                 self.filters = Some((h, f));
+                self.floor = s.force_floor(p, h);
             }
             Some(true) => {
                 let (_, old) = self.filters.as_ref().expect("checked");
@@ -121,6 +253,7 @@ impl ImpactDetector {
                     n.load(&o.save()).expect("same filter order");
                 }
                 self.filters = Some((h, f));
+                self.floor = s.force_floor(p, h);
             }
             Some(false) => {}
         }
@@ -129,20 +262,54 @@ impl ImpactDetector {
         let pl = fp.update(ple)[0];
         let a = fa.update(al)[0];
         self.f_total = p.a1 * pl - p.bp * x[1] - p.m1 * x[2] - p.m2 * a;
+        self.uncertain = s.uncertainty * p.m2 * a.abs()
+            + PISTON_UNCERTAINTY * (p.m1 * x[2].abs() + p.bp * x[1].abs());
         if !self.started {
             self.f_static = self.f_total;
             self.started = true;
         }
         if reset {
             self.impact = false;
-        } else if s.enabled
-            && (self.hp_out.abs() > s.threshold
-                || (s.force_threshold > 0.0 && self.contact_force() > s.force_threshold))
-        {
-            self.impact = true;
+            self.cause = Cause::None;
+            self.f_static = self.f_total;
+        } else if s.enabled && !self.impact {
+            // The force criterion: |f̂_c| beyond what δ of the inertial and
+            // friction terms could explain, by more than the floor. This is
+            // the smallest |f̂_c| over all M2, M1, Bp within ±δ of the
+            // controller's values (f̂_c is linear in them).
+            // Armed once the mean f_static has forgotten the filters' start
+            // at a (noisy) first sample.
+            let force = s.force_threshold > 0.0
+                && self.samples * h >= ARM_TIME
+                && self.contact_force().abs() > self.force_threshold();
+            if self.hp_out.abs() > s.threshold {
+                self.impact = true;
+                self.cause = Cause::Acceleration;
+            } else if force {
+                self.impact = true;
+                self.cause = Cause::Force;
+            }
         }
-        if !self.impact {
-            self.f_static += (1.0 - (-s.w_static * h).exp()) * (self.f_total - self.f_static);
+        self.samples += 1.0;
+        // The filters start at the first sample, noise and all: the mean
+        // learns once they have settled (5 time constants).
+        let settled = self.samples * h * s.w_force >= SETTLE;
+        if !self.impact && settled {
+            // The mean of f_total, learning from the crane at rest and in
+            // steady motion, and (almost) not while the model's error bound
+            // is beyond the floor: weight g = 1/(1 + (bound/floor)²). A
+            // weighted mean while younger than the tracker's memory
+            // 1/w_static, then exponential.
+            let q = self.uncertain / self.floor.max(1e-9);
+            let g = 1.0 / (1.0 + q * q);
+            let memory = 1.0 / (1.0 - (-s.w_static * h).exp());
+            let gain = g / (self.weight + g).min(memory);
+            self.f_static += gain * (self.f_total - self.f_static);
+            self.uncertain_static += gain * (self.uncertain - self.uncertain_static);
+            self.weight += g;
+        } else if !settled {
+            self.f_static = self.f_total;
+            self.uncertain_static = self.uncertain;
         }
         self.impact
     }
@@ -155,6 +322,12 @@ impl ImpactDetector {
             self.f_total,
             self.f_static,
             self.started as u8 as f64,
+            self.weight,
+            self.samples,
+            self.uncertain,
+            self.uncertain_static,
+            self.floor,
+            self.cause as u8 as f64,
         ];
         match &self.filters {
             Some((h, f)) => {
@@ -169,8 +342,9 @@ impl ImpactDetector {
     }
 
     pub fn load(&mut self, s: &ImpactSettings, v: &[f64]) -> Result<(), String> {
+        const HEAD: usize = 13;
         let bad = || "impact detector state has the wrong length".to_string();
-        if v.len() < 7 {
+        if v.len() < HEAD {
             return Err(bad());
         }
         self.hp_out = v[0];
@@ -179,21 +353,31 @@ impl ImpactDetector {
         self.f_total = v[3];
         self.f_static = v[4];
         self.started = v[5] != 0.0;
-        let h = v[6];
+        self.weight = v[6];
+        self.samples = v[7];
+        self.uncertain = v[8];
+        self.uncertain_static = v[9];
+        self.floor = v[10];
+        self.cause = match v[11] as u8 {
+            1 => Cause::Acceleration,
+            2 => Cause::Force,
+            _ => Cause::None,
+        };
+        let h = v[HEAD - 1];
         if h == 0.0 {
-            if v.len() != 7 {
+            if v.len() != HEAD {
                 return Err(bad());
             }
             self.filters = None;
             return Ok(());
         }
-        if v.len() != 7 + 3 * 6 || h.is_nan() || h <= 0.0 {
+        if v.len() != HEAD + 3 * 6 || h.is_nan() || h <= 0.0 {
             return Err(bad());
         }
         let mk = || StateVariableFilter::<3>::new(0.0, s.w_force, h);
         let mut f = [mk(), mk(), mk()];
         for (i, fi) in f.iter_mut().enumerate() {
-            fi.load(&v[7 + 6 * i..13 + 6 * i])?;
+            fi.load(&v[HEAD + 6 * i..HEAD + 6 + 6 * i])?;
         }
         self.filters = Some((h, f));
         Ok(())
@@ -214,6 +398,8 @@ mod tests {
             w_force: 20.0,
             w_static: 0.5,
             force_threshold: 0.0,
+            uncertainty: DEFAULT_UNCERTAINTY,
+            sigma: [0.0; 3],
         }
     }
 

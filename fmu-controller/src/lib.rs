@@ -318,6 +318,12 @@ impl Model for CraneController {
             (vr::impact, self.impact.impact as u8 as f64),
             (vr::f_impact_hat, self.impact.contact_force()),
             (vr::aL_hp, self.impact.al_high_pass()),
+            (vr::f_impact_threshold, self.impact.force_threshold()),
+            (
+                vr::f_impact_min,
+                self.impact.floor / (1.0 - self.settings.impact.uncertainty),
+            ),
+            (vr::impact_cause, self.impact.cause as u8 as f64),
             (vr::deformation_hat, self.deformation_hat),
             (vr::Kpx_hat, self.deformation.kpx),
             (vr::f_hat, self.f_hat),

@@ -132,6 +132,12 @@ impl Settings {
                 w_force: v.real(vr::w_force),
                 w_static: v.real(vr::w_static),
                 force_threshold: v.real(vr::impact_force_threshold),
+                uncertainty: v.real(vr::impact_uncertainty),
+                sigma: [
+                    v.real(vr::impact_sigma_xp),
+                    v.real(vr::impact_sigma_pLe),
+                    v.real(vr::impact_sigma_aL),
+                ],
             },
         };
         let t = s.rls.sampling_interval;

@@ -266,3 +266,19 @@ pub const Kbar_9_aL: u32 = 426;
 pub const Kbar_f_xp: u32 = 427;
 pub const Kbar_f_pLe: u32 = 428;
 pub const Kbar_f_aL: u32 = 429;
+
+// 550-599: impact detection's force criterion (docs/model.md §9).
+/// Relative uncertainty of M2, M1, Bp in the contact-force estimate (1).
+pub const impact_uncertainty: u32 = 550;
+/// Sensor noise on xp the force criterion's floor is derived from (m).
+pub const impact_sigma_xp: u32 = 551;
+/// Sensor noise on pLe the force criterion's floor is derived from (Pa).
+pub const impact_sigma_pLe: u32 = 552;
+/// Sensor noise on aL the force criterion's floor is derived from (m/s2).
+pub const impact_sigma_aL: u32 = 553;
+/// Output: the force criterion's present threshold (N).
+pub const f_impact_threshold: u32 = 560;
+/// Output: the detectability floor F_min (N).
+pub const f_impact_min: u32 = 561;
+/// Output, Integer: what set the latch: 0 none, 1 the high-passed aL, 2 the force estimate.
+pub const impact_cause: u32 = 562;

@@ -174,6 +174,24 @@ pub fn variables() -> Vec<V> {
         .positive(),
         V::parameter(vr!(d_obstacle), 3.2e5, "N.s/m", "Nonlinear: obstacle damping")
             .non_negative(),
+        V::boolean(
+            vr!(load_holding),
+            Causality::Parameter,
+            Some(false),
+            "Nonlinear: load-holding valves, a pilot-operated check valve between each service \
+             port and its chamber: flow into a chamber passes, flow out only as far as the spool's \
+             opening toward that chamber's drain pilots it open, so a closed valve's leakage \
+             cannot let the load creep (off: the plant linearizes to the linear model)",
+        ),
+        V::parameter(
+            vr!(pilot_opening),
+            0.01,
+            "1",
+            "Nonlinear: spool opening beyond the overlap at which the pilot has fully opened a \
+             load-holding check valve (pilot ratio expressed as opening); partly open below it, \
+             3 s^2 - 2 s^3 of s = opening / pilot_opening",
+        )
+        .range(1e-6, 0.5),
         V::parameter(
             vr!(sigma_xp),
             0.0,

@@ -111,3 +111,9 @@ pub const seed: u32 = 118;
 pub const model_code: u32 = 119;
 /// Pressure below which the oil's effective bulk modulus falls (Pa).
 pub const p_cav: u32 = 120;
+
+// 170-199: load-holding valves (docs/model.md §3.2)
+/// Boolean: a pilot-operated check valve between each service port and its chamber.
+pub const load_holding: u32 = 170;
+/// Spool opening beyond the overlap that fully pilots a check valve open (1).
+pub const pilot_opening: u32 = 171;

@@ -33,6 +33,8 @@ class Parameters(LinearParameters):
     x_obstacle: float = 0.3
     k_obstacle: float = 4.81075e6
     d_obstacle: float = 3.2e5
+    load_holding: bool = False
+    pilot_opening: float = 0.01
 
     def as_start_values(self):
         return asdict(self)
@@ -72,7 +74,22 @@ def valve_flows(p: Parameters, cv, xv, p1, p2):
     kl = 0.5 * p.Kc
     leak1 = kl * ((p.ps - p1) - (p1 - p.pt))
     leak2 = kl * ((p2 - p.pt) - (p.ps - p2))
-    return q_pa - q_at + leak1, q_bt - q_pb + leak2
+    q1, q2 = q_pa - q_at + leak1, q_bt - q_pb + leak2
+    if p.load_holding:
+        # A pilot-operated check valve per chamber: inflow passes, outflow
+        # only as far as the opening toward the chamber's drain (a- for A->T,
+        # a+ for B->T) pilots it open: smoothstep of opening / pilot_opening.
+        if q1 < 0.0:
+            q1 *= smoothstep(a_neg / p.pilot_opening)
+        if q2 > 0.0:
+            q2 *= smoothstep(a_pos / p.pilot_opening)
+    return q1, q2
+
+
+def smoothstep(x):
+    """3 x^2 - 2 x^3 of x clamped to [0, 1]."""
+    x = min(max(x, 0.0), 1.0)
+    return x * x * (3.0 - 2.0 * x)
 
 
 def bulk_modulus_factor(pressure, p_cav):

@@ -80,7 +80,8 @@ impl Dynamics {
             v02: p.v02,
             f0: p.f0,
             p_cav: p.p_cav,
-            valve: Valve::new(p.ps, p.pt, b.kq, b.kc, p.overlap, p.dp_reg, p.q_pump),
+            valve: Valve::new(p.ps, p.pt, b.kq, b.kc, p.overlap, p.dp_reg, p.q_pump)
+                .with_load_holding(p.load_holding.then_some(p.pilot_opening)),
             stop: Contact {
                 k: p.k_stop,
                 d: p.d_stop,

@@ -24,6 +24,9 @@ pub struct NonlinearParameters {
     pub x_obstacle: f64,
     pub k_obstacle: f64,
     pub d_obstacle: f64,
+    /// Load-holding valves fitted, and their full pilot opening.
+    pub load_holding: bool,
+    pub pilot_opening: f64,
     pub sigma: [f64; 3],
     pub seed: i32,
 }
@@ -63,6 +66,8 @@ impl NonlinearParameters {
             x_obstacle: v.real(vr::x_obstacle),
             k_obstacle: v.real(vr::k_obstacle),
             d_obstacle: v.real(vr::d_obstacle),
+            load_holding: v.boolean(vr::load_holding),
+            pilot_opening: v.real(vr::pilot_opening),
             sigma: [
                 v.real(vr::sigma_xp),
                 v.real(vr::sigma_pLe),
@@ -81,6 +86,7 @@ impl NonlinearParameters {
         non_negative("d_stop", p.d_stop)?;
         positive("k_obstacle", p.k_obstacle)?;
         non_negative("d_obstacle", p.d_obstacle)?;
+        positive("pilot_opening", p.pilot_opening)?;
         non_negative("pt", p.pt)?;
         for (name, s) in ["sigma_xp", "sigma_pLe", "sigma_aL"].iter().zip(p.sigma) {
             non_negative(name, s)?;

@@ -20,6 +20,10 @@ pub struct Valve {
     pub dp_reg: f64,
     /// Largest pump flow (m³/s).
     pub q_pump: f64,
+    /// Load-holding valves (docs/model.md §3.2): `Some(a_pilot)`, the spool
+    /// opening beyond the overlap at which the pilot has fully opened a
+    /// chamber's check valve for outflow; `None` = no load-holding valves.
+    pub holding: Option<f64>,
 }
 
 /// Flows of the valve at one instant (m³/s).
@@ -48,6 +52,16 @@ impl Valve {
             overlap,
             dp_reg,
             q_pump,
+            holding: None,
+        }
+    }
+
+    /// With a pilot-operated check valve between each service port and its
+    /// chamber (`a_pilot` > 0: the opening that fully pilots it open).
+    pub fn with_load_holding(self, a_pilot: Option<f64>) -> Self {
+        Valve {
+            holding: a_pilot,
+            ..self
         }
     }
 
@@ -87,11 +101,29 @@ impl Valve {
         // Laminar leakage across the lands: P→A minus A→T, and B→T minus P→B.
         let leak1 = self.kl * ((self.ps - p1) - (p1 - self.pt));
         let leak2 = self.kl * ((p2 - self.pt) - (self.ps - p2));
-        Flows {
-            q1: q_pa - q_at + leak1,
-            q2: q_bt - q_pb + leak2,
+        let (mut q1, mut q2) = (q_pa - q_at + leak1, q_bt - q_pb + leak2);
+        if let Some(a_pilot) = self.holding {
+            // Each chamber's check valve passes flow into the chamber freely
+            // and flow out of it only as far as its pilot opens it: chamber 1
+            // drains when the spool opens A→T (a−), chamber 2 when it opens
+            // B→T (a+). Closed spool: what would leak out stays in.
+            if q1 < 0.0 {
+                q1 *= pilot_opening(a_neg, a_pilot);
+            }
+            if q2 > 0.0 {
+                q2 *= pilot_opening(a_pos, a_pilot);
+            }
         }
+        Flows { q1, q2 }
     }
+}
+
+/// The fraction a pilot-operated check valve is open for outflow at spool
+/// opening `a` beyond the overlap: 3σ² − 2σ³ of σ = clamp(a/a_pilot, 0, 1)
+/// (0 closed, 1 fully open from a_pilot on, C¹ at both ends).
+pub fn pilot_opening(a: f64, a_pilot: f64) -> f64 {
+    let x = (a / a_pilot).clamp(0.0, 1.0);
+    x * x * (3.0 - 2.0 * x)
 }
 
 #[cfg(test)]
@@ -140,6 +172,36 @@ mod tests {
         assert_eq!(v.openings(0.3), (0.25, 0.0));
         assert_eq!(v.openings(-2.0), (0.0, 0.95));
         assert_eq!(v.flows(1.5, 5e6, 5e6), v.flows(1.0, 5e6, 5e6));
+    }
+
+    #[test]
+    fn load_holding_valves_seal_outflow_until_piloted_open() {
+        let open = valve(0.05);
+        let held = valve(0.05).with_load_holding(Some(0.01));
+        // Closed spool, load pressure high in chamber 1 and low in 2: both
+        // leakages would flow out of the chambers; the check valves seal them.
+        let (p1, p2) = (16e6, 8e6);
+        let q = open.flows(0.0, p1, p2);
+        assert!(q.q1 < 0.0 && q.q2 < 0.0, "{q:?}");
+        let h = held.flows(0.0, p1, p2);
+        assert_eq!(h.q1, 0.0);
+        assert_eq!(h.q2, q.q2); // into chamber 2: passes
+        let q = open.flows(0.0, 8e6, 16e6);
+        let h = held.flows(0.0, 8e6, 16e6);
+        assert_eq!((h.q1, h.q2), (q.q1, 0.0));
+        // Opened beyond the pilot opening the valve is the open one.
+        for xv in [-0.5, -0.07, 0.5] {
+            assert_eq!(held.flows(xv, p1, p2), open.flows(xv, p1, p2), "{xv}");
+        }
+        // Partly piloted: a fraction of the outflow.
+        let x = -(0.05 + 0.005);
+        let (q, h) = (open.flows(x, p1, p2), held.flows(x, p1, p2));
+        assert!(
+            (h.q1 - 0.5 * q.q1).abs() < 1e-12 * q.q1.abs(),
+            "{h:?} {q:?}"
+        );
+        assert_eq!(pilot_opening(0.0, 0.01), 0.0);
+        assert_eq!(pilot_opening(0.02, 0.01), 1.0);
     }
 
     #[test]
