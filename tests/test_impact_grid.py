@@ -30,22 +30,14 @@ import numpy as np
 import pytest
 
 from crane import master
+from crane.impact_grid import CASES, H, HOLD_SPEED, M2, figures, table
+from crane.impact_grid import lower_onto as run_case
 
-H = 1e-3
-M2 = 6e4  # the plant's default load
-X0, X_OBSTACLE = 0.4, 0.3  # the plant's start xp0 and default x_obstacle
 LATENCY = 0.030  # s
 F_MIN_BOUND = 5e3  # N
-HOLD_SPEED, HOLD_AFTER = 1e-3, 0.3  # m/s, s
-FORCE_ERROR, FORCE_AFTER = 0.15, 0.5  # relative, s
+FORCE_ERROR = 0.15  # relative, from 0.5 s after detection; the hold: below HOLD_SPEED from 0.3 s
 NOISE = {"sigma_xp": 1e-4, "sigma_pLe": 5e4, "sigma_aL": 0.05}
 
-CORNERS = [(k, z, v) for k in (3e6, 1e9) for z in (0.05, 0.5) for v in (0.02, 0.15)]
-INSIDE = [(1e7, 0.3, 0.10), (3e7, 0.2, 0.08), (3e7, 0.05, 0.15), (1e8, 0.1, 0.05)]
-CASES = CORNERS + INSIDE
-
-RECORD = ["plant.vp", "plant.vL", "plant.f_contact", "controller.impact", "controller.impact_cause",
-          "controller.f_impact_hat", "controller.f_impact_min"]
 
 _runs = {}
 
@@ -53,42 +45,8 @@ _runs = {}
 def lower_onto(k, zeta, v):
     """The run of one case (cached: the latency, hold and force tests share it)."""
     if (k, zeta, v) not in _runs:
-        plant = {"model": 2, "obstacle": True, "x_obstacle": X_OBSTACLE, "k_obstacle": k,
-                 "d_obstacle": 2 * zeta * np.sqrt(k * M2), "load_holding": True}
-        controller = {"u_db": 0.05, "t_adapt": 0.0, "u_max": 1.0}
-        t_contact = 1.0 + (X0 - 0.01 - X_OBSTACLE) / v
-        s = master.closed_loop(plant, controller, xr=lambda t: X0 if t < 1.0 else max(0.1, X0 - v * (t - 1.0)))
-        s.record = RECORD
-        _runs[(k, zeta, v)] = master.run_fmpy(s, t_contact + 3.0, H)
+        _runs[(k, zeta, v)] = run_case(k, zeta, v)
     return _runs[(k, zeta, v)]
-
-
-def figures(r):
-    """Latencies, hold and force figures of one run."""
-    t, fc = r["time"], r["plant.f_contact"]
-    k0 = np.argmax(fc > 0)
-    kd = np.argmax(r["controller.impact"] > 0)
-    f_min = r["controller.f_impact_min"][k0]
-    km = np.argmax(fc > f_min)
-    vp = np.abs(r["plant.vp"])
-    late = t >= t[kd] + FORCE_AFTER
-    err = np.abs(r["controller.f_impact_hat"][late] - fc[late]) / np.maximum(fc[late], 1.0)
-    moving = np.nonzero(vp[kd:] >= HOLD_SPEED)[0]
-    return {
-        "detected": bool(r["controller.impact"].any()),
-        "cause": int(r["controller.impact_cause"][kd + 1]),
-        "v_contact": -r["plant.vL"][k0],
-        "f_min": f_min,
-        "at_once": t[km] - t[k0] <= H,
-        "from_contact": t[kd] - t[k0],
-        "from_f_min": t[kd] - t[km],
-        "k_contact": k0,
-        "k_detect": kd,
-        "v_hold": vp[t >= t[kd] + HOLD_AFTER].max(),
-        "t_hold": (moving[-1] + 1) * H if len(moving) else 0.0,
-        "force_error": err.max(),
-        "f_contact_late": fc[late].min(),
-    }
 
 
 # Measured with the closed valve and the load-holding valves: the lumped
@@ -132,20 +90,10 @@ def test_force_estimate_within_15_percent(case):
 
 
 def test_print_the_latency_table():
-    rows = []
-    for c in CASES:
-        f = figures(lower_onto(*c))
-        from_f_min = "at once" if f["at_once"] else f"{1e3 * f['from_f_min']:.0f}"
-        rows.append(f"| {c[0]:.0e} | {c[1]} | {1e3 * c[2]:.0f} ({1e3 * f['v_contact']:.0f}) | "
-                    f"{['-', 'aL', 'force'][f['cause']]} | {1e3 * f['from_contact']:.0f} | {from_f_min} | "
-                    f"{1e3 * f['v_hold']:.2f} | {f['t_hold']:.2f} | {100 * f['force_error']:.1f} |")
-    f_min = figures(lower_onto(*CASES[0]))["f_min"]
+    f_min, lines = table(CASES, lower_onto)
     print(f"\nF_min = {f_min:.0f} N (controller's default sensor noise)")
-    print("| k (N/m) | zeta | v (mm/s) set (at contact) | criterion | latency from contact (ms) | "
-          "from F_min (ms) | max |vp| from +0.3 s (mm/s) | |vp| < 1 mm/s from (s) | force error from +0.5 s (%) |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    print("\n".join(rows))
-    assert len(rows) >= 12
+    print("\n".join(lines))
+    assert len(lines) - 2 >= 12
 
 
 def test_floor_is_lower_without_noise():

@@ -2,11 +2,16 @@
 
 1. Impact stop (report §7): the nonlinear plant lowers its load (adaptive
    controller, xr 0.4 -> 0.25 m at t = 1 s) onto a stiff obstacle at
-   xL = 0.33 m; the controller detects the impact from the high-passed aL,
-   closes the valve, latches `impact` and estimates the contact force.
-   The same descent onto the plant's default soft obstacle, with the
-   acceleration criterion alone and with the contact-force criterion.
-2. Deformation compensation (report §6): the linear plant carries a static
+   xL = 0.33 m; the controller detects the impact, closes the valve,
+   latches `impact` and estimates the contact force. The same descent onto
+   the plant's default soft obstacle, with the acceleration criterion alone
+   and with the controller's defaults (the contact-force criterion too).
+2. Figures 20-22 of the report's experiment, on a timber-like obstacle
+   (k = 3e7 N/m, damping ratio 0.2) with the load-holding valves, lowered
+   at 50 mm/s: positions, the §7 signals (aL and its high-pass), the force
+   estimate against its threshold; and the latency table of the contact
+   grid (python/crane/impact_grid.py, the cases of tests/test_impact_grid.py).
+3. Deformation compensation (report §6): the linear plant carries a static
    load force f = 50 kN (the arm deflects 1 mm); the load position error
    with the compensation off and on, PID type and LQG.
 
@@ -16,19 +21,23 @@ from pathlib import Path
 
 import numpy as np
 
-from crane import master
+from crane import impact_grid, master
 
 H = 1e-3
 OBSTACLE = {"model": 2, "obstacle": True, "x_obstacle": 0.33, "k_obstacle": 1e8, "d_obstacle": 2e6}
 SOFT = {"model": 2, "obstacle": True, "x_obstacle": 0.33}  # the plant's default: F0 / 1 cm
-FORCE_THRESHOLD = 1e3  # N, impact_force_threshold of the soft-obstacle run
+AL_ONLY = {"impact_force_threshold": 0.0}  # the §7 acceleration criterion alone
+TIMBER = (3e7, 0.2, 0.05)  # k (N/m), contact damping ratio, approach speed (m/s)
+TIMBER_RECORD = ["controller.xr", "plant.xp", "plant.xL", "plant.vp", "plant.pLe", "plant.aL", "controller.aL_hp",
+                 "controller.u", "controller.impact", "plant.f_contact", "controller.f_impact_hat",
+                 "controller.f_impact_threshold", "controller.f_impact_min", "plant.vL", "controller.impact_cause"]
 
 
 def impact_stop(plant=OBSTACLE, **controller):
     cs = {"u_db": 0.05, "t_adapt": 0.0, **controller}
     s = master.closed_loop(plant, cs, xr=lambda t: 0.4 if t < 1 else 0.25)
     s.record = ["controller.xr", "plant.xp", "plant.xL", "plant.vp", "controller.u", "controller.aL_hp",
-                "controller.impact", "plant.f_contact", "controller.f_impact_hat"]
+                "controller.impact", "plant.f_contact", "controller.f_impact_hat", "controller.impact_cause"]
     return master.run_fmpy(s, 4.0, H)
 
 
@@ -38,6 +47,73 @@ def deformation(mode, on):
     s.inputs["plant.f"] = lambda t: 5e4
     s.record = ["controller.xr", "plant.xp", "plant.xL", "controller.deformation_hat", "controller.f_hat"]
     return master.run_fmpy(s, 15.0, H)
+
+
+def timber_figures(out, plt):
+    """Figures 20-22 on the timber-like obstacle, and the grid's latency table."""
+    r = impact_grid.lower_onto(*TIMBER, after=2.0, record=TIMBER_RECORD)
+    master.write_csv(r, out / "impact_timber.csv")
+    f = impact_grid.figures(r)
+    t = r["time"]
+    k0, kd = f["k_contact"], f["k_detect"]
+    win = (t >= t[k0] - 0.5) & (t <= t[k0] + 1.5)
+    tc = t[k0]
+    marks = lambda a: [a.axvline(tc, color="k", ls=":", lw=0.8), a.axvline(t[kd], color="r", ls="--", lw=0.8)]
+    fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    ax[0].plot(t[win], r["controller.xr"][win], "--", t[win], r["plant.xp"][win], t[win], r["plant.xL"][win])
+    ax[0].axhline(impact_grid.X_OBSTACLE, color="0.5", lw=0.8)
+    ax[0].set_ylabel("m")
+    ax[0].legend(["xr", "xp", "xL", "obstacle surface"])
+    ax[1].plot(t[win], 1e3 * r["plant.vp"][win], t[win], r["controller.u"][win] * 100)
+    ax[1].legend(["vp (mm/s)", "u (%)"])
+    for a in ax:
+        marks(a)
+    ax[0].set_title(f"Fig. 20: lowered onto timber (k = {TIMBER[0]:.0e} N/m) at {1e3 * TIMBER[2]:.0f} mm/s; "
+                    "contact (dotted), detection (dashed)", fontsize=9)
+    ax[-1].set_xlabel("t (s)")
+    fig.tight_layout()
+    fig.savefig(out / "fig20_impact_position.png", dpi=110)
+    plt.close(fig)
+    fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    ax[0].plot(t[win], r["plant.aL"][win])
+    ax[0].set_ylabel("aL (m/s2)")
+    ax[1].plot(t[win], r["controller.aL_hp"][win])
+    ax[1].axhline(2.0, ls=":", color="r")
+    ax[1].axhline(-2.0, ls=":", color="r")
+    ax[1].set_ylabel("aL high-passed at 60 rad/s")
+    for a in ax:
+        marks(a)
+    ax[0].set_title("Fig. 21: the §7 signals, load acceleration and its high-pass (threshold dotted)", fontsize=9)
+    ax[-1].set_xlabel("t (s)")
+    fig.tight_layout()
+    fig.savefig(out / "fig21_impact_acceleration.png", dpi=110)
+    plt.close(fig)
+    fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    ax[0].plot(t[win], r["plant.f_contact"][win] / 1e3, t[win], np.abs(r["controller.f_impact_hat"][win]) / 1e3,
+               t[win], r["controller.f_impact_threshold"][win] / 1e3, ":", t[win],
+               r["controller.f_impact_min"][win] / 1e3, "--")
+    ax[0].set_ylabel("kN")
+    ax[0].legend(["f_contact (plant)", "|f_impact_hat|", "threshold", "F_min"])
+    ax[1].plot(t[win], r["plant.pLe"][win] / 1e6, t[win], r["controller.impact"][win])
+    ax[1].legend(["pLe (MPa)", "impact"])
+    for a in ax:
+        marks(a)
+    ax[0].set_title("Fig. 22: contact force, its estimate from (1)+(2) and the force criterion", fontsize=9)
+    ax[-1].set_xlabel("t (s)")
+    fig.tight_layout()
+    fig.savefig(out / "fig22_impact_force.png", dpi=110)
+    plt.close(fig)
+    when = "F_min passed at once" if f["at_once"] else f"{1e3 * f['from_f_min']:.0f} ms after F_min"
+    lines = [f"Timber-like obstacle (k = {TIMBER[0]:.0e} N/m, zeta {TIMBER[1]}, {1e3 * f['v_contact']:.0f} mm/s): "
+             f"detected by the {['-', 'aL', 'force'][f['cause']]} criterion {1e3 * f['from_contact']:.0f} ms after "
+             f"contact ({when}); "
+             f"max |vp| from +0.3 s {1e3 * f['v_hold']:.2f} mm/s, below 1 mm/s from +{f['t_hold']:.2f} s; "
+             f"force error from +0.5 s {impact_grid.force_error(f)} %"]
+    f_min, table = impact_grid.table(impact_grid.CASES)
+    lines.append(f"Impact latency table (load-holding valves, closed valve; F_min = {f_min:.0f} N with the "
+                 "controller's default sensor noise):")
+    lines += table
+    return lines
 
 
 def run(out_dir) -> str:
@@ -55,16 +131,17 @@ def run(out_dir) -> str:
     k0, kd = np.argmax(r["plant.f_contact"] > 0), np.argmax(r["controller.impact"] > 0)
     late = t >= t[kd] + 1.0
     lines.append(f"Impact stop: contact at t = {t[k0]:.3f} s, detected {1e3 * (t[kd] - t[k0]):.0f} ms later "
-                 f"(|aL_hp| {abs(r['controller.aL_hp']).max():.2f} m/s2 > 2.0), valve closed; "
+                 f"({['-', 'aL_hp', 'force'][int(r['controller.impact_cause'][-1])]} criterion; max |aL_hp| "
+                 f"{abs(r['controller.aL_hp']).max():.2f} m/s2, threshold 2.0), valve closed; "
                  f"max |vp| from +0.3 s {1e3 * abs(r['plant.vp'][t >= t[kd] + 0.3]).max():.2f} mm/s; "
                  f"contact force at +1 s {r['plant.f_contact'][late][0]:.0f} N, estimate "
                  f"{r['controller.f_impact_hat'][late][0]:.0f} N")
-    for extra in ({}, {"impact_force_threshold": FORCE_THRESHOLD}):
+    for extra in (AL_ONLY, {}):
         q = impact_stop(SOFT, **extra)
         k0 = np.argmax(q["plant.f_contact"] > 0)
         found = q["controller.impact"].any()
         kd = np.argmax(q["controller.impact"] > 0)
-        how = f"contact force > {FORCE_THRESHOLD / 1e3:.0f} kN" if extra else "aL_hp alone"
+        how = "controller's defaults (force criterion)" if not extra else "aL_hp alone"
         lines.append(f"Soft default obstacle, {how}: " + (
             f"detected {1e3 * (q['time'][kd] - q['time'][k0]):.0f} ms after contact" if found else
             f"not detected (max |aL_hp| after contact {abs(q['controller.aL_hp'][k0:]).max():.2f} m/s2 < 2.0)"))
@@ -84,6 +161,7 @@ def run(out_dir) -> str:
     fig.tight_layout()
     fig.savefig(out / "impact_stop.png", dpi=110)
     plt.close(fig)
+    lines += timber_figures(out, plt)
 
     fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     for a, (mode, name) in zip(ax, [(2, "PID type"), (4, "LQG")]):

@@ -1,0 +1,105 @@
+"""Impact detection across contacts (docs/model.md §9): the nonlinear plant
+with its load-holding valves lowers the load from rest at 0.4 m (the
+controller at its defaults, u_max = 1 so the valve reaches 150 mm/s, the
+reference a ramp at the approach speed from t = 1 s) onto an obstacle at
+x_obstacle = 0.3 m of stiffness k and contact damping ratio zeta
+(d = 2 zeta sqrt(k M2)); the latency, hold and force figures of a run.
+Used by tests/test_impact_grid.py and the demo (python/crane/demo_impact.py).
+
+    lower_onto(k, zeta, v, after=3.0, record=RECORD) -> run
+    figures(run) -> dict
+    table(cases) -> (F_min, markdown lines)
+"""
+import numpy as np
+
+from crane import master
+
+H = 1e-3
+M2 = 6e4  # the plant's default load
+X0, X_OBSTACLE = 0.4, 0.3  # the plant's start xp0 and default x_obstacle
+HOLD_SPEED, HOLD_AFTER = 1e-3, 0.3  # m/s, s
+FORCE_AFTER = 0.5  # s
+
+# Both ends of each range (stiffness, damping ratio, approach speed) and four
+# points inside: 12 cases.
+CORNERS = [(k, z, v) for k in (3e6, 1e9) for z in (0.05, 0.5) for v in (0.02, 0.15)]
+INSIDE = [(1e7, 0.3, 0.10), (3e7, 0.2, 0.08), (3e7, 0.05, 0.15), (1e8, 0.1, 0.05)]
+CASES = CORNERS + INSIDE
+
+RECORD = ["plant.vp", "plant.vL", "plant.f_contact", "controller.impact", "controller.impact_cause",
+          "controller.f_impact_hat", "controller.f_impact_min"]
+
+
+def obstacle(k, zeta):
+    return {"model": 2, "obstacle": True, "x_obstacle": X_OBSTACLE, "k_obstacle": k,
+            "d_obstacle": 2 * zeta * np.sqrt(k * M2), "load_holding": True}
+
+
+def lower_onto(k, zeta, v, after=3.0, record=RECORD):
+    """The run: from rest, a ramp at v from t = 1 s, until `after` s past
+    the nominal contact."""
+    t_contact = 1.0 + (X0 - 0.01 - X_OBSTACLE) / v
+    s = master.closed_loop(obstacle(k, zeta), {"u_db": 0.05, "t_adapt": 0.0, "u_max": 1.0},
+                           xr=lambda t: X0 if t < 1.0 else max(0.1, X0 - v * (t - 1.0)))
+    s.record = list(record)
+    return master.run_fmpy(s, t_contact + after, H)
+
+
+def figures(r):
+    """Latencies from the first contact and from the F_min crossing, the
+    hold (max |vp| from HOLD_AFTER after detection, and from when on |vp|
+    stays below HOLD_SPEED) and the force estimate's largest relative error
+    from FORCE_AFTER after detection."""
+    t, fc = r["time"], r["plant.f_contact"]
+    k0 = np.argmax(fc > 0)
+    kd = np.argmax(r["controller.impact"] > 0)
+    f_min = r["controller.f_impact_min"][k0]
+    km = np.argmax(fc > f_min)
+    vp = np.abs(r["plant.vp"])
+    late = t >= t[kd] + FORCE_AFTER
+    err = np.abs(r["controller.f_impact_hat"][late] - fc[late]) / np.maximum(fc[late], 1.0)
+    moving = np.nonzero(vp[kd:] >= HOLD_SPEED)[0]
+    return {
+        "detected": bool(r["controller.impact"].any()),
+        "cause": int(r["controller.impact_cause"][min(kd + 1, len(t) - 1)]),
+        "v_contact": -r["plant.vL"][k0],
+        "f_min": f_min,
+        "at_once": t[km] - t[k0] <= H,
+        "from_contact": t[kd] - t[k0],
+        "from_f_min": t[kd] - t[km],
+        "k_contact": k0,
+        "k_detect": kd,
+        "v_hold": vp[t >= t[kd] + HOLD_AFTER].max(),
+        "t_hold": (moving[-1] + 1) * H if len(moving) else 0.0,
+        "force_error": err.max(),
+        "lifts_off": bool(fc[late].min() <= 0.0),
+    }
+
+
+HEADER = ["| k (N/m) | zeta | v (mm/s) set (at contact) | criterion | latency from contact (ms) | "
+          "from F_min (ms) | max abs(vp) from +0.3 s (mm/s) | abs(vp) < 1 mm/s from (s) | "
+          "force error from +0.5 s (%) |",
+          "|---|---|---|---|---|---|---|---|---|"]
+
+
+def row(case, f):
+    k, zeta, v = case
+    from_f_min = "at once" if f["at_once"] else f"{1e3 * f['from_f_min']:.0f}"
+    return (f"| {k:.0e} | {zeta} | {1e3 * v:.0f} ({1e3 * f['v_contact']:.0f}) | "
+            f"{['-', 'aL', 'force'][f['cause']]} | {1e3 * f['from_contact']:.0f} | {from_f_min} | "
+            f"{1e3 * f['v_hold']:.2f} | {f['t_hold']:.2f} | {force_error(f)} |")
+
+
+def force_error(f):
+    """The force error as the table gives it: in %, or that the load bounces."""
+    return "bounces (f_contact 0)" if f["lifts_off"] else f"{100 * f['force_error']:.1f}"
+
+
+def table(cases, run=lower_onto):
+    """F_min and the table's lines (markdown) for the cases."""
+    lines, f_min = list(HEADER), None
+    for c in cases:
+        f = figures(run(*c))
+        f_min = f["f_min"]
+        lines.append(row(c, f))
+    return f_min, lines
