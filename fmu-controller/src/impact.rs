@@ -468,6 +468,54 @@ mod tests {
     }
 
     #[test]
+    fn noise_gain_is_the_filters_equivalent_bandwidth() {
+        // (s/ω + 1)^-3 passes white noise of unit variance per sample with
+        // the variance h ω ∫ dx/(1 + x²)³ / π = 3 h ω / 16 (ω h ≪ 1).
+        let s = ImpactSettings {
+            w_force: 150.0,
+            ..settings()
+        };
+        let g = s.noise_gains(1e-3);
+        let expect = 3.0 * 1e-3 * 150.0 / 16.0;
+        assert!((g[0] / expect - 1.0).abs() < 0.03, "{g:?} {expect}");
+    }
+
+    #[test]
+    fn a_load_heavier_within_the_uncertainty_is_no_contact_a_force_is() {
+        // The plant's load is 50 % heavier than the controller's M2: during
+        // a move the cylinder force carries 1.5 M2 aL. Then, at rest, a
+        // contact takes 3 kN.
+        let s = ImpactSettings {
+            force_threshold: 500.0,
+            w_force: 150.0,
+            ..settings()
+        };
+        let (h, p0) = (1e-3, 4e6);
+        let mut d = ImpactDetector::default();
+        let mut x = 0.4;
+        let mut v = 0.0;
+        for k in 0..6000 {
+            let t = k as f64 * h;
+            let a = if (1.0..1.5).contains(&t) {
+                0.3
+            } else if (2.0..2.5).contains(&t) {
+                -0.3
+            } else {
+                0.0
+            };
+            v += a * h;
+            x += v * h;
+            let ple = p0 + (1.5 * DEFAULT.m2 * a + DEFAULT.bp * v) / DEFAULT.a1;
+            assert!(!d.step(&s, &DEFAULT, x, ple, a, false, h), "t = {t}");
+        }
+        let mut found = false;
+        for _ in 0..100 {
+            found |= d.step(&s, &DEFAULT, x, p0 - 3e3 / DEFAULT.a1, 0.0, false, h);
+        }
+        assert!(found && d.cause == Cause::Force);
+    }
+
+    #[test]
     fn save_load_round_trip() {
         let s = settings();
         let mut d = ImpactDetector::default();
