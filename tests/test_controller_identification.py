@@ -25,8 +25,10 @@ def test_identification_finds_the_plant(m2):
     p = lm.Parameters(M2=m2)
     w0_true = lm.resonance(p)[0]  # eigenvalue pair of A
     kx_true = lm.velocity_gain(p)
+    # The controller's copy of the plant's M2 (what the impact detector's
+    # force estimate uses; it tolerates +-55 %) is told the load.
     r = master.run_fmpy(
-        master.closed_loop({"M2": m2}, dict(OFF_START, mode=1), xr=exciting_reference(1)), 20.0, H
+        master.closed_loop({"M2": m2}, dict(OFF_START, mode=1, M2=m2), xr=exciting_reference(1)), 20.0, H
     )
     w0, kx = r["controller.w0_hat"][-1], r["controller.Kx_hat"][-1]
     ew, ek = w0 / w0_true - 1, kx / kx_true - 1
