@@ -86,7 +86,9 @@ def _with_force_pulse(plant, controller, t_pulse=45.0):
     """The standard run plus a 0.05 s force pulse of 50 kN on the load at
     t_pulse (after the last reference step has settled): it rings the
     resonance directly, so its decay shows the damping the loop gives it."""
-    system = master.closed_loop(plant, controller, record="all")
+    # A force on the load is a contact to the impact detector's force
+    # criterion (docs/model.md §9); here it is the test's excitation.
+    system = master.closed_loop(plant, dict(controller, impact_force_threshold=0.0), record="all")
     system.inputs["plant.f"] = lambda t: 5e4 if t_pulse <= t < t_pulse + 0.05 else 0.0
     return master.run_fmpy(system, 50.0, H)
 
@@ -263,7 +265,10 @@ def test_load_change_is_followed(z0e):
     (24) absorbs the valve's lag and ω0_hat settled ~6 % high at z0e = 0.5;
     with it -1.3 % (z0e 0.5), -0.4 % (0.3)."""
     levels = tuple(0.4 + 0.05 * ((-1) ** i) for i in range(40))
-    r = run({}, {"z0e": z0e}, stop=40.0, xr=master.reference_steps(levels, period=1.0),
+    # The load doubles unknown to the controller: beyond the +-55 % of M2
+    # that the impact detector's force criterion allows (docs/model.md §9),
+    # so that criterion is off here.
+    r = run({}, {"z0e": z0e, "impact_force_threshold": 0.0}, stop=40.0, xr=master.reference_steps(levels, period=1.0),
             events=[(20.0, "plant.M2", 1.2e5)])
     new = lm.resonance(lm.Parameters(M2=1.2e5))[0]
     old = lm.resonance()[0]
