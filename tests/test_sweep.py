@@ -37,12 +37,15 @@ def test_a_row_agrees_with_the_master():
     crane.master (fmpy, Jacobi) and evaluated by crane.closed_loop_metrics:
     the runs are bit-identical (tests/test_closed_loop_artifacts.py), the
     sweep samples at 10 ms, so the settling time may round up by one sample."""
-    point = {"plant.M2": 1.2e5, "plant.K": 3e7}
-    row = sweep.run_point(point, sweep.CLOSED_LOOP_FMU.read_bytes(), SECONDS)
+    point = {"M2": 1.2e5, "plant.K": 3e7}  # M2 for both, K for the plant alone
+    starts = sweep.start_values(point, sweep.closed_loop_variables())
+    assert starts == {"plant.M2": 1.2e5, "controller.M2": 1.2e5, "plant.K": 3e7}
+    row = sweep.run_point(point, starts, sweep.CLOSED_LOOP_FMU.read_bytes(), SECONDS)
     assert row["error"] == ""
     plant = dict(scenario.PLANT, M2=1.2e5, K=3e7)
+    controller = dict(scenario.CONTROLLER, M2=1.2e5)
     r = master.run_fmpy(master.System(
-        fmus={"plant": (PLANT_FMU, plant), "controller": (CONTROLLER_FMU, scenario.CONTROLLER)},
+        fmus={"plant": (PLANT_FMU, plant), "controller": (CONTROLLER_FMU, controller)},
         inputs={"controller.xr": master.reference_steps()},
         record=["plant.xp", "controller.u", "controller.w0_hat", "controller.xr"]), SECONDS, scenario.STEP)
     ks = list(step_times(r)) + [len(r)]
@@ -52,7 +55,7 @@ def test_a_row_agrees_with_the_master():
     assert row["overshoot"] == pytest.approx(max(m["overshoot"] for m in steps), rel=1e-6, abs=1e-6)
     assert row["final_error"] == pytest.approx(steps[-1]["final_error"], rel=1e-9, abs=1e-12)
     assert row["max_u"] == pytest.approx(np.abs(r["controller.u"][::10]).max(), rel=1e-12)
-    truth = sweep.true_values(point, r["plant.xp"][-1])
+    truth = sweep.true_values(starts, r["plant.xp"][-1])
     assert row["w0_hat_error"] == pytest.approx(r["controller.w0_hat"][-1] / truth["w0"] - 1, abs=1e-9)
 
 
@@ -63,15 +66,18 @@ def test_grid_rows_heat_maps_and_failures(tmp_path):
     assert run.returncode == 0, run.stderr
     rows = _rows(tmp_path)
     assert len(rows) == 4
-    assert {(r["plant.M2"], r["controller.mode"]) for r in rows} == {
+    assert {(r["M2"], r["mode"]) for r in rows} == {
         (m, c) for m in ("30000.0", "120000.0") for c in ("adaptive", "lqg")}
     assert all(r["error"] == "" for r in rows), [r["error"] for r in rows]
     assert all(float(r["max_u"]) > 0 for r in rows)
+    # The controller is told M2 (a name both FMUs have sets both): no load
+    # is taken for a contact.
+    assert all(r["impact"] == "False" for r in rows), [r["t_impact"] for r in rows]
     for metric in sweep.METRICS:
         assert (tmp_path / f"{metric}.png").stat().st_size > 1000, metric
     assert "points per minute" in run.stderr
 
-    bad = _sweep(tmp_path / "bad", "--workers", "1", "--param", "M2=-1,6e4")
+    bad = _sweep(tmp_path / "bad", "--workers", "1", "--param", "plant.M2=-1,6e4")
     assert bad.returncode == 0, bad.stderr
     rows = _rows(tmp_path / "bad")
     assert len(rows) == 2

@@ -8,11 +8,14 @@ simulate_fmu, the fastest path: ~0.3 s per 60 s run).
                   --param NAME=V1,V2,... [--param ...]
 
 NAME is a parameter of the plant or the controller, as in their FMUs (M2,
-K, seed, sigma_pLe, mode, ...); a name both have (the plant's physical
-parameters, which the controller also holds for its LQG design and force
-estimate) means the plant's: the controller is not told, as a controller
-on a real crane is not. Prefix `plant.` or `controller.` to choose.
-Enumerations take their names (mode=adaptive,lqg).
+K, seed, sigma_pLe, mode, ...). A name both have (the plant's physical
+parameters, which the controller also holds for its LQG design and its
+contact-force estimate) sets both: the controller is told, as a crane's
+operator enters the load; the adaptive controller still identifies its
+model from the measurements. Prefix `plant.` or `controller.` to set one
+alone (e.g. `plant.M2`: a load the controller does not know; beyond
+±55 % of the controller's M2 its force criterion takes that for a
+contact). Enumerations take their names (mode=adaptive,lqg).
 
 Without --scheduler a dask.distributed LocalCluster with one worker per core
 runs the points; with --scheduler tcp://host:port they go to that cluster,
@@ -54,16 +57,23 @@ TITLES = {
 }
 
 
+def targets(name: str, variables: dict) -> list[str]:
+    """The closed-loop FMU's parameters a swept name sets: `plant.M2` itself;
+    a bare name, each of plant.<name> and controller.<name> that exists."""
+    candidates = [name] if "." in name else [f"plant.{name}", f"controller.{name}"]
+    found = [c for c in candidates if c in variables and variables[c].causality == "parameter"]
+    if not found:
+        raise ValueError(f"--param {name}: no such parameter of the plant or the controller")
+    return found
+
+
 def parse_param(text: str, variables: dict) -> tuple[str, list]:
-    """'M2=3e4,1.2e5' -> ('plant.M2', [30000.0, 120000.0]); names resolved
-    against the closed-loop FMU's parameters, enumeration items by name."""
+    """'M2=3e4,1.2e5' -> ('M2', [30000.0, 120000.0]); the name checked against
+    the closed-loop FMU's parameters (`targets`), enumeration items by name."""
     if "=" not in text:
         raise ValueError(f"--param {text}: expected NAME=V1,V2,...")
     name, values = text.split("=", 1)
-    candidates = [name] if "." in name else [f"plant.{name}", f"controller.{name}"]
-    full = next((c for c in candidates if c in variables), None)
-    if full is None or variables[full].causality != "parameter":
-        raise ValueError(f"--param {name}: no such parameter of the plant or the controller")
+    full = targets(name, variables)[0]
     items = enumeration_items(full)
     out = []
     for v in values.split(","):
@@ -80,7 +90,7 @@ def parse_param(text: str, variables: dict) -> tuple[str, list]:
             out.append(float(v))
     if not out or values.strip() == "":
         raise ValueError(f"--param {name}: no values")
-    return full, out
+    return name, out
 
 
 def enumeration_items(full_name: str):
@@ -97,13 +107,13 @@ def enumeration_items(full_name: str):
     return [item.name for item in v.declaredType.items]
 
 
-def start_values(point: dict) -> dict:
-    """The closed-loop FMU's start values of a point: enumeration names to indices."""
+def start_values(point: dict, variables: dict) -> dict:
+    """The closed-loop FMU's start values of a point: each swept name to the
+    parameters it sets, enumeration names to indices."""
     out = {}
-    for k, v in point.items():
-        if isinstance(v, str):
-            v = enumeration_items(k).index(v) + 1
-        out[k] = v
+    for name, v in point.items():
+        for full in targets(name, variables):
+            out[full] = enumeration_items(full).index(v) + 1 if isinstance(v, str) else v
     return out
 
 
@@ -131,8 +141,10 @@ def _local_fmu(fmu_bytes: bytes) -> str:
     return _FMU_CACHE[key]
 
 
-def run_point(point: dict, fmu_bytes: bytes, seconds: float) -> dict:
-    """One closed-loop run; never raises: a failure is a row with its message."""
+def run_point(point: dict, starts: dict, fmu_bytes: bytes, seconds: float) -> dict:
+    """One closed-loop run of a point (its row's parameters) with the
+    closed-loop FMU's start values `starts`; never raises: a failure is a
+    row with its message."""
     from fmpy import simulate_fmu
 
     from crane.closed_loop_metrics import step_metrics, step_times
@@ -151,7 +163,7 @@ def run_point(point: dict, fmu_bytes: bytes, seconds: float) -> dict:
         r = simulate_fmu(
             _local_fmu(fmu_bytes), stop_time=seconds, step_size=h, output_interval=h,
             input=closed_loop_inputs(xr, seconds, h),
-            output=["xp", "u", "impact"] + [e for e, _ in ESTIMATES], start_values=start_values(point),
+            output=["xp", "u", "impact"] + [e for e, _ in ESTIMATES], start_values=starts,
             logger=logger,
         )
         res = {"time": r["time"], "controller.xr": np.array([xr(x) for x in r["time"]]), "plant.xp": r["xp"]}
@@ -164,7 +176,7 @@ def run_point(point: dict, fmu_bytes: bytes, seconds: float) -> dict:
         hit = np.nonzero(r["impact"])[0]
         if len(hit):
             row["impact"], row["t_impact"] = True, float(r["time"][hit[0]])
-        truth = true_values(point, float(r["xp"][-1]))
+        truth = true_values(starts, float(r["xp"][-1]))
         for est, key in ESTIMATES:
             row[f"{est}_error"] = float(r[est][-1] / truth[key] - 1.0)
     except Exception as e:  # noqa: BLE001 - a failed point is a result, not an abort
@@ -183,13 +195,13 @@ def _worker() -> str:
         return ""
 
 
-def true_values(point: dict, xp: float) -> dict:
-    """The plant's true values for a point (the linear model's, or the
-    nonlinear plant's linearization at xp)."""
+def true_values(starts: dict, xp: float) -> dict:
+    """The plant's true values for the closed-loop FMU's start values (the
+    linear model's, or the nonlinear plant's linearization at xp)."""
     from crane.demo_closed_loop import true_values as truth
 
     plant = dict(scenario.PLANT)
-    for k, v in point.items():
+    for k, v in starts.items():
         element, name = k.split(".", 1)
         if element == "plant":
             plant[name] = v
@@ -250,6 +262,12 @@ def write_csv(rows: list[dict], path: Path):
         w.writerows(rows)
 
 
+def closed_loop_variables() -> dict:
+    from fmpy import read_model_description
+
+    return {v.name: v for v in read_model_description(str(CLOSED_LOOP_FMU)).modelVariables}
+
+
 def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, workers: int | None = None,
         progress=True) -> list[dict]:
     """Runs the study; returns the rows in grid order."""
@@ -259,6 +277,7 @@ def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, wor
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     points = grid(params)
+    variables = closed_loop_variables()
     fmu_bytes = CLOSED_LOOP_FMU.read_bytes()
     cluster = None
     if scheduler:
@@ -271,7 +290,8 @@ def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, wor
         where = scheduler or f"a LocalCluster of {len(client.scheduler_info()['workers'])} workers"
         print(f"{len(points)} points of {seconds:g} s on {where}", file=sys.stderr)
         fmu = client.scatter(fmu_bytes, broadcast=True)
-        futures = {client.submit(run_point, p, fmu, seconds, pure=False): i for i, p in enumerate(points)}
+        futures = {client.submit(run_point, p, start_values(p, variables), fmu, seconds, pure=False): i
+                   for i, p in enumerate(points)}
         rows = [None] * len(points)
         t0 = time.perf_counter()
         bar = tqdm(total=len(points), unit="point", disable=not progress, file=sys.stderr)
@@ -295,8 +315,6 @@ def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, wor
 
 
 def main(argv=None):
-    from fmpy import read_model_description
-
     ap = argparse.ArgumentParser(prog="scripts/sweep", description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scheduler", help="address of a running Dask scheduler (tcp://host:port)")
@@ -309,7 +327,7 @@ def main(argv=None):
         ap.error(f"{CLOSED_LOOP_FMU} is missing: run scripts/build-fmus")
     if a.seconds <= 0:
         ap.error("--seconds must be positive")
-    variables = {v.name: v for v in read_model_description(str(CLOSED_LOOP_FMU)).modelVariables}
+    variables = closed_loop_variables()
     try:
         params = [parse_param(p, variables) for p in a.param]
     except ValueError as e:
