@@ -52,14 +52,14 @@ def main():
 
     rows.append(("CraneClosedLoop.ssp in Ecos, xr set every step from Python", _timed(ecos, 1)))
     fmu = sweep.CLOSED_LOOP_FMU.read_bytes()
-    sweep.run_point({}, fmu, 1.0)  # unpack once, as a worker does
+    sweep.run_point({}, {}, fmu, 1.0)  # unpack once, as a worker does
     rows.append(("CraneClosedLoop.fmu in simulate_fmu, 10 ms output (one sweep point)",
-                 _timed(lambda: sweep.run_point({}, fmu, T))))
+                 _timed(lambda: sweep.run_point({}, {}, fmu, T))))
     print(f"{'path':72s} wall [s]")
     for name, t in rows:
         print(f"{name:72s} {t:8.2f}")
     n = a.sweep_points
-    params = [("plant.M2", list(np.linspace(3e4, 1.2e5, n)))]
+    params = [("M2", list(np.linspace(3e4, 1.2e5, n)))]
     for workers in (1, 2):
         with tempfile.TemporaryDirectory() as d:
             t0 = time.perf_counter()
