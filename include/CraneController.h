@@ -578,6 +578,17 @@
 
 #define CraneController_vr_Kbar_f_aL 429
 
+/**
+ * Enumeration: the pressure identifier's estimator, 1 report (RLS), 2 iv.
+ */
+#define CraneController_vr_identification 500
+
+/**
+ * `identification` as a number (Integer alias for libcosim): 0 = as the
+ * enumeration says, 1 report, 2 iv.
+ */
+#define CraneController_vr_identification_code 501
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus

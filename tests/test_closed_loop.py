@@ -130,7 +130,9 @@ def test_resonance_decays_faster_after_reference_steps():
             k = ks[1]
             est = [r["controller." + n][k] for n in ("Kx_hat", "w0_hat", "z0_hat", "Kp1_hat")]
     poles = control.poles(_python_control_loop(*est))
-    sigma_pc = max(-p.real for p in poles if p.imag > 0 and w0 / 2 < abs(p) < 2 * w0 and -p.real > 5)
+    # The resonance band's slowest pole (a damped pair, or two real poles
+    # when the estimates overdamp it), not the cancelled plant pair (-1.41).
+    sigma_pc = min(-p.real for p in poles if p.imag >= 0 and w0 / 2 < abs(p) < 2 * w0 and -p.real > 5)
     print(f"free resonance decay after reference steps: P {np.round(rates['P'], 2)} 1/s (eigenvalue "
           f"{sigma_p_true:.2f}), adaptive {np.round(rates['adaptive'], 1)} 1/s (python-control "
           f"{sigma_pc:.1f}); ratio >= {min(rates['adaptive']) / max(rates['P']):.1f}")
@@ -226,7 +228,11 @@ def test_adaptive_estimates_on_the_nonlinear_plant():
     from crane import demo_closed_loop as demo
     from crane import truth
 
-    r = run(demo.NONLINEAR, demo.CONTROLLER, stop=demo.STOP)
+    from crane.scenario import SENSOR_NOISE
+
+    # Noise-free here; with the demo's sensor noise: tests/test_identification_noise.py.
+    plant = {k: v for k, v in demo.NONLINEAR.items() if k not in SENSOR_NOISE}
+    r = run(plant, demo.CONTROLLER, stop=demo.STOP)
     tv = truth.true_values(r["plant.xp"][-1])
     errs = {n: r[f"controller.{n}_hat"][-1] / tv[n] - 1 for n in ("w0", "z0", "Kx", "Kp1")}
     print("final estimates vs crane.truth: " + ", ".join(f"{n} {100 * e:+.1f} %" for n, e in errs.items()))

@@ -31,6 +31,42 @@
 //!   at (2/T) tan(ω0 T/2) (+1.4 % at 20 rad/s, +4.4 % at 35 rad/s with
 //!   T = 0.02 s). The poles of the fit are mapped back with the exact
 //!   s = (2/T) atanh(s_w T/2) (z = e^{sT}).
+//!
+//! Two estimators of the pressure identifier's θ (the Enumeration
+//! `identification`):
+//!
+//! - `report`: the report's RLS (83)–(90). Measurement noise on pLe is in
+//!   the regressors −ṗ_f, −p_f as well as in p̈_f, so least squares is
+//!   biased toward lower stiffness and damping (ω0 −9 … −23 % at a
+//!   0.05 MPa pressure sensor, docs/findings.md).
+//! - `iv` (default): recursive instrumental variables on the same
+//!   state-variable filters, with the same forgetting (85), dead zone (86)
+//!   and Γmax (89). The instruments are the regressors of an auxiliary
+//!   model driven by the command alone, ζ = (−x̂'_f, −x̂_f, u̇_f, u_f) with
+//!   x̂_f'' = −a1 x̂'_f − a2 x̂_f + b1 u̇_f + b2 u_f: the noise-free part of
+//!   φ, correlated with it but not with the sensor noise. The auxiliary
+//!   model's parameters are the report's RLS estimate, run beside the IV
+//!   on the same regressors — the least-squares first stage of the IV4
+//!   procedure (T. Söderström, P. Stoica, *Instrumental Variable Methods
+//!   for System Identification*, Springer 1983) and of SRIVC. An auxiliary
+//!   model fed back from the IV estimate itself was tried: started at the
+//!   default ω0 = 20 rad/s on a plant at 29 rad/s, its lightly damped
+//!   resonance sat on the wrong side of the plant's, the instruments were
+//!   out of phase with the regressors and the estimate diverged (Kp1_hat
+//!   −180 %); biased but never diverging, the least-squares model keeps
+//!   the instruments in phase, and the noise bias it has only costs the
+//!   IV some efficiency, not consistency. This is the IV–state-variable-filter method of Young (1970,
+//!   1981) — the basis of the SRIVC/RIVC estimators, here with the report's
+//!   fixed filters instead of the iteratively adapted prefilter 1/Â —
+//!   in its recursive, symmetric-gain form: P. C. Young, *Recursive
+//!   Estimation and Time-Series Analysis*, 2nd ed., Springer 2011; H.
+//!   Garnier, L. Wang (eds.), *Identification of Continuous-time Models from
+//!   Sampled Data*, Springer 2008, ch. 4 (Young) and ch. 5 (Garnier et al.).
+//!   The auxiliary model is integrated by the trapezoidal rule like the
+//!   filters, so its states obey the same bilinear relations and the
+//!   instruments fit the warped θ exactly. The position identifier's only
+//!   regressor is the command itself, which is its own instrument: it is
+//!   the same in both.
 
 use nalgebra::SVector;
 
@@ -40,6 +76,98 @@ use crate::control_model::ControlModel;
 use crate::rls::{Rls, RlsSettings};
 use crate::state_variable_filter::StateVariableFilter;
 use crate::valve_model::ValveModel;
+
+/// The estimator of the pressure identifier (Enumeration `identification`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// The report's RLS (83)–(90).
+    Report = 1,
+    /// Recursive instrumental variables with an auxiliary model (module notes).
+    Iv = 2,
+}
+
+/// The auxiliary model of the IV estimator: x̂'' = −a1 x̂' − a2 x̂ + w,
+/// w = b1 u̇_f + b2 u_f, driven by the filtered command, trapezoidal rule
+/// at the sampling interval T (the filters' rule), at the θ it is given
+/// (the least-squares estimate).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct AuxiliaryModel {
+    /// (x̂_f, x̂'_f).
+    pub x: [f64; 2],
+    /// The input w of the last sample.
+    w: f64,
+}
+
+impl AuxiliaryModel {
+    /// One sample at interval `t` with θ = (a1, a2, b1, b2) and the command's
+    /// filter states (u_f, u̇_f). θ without a stable pair (a1, a2 ≤ 0) holds
+    /// the model's state: the instruments stay bounded.
+    pub fn update(&mut self, theta: &SVector<f64, 4>, u: f64, du: f64, t: f64) {
+        let (a1, a2, b1, b2) = (theta[0], theta[1], theta[2], theta[3]);
+        let w = b1 * du + b2 * u;
+        if a1 > 0.0 && a2 > 0.0 {
+            // (I − F T/2) x⁺ = (I + F T/2) x + T/2 g (w + w⁺), F = [[0, 1], [−a2, −a1]].
+            let h = 0.5 * t;
+            let [x, v] = self.x;
+            let r0 = x + h * v;
+            let r1 = v + h * (-a2 * x - a1 * v) + h * (self.w + w);
+            let det = 1.0 + h * a1 + h * h * a2;
+            self.x = [
+                ((1.0 + h * a1) * r0 + h * r1) / det,
+                (r1 - h * a2 * r0) / det,
+            ];
+        }
+        self.w = w;
+    }
+
+    fn save(&self) -> [f64; 3] {
+        [self.x[0], self.x[1], self.w]
+    }
+
+    fn load(&mut self, s: &[f64]) {
+        (self.x, self.w) = ([s[0], s[1]], s[2]);
+    }
+}
+
+/// A running scale of the prediction error and Huber's limit on it
+/// (`Method::Iv`): errors beyond `HUBER_C` times the scale enter the update
+/// at that size. An unmeasured force on the load (a pulse, a contact) rings
+/// pLe with nothing in u to explain it; unlimited, its errors carry both
+/// estimates far off (ω0_hat 8.9 rad/s with the report's RLS and 35 rad/s
+/// with the IV after a 50 kN pulse of 50 ms at M2 = 6e4; limited, the IV
+/// stays at 20.1). The report's RLS beside the IV (the auxiliary model)
+/// is left as the report has it.
+/// The robustified criterion of L. Ljung, T. Söderström, *Theory and
+/// Practice of Recursive Identification*, MIT Press 1983, §5.5 (ρ(ε) of
+/// Huber, P. J. Huber, *Robust Statistics*, Wiley 1981).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct ErrorScale {
+    /// The running mean square of the limited error (0: not started).
+    pub s2: f64,
+}
+
+/// Huber's limit, in running RMS of the prediction error.
+const HUBER_C: f64 = 3.0;
+/// Time constant (s) of the running scale: long against the 50 ms of a
+/// force pulse, short against the reference steps' transients, which it
+/// must let in (at 2 s the IV learnt the first step at M2 = 3e4 too slowly
+/// and ended at ω0 −6 … −17 %).
+const HUBER_TAU: f64 = 0.5;
+
+impl ErrorScale {
+    /// The error as it enters the update; the scale follows the limited
+    /// error with the weight `rate` per sample.
+    pub fn limit(&mut self, eps: f64, rate: f64) -> f64 {
+        if self.s2 <= 0.0 {
+            self.s2 = eps * eps;
+            return eps;
+        }
+        let c = HUBER_C * self.s2.sqrt();
+        let e = eps.clamp(-c, c);
+        self.s2 += rate * (e * e - self.s2);
+        e
+    }
+}
 
 /// Filter corners of the two identifiers (rad/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -73,6 +201,13 @@ pub struct Identification {
     u_p: StateVariableFilter<3>,
     ple: StateVariableFilter<3>,
     pub pressure: Rls<4>,
+    /// The pressure identifier's estimator and the IV's auxiliary model.
+    pub method: Method,
+    auxiliary: AuxiliaryModel,
+    /// The report's RLS beside the IV (`Method::Iv`): the auxiliary model's parameters.
+    pub least_squares: Rls<4>,
+    /// The scale of the IV's prediction error.
+    scale: ErrorScale,
     /// The last estimate with a2 > 0 (what the control law uses).
     pub model: ControlModel,
     /// The valve model whose spool position the pressure identifier sees
@@ -99,6 +234,10 @@ impl Identification {
             u_p: StateVariableFilter::new(corners.w_hp, corners.w_lp, t),
             ple: StateVariableFilter::new(corners.w_hp, corners.w_lp, t),
             pressure: Rls::new(&settings, initial.pressure_theta(t)),
+            method: Method::Iv,
+            auxiliary: AuxiliaryModel::default(),
+            least_squares: Rls::new(&settings, initial.pressure_theta(t)),
+            scale: ErrorScale::default(),
             model: initial,
             valve: None,
             overlap: 0.0,
@@ -106,6 +245,12 @@ impl Identification {
             hold: 0.0,
             hold_left: 0.0,
         }
+    }
+
+    /// The pressure identifier's estimator (see the module notes).
+    pub fn with_method(mut self, method: Method) -> Self {
+        self.method = method;
+        self
     }
 
     /// Identify through a model of the valve (see the module notes).
@@ -172,7 +317,34 @@ impl Identification {
         // (24): p̈_f = −a1 ṗ_f − a2 p_f + b1 u̇_f + b2 u_f.
         let phi = SVector::<f64, 4>::new(-p[1], -p[0], up[1], up[0]);
         let before = self.pressure.theta;
-        self.pressure.update(&phi, p[2], frozen);
+        match self.method {
+            Method::Report => {
+                self.pressure.update(&phi, p[2], frozen);
+            }
+            Method::Iv => {
+                let t = self.settings.sampling_interval;
+                self.auxiliary
+                    .update(&self.least_squares.theta, up[0], up[1], t);
+                self.least_squares.update(&phi, p[2], frozen);
+                let [x, dx] = self.auxiliary.x;
+                let zeta = SVector::<f64, 4>::new(-dx, -x, up[1], up[0]);
+                // The IV's prediction error enters limited (`ErrorScale`).
+                let fit = phi.dot(&self.pressure.theta);
+                let rate = if frozen { 0.0 } else { t / HUBER_TAU };
+                let y = fit + self.scale.limit(p[2] - fit, rate);
+                self.pressure.update_iv(&phi, &zeta, y, frozen);
+                // An IV estimate that is no crane — no stable resonance pair,
+                // or Kp1 ≤ 0, which gives no gains (69) — restarts from the
+                // least-squares one: instruments out of phase with the
+                // regressors (an auxiliary model still far from the plant)
+                // can carry the IV away, and the model it left would never
+                // be updated again (`from_pressure_theta` needs a2 > 0).
+                let th = &self.pressure.theta;
+                if !(th[0] > 0.0 && th[1] > 0.0 && th[2] > 0.0) {
+                    self.pressure.theta = self.least_squares.theta;
+                }
+            }
+        }
 
         let kx = self.position.theta[0];
         let t = self.settings.sampling_interval;
@@ -197,22 +369,15 @@ impl Identification {
         ] {
             s.extend(f);
         }
-        s.extend(self.position.theta.iter());
-        s.extend(self.position.p.iter());
-        s.extend([
-            self.position.forgetting_factor,
-            self.position.dead_zone_factor,
-        ]);
-        s.extend(self.pressure.theta.iter());
-        s.extend(self.pressure.p.iter());
-        s.extend([
-            self.pressure.forgetting_factor,
-            self.pressure.dead_zone_factor,
-        ]);
+        s.extend(self.position.save());
+        s.extend(self.pressure.save());
         let m = self.model;
         s.extend([m.kx, m.w0, m.z0, m.kp1, m.kp2]);
         s.extend(self.valve.as_ref().map_or([0.0; 3], ValveModel::save));
         s.extend([self.overlap, self.hold_left]);
+        s.extend(self.auxiliary.save());
+        s.extend(self.least_squares.save());
+        s.push(self.scale.s2);
         s
     }
 
@@ -233,20 +398,8 @@ impl Identification {
         self.xp.load(take(5))?;
         self.u_p.load(take(6))?;
         self.ple.load(take(6))?;
-        self.position.theta.copy_from_slice(take(1));
-        self.position.p.copy_from_slice(take(1));
-        let f = take(2);
-        (
-            self.position.forgetting_factor,
-            self.position.dead_zone_factor,
-        ) = (f[0], f[1]);
-        self.pressure.theta.copy_from_slice(take(4));
-        self.pressure.p.copy_from_slice(take(16));
-        let f = take(2);
-        (
-            self.pressure.forgetting_factor,
-            self.pressure.dead_zone_factor,
-        ) = (f[0], f[1]);
+        self.position.load(take(Rls::<1>::SAVED_LEN));
+        self.pressure.load(take(Rls::<4>::SAVED_LEN));
         let m = take(5);
         self.model = ControlModel {
             kx: m[0],
@@ -261,10 +414,14 @@ impl Identification {
         }
         let h = take(2);
         (self.overlap, self.hold_left) = (h[0], h[1]);
+        self.auxiliary.load(take(3));
+        self.least_squares.load(take(Rls::<4>::SAVED_LEN));
+        self.scale.s2 = take(1)[0];
         Ok(())
     }
 
-    const SAVED_LEN: usize = 5 + 5 + 6 + 6 + 1 + 1 + 2 + 4 + 16 + 2 + 5 + 3 + 2;
+    const SAVED_LEN: usize =
+        5 + 5 + 6 + 6 + Rls::<1>::SAVED_LEN + 2 * Rls::<4>::SAVED_LEN + 5 + 3 + 2 + 3 + 1;
 }
 
 #[cfg(test)]
@@ -274,9 +431,15 @@ mod tests {
     const NOMINAL: ControlModel = ControlModel::NOMINAL;
 
     /// Exact simulation of the low-frequency models (23)(24) by small-step
-    /// trapezoidal integration, sampled at T; the identifiers recover them.
-    #[test]
-    fn identifies_the_low_frequency_models() {
+    /// trapezoidal integration, sampled at T, with white noise of standard
+    /// deviation `sigma` (Pa) on each pressure sample; the model the
+    /// identification ends with.
+    fn identify_simulated(
+        method: Method,
+        amplitude: f64,
+        sigma: f64,
+        seconds: f64,
+    ) -> ControlModel {
         let settings = RlsSettings::REPORT;
         let corners = FilterCorners::REPORT;
         let start = ControlModel {
@@ -286,22 +449,25 @@ mod tests {
             kp1: 3e5,
             kp2: 0.0,
         };
-        let mut id = Identification::new(settings, corners, start);
+        let mut id = Identification::new(settings, corners, start).with_method(method);
         let m = NOMINAL;
         let (mut xp, mut p, mut dp) = (0.4, 0.0, 0.0);
         let dt = 1e-4;
         let mut g = crate::rls::tests::Seeded::new(11);
+        let mut n = crate::rls::tests::Seeded::new(5);
         let mut u = 0.0;
         let mut ud = 0.0;
-        for k in 0..(40.0 / dt) as usize {
+        for k in 0..(seconds / dt) as usize {
             if k % 2000 == 0 {
-                u = 0.3 * g.next();
+                u = amplitude * g.next();
             }
             // u smoothed by a 50 rad/s first-order lag, so u̇ exists.
             let du = 50.0 * (u - ud);
             ud += dt * du;
             if k % 200 == 0 {
-                id.update(ud, xp, p, false);
+                // Uniform in [-1, 1) has variance 1/3.
+                let v = sigma * 3f64.sqrt() * n.next();
+                id.update(ud, xp, p + v, false);
             }
             // (24): p'' = −2ζω p' − ω² p + ω² (Kp1 u' + Kp2 u)
             let ddp =
@@ -310,9 +476,39 @@ mod tests {
             p += dt * dp;
             xp += dt * m.kx * ud;
         }
-        let e = id.model;
-        assert!((e.kx / m.kx - 1.0).abs() < 0.02, "{e:?}");
-        assert!((e.w0 / m.w0 - 1.0).abs() < 0.02, "{e:?}");
-        assert!((e.kp1 / m.kp1 - 1.0).abs() < 0.05, "{e:?}");
+        id.model
+    }
+
+    #[test]
+    fn identifies_the_low_frequency_models() {
+        let m = NOMINAL;
+        for method in [Method::Report, Method::Iv] {
+            let e = identify_simulated(method, 0.3, 0.0, 40.0);
+            assert!((e.kx / m.kx - 1.0).abs() < 0.02, "{method:?} {e:?}");
+            assert!((e.w0 / m.w0 - 1.0).abs() < 0.02, "{method:?} {e:?}");
+            assert!((e.kp1 / m.kp1 - 1.0).abs() < 0.05, "{method:?} {e:?}");
+        }
+    }
+
+    /// White noise on the pressure samples, 0.6 MPa against commands of
+    /// ±0.05 (a signal-to-noise ratio where least squares is ~6 % low; the
+    /// closed loop's with a 0.05 MPa sensor is similar, docs/findings.md):
+    /// least squares is biased toward a lower resonance, the instrumental
+    /// variables are not (noise-free both end at 20.59 rad/s).
+    #[test]
+    fn iv_is_unbiased_under_pressure_noise_where_least_squares_is_not() {
+        let m = NOMINAL;
+        // Averaged over the last 20 s, so the comparison is of the bias,
+        // not of the estimates' variance.
+        let mean = |method| {
+            let n = 8;
+            (0..n)
+                .map(|k| identify_simulated(method, 0.05, 6e5, 40.0 + 2.5 * k as f64).w0)
+                .sum::<f64>()
+                / n as f64
+        };
+        let (ls, iv) = (mean(Method::Report), mean(Method::Iv));
+        assert!(ls / m.w0 - 1.0 < -0.04, "least squares: w0 {ls}");
+        assert!((iv / m.w0 - 1.0).abs() < 0.02, "iv: w0 {iv}");
     }
 }

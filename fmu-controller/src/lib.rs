@@ -222,6 +222,7 @@ impl Model for CraneController {
         })?;
         let (wv, zv) = settings.valve_id;
         let identification = Identification::new(settings.rls, settings.corners, settings.model)
+            .with_method(settings.method)
             .with_valve(valve_model::ValveModel::new(wv, zv))
             .with_large_command_freeze(settings.large_command.0, settings.large_command.1);
         let lqg = match lqg::Design::new(&settings.plant, &settings.weights, settings.lqg_structure)

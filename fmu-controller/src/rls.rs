@@ -71,6 +71,25 @@ impl<const N: usize> Rls<N> {
         self.gamma_max
     }
 
+    /// Numbers of `save`: θ, P, λ_t, a_t.
+    pub const SAVED_LEN: usize = N + N * N + 2;
+
+    /// The dynamic state as plain numbers (for the FMU state): θ, P, λ_t, a_t.
+    pub fn save(&self) -> impl Iterator<Item = f64> + '_ {
+        self.theta
+            .iter()
+            .chain(self.p.iter())
+            .copied()
+            .chain([self.forgetting_factor, self.dead_zone_factor])
+    }
+
+    /// Restores `save`'s numbers (`s` has `SAVED_LEN` of them).
+    pub fn load(&mut self, s: &[f64]) {
+        self.theta.copy_from_slice(&s[..N]);
+        self.p.copy_from_slice(&s[N..N + N * N]);
+        (self.forgetting_factor, self.dead_zone_factor) = (s[N + N * N], s[N + N * N + 1]);
+    }
+
     /// Γ_t = trace P_t.
     pub fn trace(&self) -> f64 {
         self.p.trace()
@@ -84,8 +103,30 @@ impl<const N: usize> Rls<N> {
 
     /// One update with regressor φ_t and output y_t; `frozen` forces a_t = 0
     /// (end strokes, a limited command, an external request). Returns the
-    /// prediction error ε_t = y_t − φ_tᵀ θ_{t−1}.
+    /// prediction error ε_t = y_t − φ_tᵀ θ_{t−1}. This is the report's RLS:
+    /// [`Rls::update_iv`] with the regressor as its own instrument.
     pub fn update(&mut self, phi: &SVector<f64, N>, y: f64, frozen: bool) -> f64 {
+        self.update_iv(phi, phi, y, frozen)
+    }
+
+    /// One update of recursive instrumental variables with instrument ζ_t
+    /// (ζ = φ: the report's RLS (83)–(86)). The prediction error is the
+    /// regression's, ε_t = y_t − φ_tᵀ θ_{t−1}; gain and P are those of (83)(84)
+    /// with ζ_t in place of φ_t — the symmetric-gain form of the recursive IV
+    /// estimator (Young, *Recursive Estimation and Time-Series Analysis*, 2nd
+    /// ed., Springer 2011, §6 and §8, after Young 1970/1976), whose
+    /// stationary point is the IV solution E[ζ_t (y_t − φ_tᵀ θ)] = 0: consistent
+    /// when ζ_t is correlated with φ_t but not with the noise in y_t and φ_t.
+    /// P stays symmetric and positive definite, so the adjustable forgetting
+    /// (85), the dead zone (86) and the bound trace P ≤ Γmax (89) apply as
+    /// they are.
+    pub fn update_iv(
+        &mut self,
+        phi: &SVector<f64, N>,
+        zeta: &SVector<f64, N>,
+        y: f64,
+        frozen: bool,
+    ) -> f64 {
         let gamma = self.trace();
         let ratio = (gamma / self.gamma_max).clamp(0.0, 1.0);
         // (85): drives trace P toward Γmax; λ_t in [λ0, 1].
@@ -97,10 +138,10 @@ impl<const N: usize> Rls<N> {
             1.0 - self.lambda0 * ratio
         };
         let eps = y - phi.dot(&self.theta);
-        let p_phi = self.p * phi;
-        let denom = lambda + phi.dot(&p_phi);
-        // (84): P_t = (P − a Pφφᵀ P/(λ + φᵀPφ))/λ.
-        let mut p = (self.p - p_phi * p_phi.transpose() * (a / denom)) / lambda;
+        let p_zeta = self.p * zeta;
+        let denom = lambda + zeta.dot(&p_zeta);
+        // (84): P_t = (P − a Pζζᵀ P/(λ + ζᵀPζ))/λ.
+        let mut p = (self.p - p_zeta * p_zeta.transpose() * (a / denom)) / lambda;
         p = (p + p.transpose()) * 0.5;
         // In exact arithmetic trace P_t ≤ Γmax whenever trace P_{t−1} ≤ Γmax;
         // guard against rounding.
@@ -109,13 +150,13 @@ impl<const N: usize> Rls<N> {
             p *= self.gamma_max / tr;
         }
         self.p = p;
-        // (83) with the gain K_t = P_{t−1} φ_t/(λ_t + φ_tᵀ P_{t−1} φ_t), which is
-        // P_t φ_t exactly when a_t = 1. Taken literally with the P_t of (84),
+        // (83) with the gain K_t = P_{t−1} ζ_t/(λ_t + ζ_tᵀ P_{t−1} ζ_t), which is
+        // P_t ζ_t exactly when a_t = 1. Taken literally with the P_t of (84),
         // (83) overshoots for a_t < 1 and φᵀPφ ≫ λ (P_t φ ≈ (1 − a) Pφ/λ is not
         // shrunk), and the estimates diverge; with K_t the prediction error
-        // shrinks by the factor 1 − a_t φᵀPφ/(λ + φᵀPφ) ∈ (0, 1].
+        // shrinks by the factor 1 − a_t φᵀPφ/(λ + φᵀPφ) ∈ (0, 1] (for ζ = φ).
         if a > 0.0 {
-            self.theta += p_phi * (a * eps / denom);
+            self.theta += p_zeta * (a * eps / denom);
         }
         self.forgetting_factor = lambda;
         self.dead_zone_factor = a;

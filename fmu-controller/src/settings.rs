@@ -5,7 +5,7 @@ use fmi2::Values;
 
 use crate::control_model::ControlModel;
 use crate::deformation::DeformationSettings;
-use crate::identification::FilterCorners;
+use crate::identification::{FilterCorners, Method};
 use crate::impact::ImpactSettings;
 use crate::lqg::{Structure, Weights};
 use crate::pid_type::{Design, Feedback};
@@ -34,6 +34,8 @@ pub struct Settings {
     pub end_margin: f64,
     pub identify: bool,
     pub rls: RlsSettings,
+    /// The pressure identifier's estimator (`identification`).
+    pub method: Method,
     pub corners: FilterCorners,
     /// The identifiers' valve model (10): (ωv, ζv); ωv = 0 is off.
     pub valve_id: (f64, f64),
@@ -97,6 +99,10 @@ impl Settings {
                 sampling_interval: v.real(vr::T),
                 tau_id0: v.real(vr::tau_id0),
                 x_min: v.real(vr::x_min),
+            },
+            method: match v.enumeration(vr::identification, vr::identification_code) {
+                1 => Method::Report,
+                _ => Method::Iv,
             },
             corners: FilterCorners {
                 w_hp: v.real(vr::w_hp),

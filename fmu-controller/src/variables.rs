@@ -39,6 +39,19 @@ pub const FEEDBACKS: &[(&str, &str)] = &[
     ),
 ];
 
+pub const IDENTIFICATIONS: &[(&str, &str)] = &[
+    (
+        "report",
+        "The report's RLS with adjustable forgetting (83)-(90); biased by noise on pLe",
+    ),
+    (
+        "iv",
+        "Recursive instrumental variables on the same state-variable filters, forgetting (85) and \
+         Gamma_max (89), instruments from an auxiliary model driven by the command (Young): \
+         consistent under sensor noise",
+    ),
+];
+
 pub fn variables() -> Vec<V> {
     let out = Causality::Output;
     let mut v = vec![
@@ -346,6 +359,21 @@ pub fn variables() -> Vec<V> {
             Some(0),
             "feedback as a number, for importers that ignore Enumeration variables \
              (libcosim): 0 = as feedback says, 1 pressure, 2 acceleration",
+        )
+        .range(0.0, 2.0),
+        V::enumeration(
+            vr!(identification),
+            "CraneController.Identification",
+            IDENTIFICATIONS,
+            2,
+            "Estimator of the pressure identifier: report (RLS) or iv (instrumental variables)",
+        ),
+        V::integer(
+            vr!(identification_code),
+            Causality::Parameter,
+            Some(0),
+            "identification as a number, for importers that ignore Enumeration variables \
+             (libcosim): 0 = as identification says, 1 report, 2 iv",
         )
         .range(0.0, 2.0),
         V::parameter(

@@ -266,3 +266,10 @@ pub const Kbar_9_aL: u32 = 426;
 pub const Kbar_f_xp: u32 = 427;
 pub const Kbar_f_pLe: u32 = 428;
 pub const Kbar_f_aL: u32 = 429;
+
+// 500-549: the identification's estimator (docs/model.md §4.3).
+/// Enumeration: the pressure identifier's estimator, 1 report (RLS), 2 iv.
+pub const identification: u32 = 500;
+/// `identification` as a number (Integer alias for libcosim): 0 = as the
+/// enumeration says, 1 report, 2 iv.
+pub const identification_code: u32 = 501;

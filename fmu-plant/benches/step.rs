@@ -14,6 +14,7 @@ use std::hint::black_box;
 use fmi2::Model;
 use fmi2::harness::{Bench, Fmu, run_benches};
 use fmu_plant::linear::{LinearPlant, StateSpace, discretization};
+use fmu_plant::noise::NoiseParameters;
 use fmu_plant::parameters::Parameters;
 use fmu_plant::{CranePlant, vr};
 
@@ -40,10 +41,9 @@ fn u_at(k: usize) -> f64 {
 
 fn main() {
     let h = 1e-3;
-    let params = {
-        let values = fmi2::values::Table::new(&CranePlant::description()).start_values();
-        Parameters::from_values(&values).unwrap()
-    };
+    let values = fmi2::values::Table::new(&CranePlant::description()).start_values();
+    let params = Parameters::from_values(&values).unwrap();
+    let noise = NoiseParameters::from_values(&values).unwrap();
     let ss = StateSpace::new(&params);
     let linear = Fmu::running::<CranePlant>();
     let master = Fmu::running::<CranePlant>();
@@ -51,7 +51,7 @@ fn main() {
     assert_eq!(nonlinear.set_integer(&[vr::model], &[2]), 0);
     nonlinear.initialize();
     let (mut t1, mut t2, mut t3) = (0.0, 0.0, 0.0);
-    let mut plant = LinearPlant::new(&params);
+    let mut plant = LinearPlant::new(&params, &noise);
     let (mut k1, mut k2, mut k3) = (0, 0, 0);
     let mut benches = [
         Bench::new("fmi2DoStep (linear, h = 1 ms)", 100_000, || {

@@ -4,6 +4,7 @@
 
 pub mod integrator;
 pub mod linear;
+pub mod noise;
 pub mod nonlinear;
 pub mod parameters;
 mod variables;
@@ -14,6 +15,7 @@ use modeldesc::{DefaultExperiment, ModelDescription};
 
 use crate::integrator::IntegrationError;
 use crate::linear::LinearPlant;
+use crate::noise::NoiseParameters;
 use crate::nonlinear::NonlinearPlant;
 use crate::nonlinear::parameters::NonlinearParameters;
 use crate::parameters::Parameters;
@@ -74,13 +76,17 @@ impl Model for CranePlant {
         } else {
             Ok(CranePlant::Linear(LinearPlant::new(
                 &Parameters::from_values(values)?,
+                &NoiseParameters::from_values(values)?,
             )))
         }
     }
 
     fn retune(&mut self, values: &Values) -> Result<(), String> {
         match self {
-            CranePlant::Linear(p) => p.retune(&Parameters::from_values(values)?),
+            CranePlant::Linear(p) => p.retune(
+                &Parameters::from_values(values)?,
+                &NoiseParameters::from_values(values)?,
+            ),
             CranePlant::Nonlinear(p) => p.retune(&NonlinearParameters::from_values(values)?),
         }
         Ok(())
@@ -134,7 +140,7 @@ impl Model for CranePlant {
 
     fn save(&self, w: &mut StateWriter) {
         match self {
-            CranePlant::Linear(p) => w.f64s(p.x.as_slice()),
+            CranePlant::Linear(p) => w.f64s(&p.save()),
             CranePlant::Nonlinear(p) => w.f64s(&p.save()),
         }
     }
@@ -142,17 +148,7 @@ impl Model for CranePlant {
     fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
         let x = r.f64s()?;
         match self {
-            CranePlant::Linear(p) => {
-                if x.len() != p.x.len() {
-                    return Err(format!(
-                        "CranePlant state has {} entries, expected {}",
-                        x.len(),
-                        p.x.len()
-                    ));
-                }
-                p.x.copy_from_slice(&x);
-                Ok(())
-            }
+            CranePlant::Linear(p) => p.load(&x),
             CranePlant::Nonlinear(p) => p.load(&x),
         }
     }

@@ -7,6 +7,7 @@ use nalgebra::{SMatrix, SVector, U10};
 pub use crane_model::StateSpace;
 use crane_model::{Mpa, Zoh};
 
+use crate::noise::{NoiseParameters, SensorNoise};
 use crate::parameters::Parameters;
 
 pub type State = SVector<f64, 8>;
@@ -23,17 +24,18 @@ pub fn discretization(ss: &StateSpace) -> Zoh<U10> {
 }
 
 /// The linear plant: its model, the discretization cached for the last step
-/// size, and the state.
+/// size, the state and the sensors' noise.
 #[derive(Clone, Debug)]
 pub struct LinearPlant {
     pub ss: StateSpace,
     zoh: Zoh<U10>,
     pub x: State,
+    pub noise: SensorNoise,
 }
 
 impl LinearPlant {
     /// At rest at xp0 with the spring relaxed (xL = xP) and pressures at the operating point.
-    pub fn new(p: &Parameters) -> Self {
+    pub fn new(p: &Parameters, noise: &NoiseParameters) -> Self {
         let mut x = State::zeros();
         x[0] = p.xp0;
         x[2] = p.xp0;
@@ -42,13 +44,15 @@ impl LinearPlant {
             zoh: discretization(&ss),
             ss,
             x,
+            noise: SensorNoise::new(noise),
         }
     }
 
     /// New parameters, same state; the discretization is recomputed at the next step.
-    pub fn retune(&mut self, p: &Parameters) {
+    pub fn retune(&mut self, p: &Parameters, noise: &NoiseParameters) {
         self.ss = StateSpace::new(p);
         self.zoh = discretization(&self.ss);
+        self.noise.retune(noise);
     }
 
     /// x[k+1] = Ad x[k] + Bd (u, f)[k].
@@ -56,11 +60,36 @@ impl LinearPlant {
         let e = self.zoh.at(h);
         self.x = e.fixed_view::<8, 8>(0, 0) * self.x
             + e.fixed_view::<8, 2>(0, 8) * SVector::<f64, 2>::new(u, f);
+        self.noise.draw();
     }
 
-    /// y = C x + Df f: (xP, pLe, aL) (19).
-    pub fn measurements(&self, f: f64) -> SVector<f64, 3> {
-        self.ss.c * self.x + self.ss.df * f
+    /// y = C x + Df f: (xP, pLe, aL) (19), with the sensors' noise.
+    pub fn measurements(&self, f: f64) -> [f64; 3] {
+        let y = self.ss.c * self.x + self.ss.df * f;
+        self.noise.apply([y[0], y[1], y[2]])
+    }
+
+    /// Everything dynamic, as plain numbers (FMU state): x, then the noise.
+    pub fn save(&self) -> Vec<f64> {
+        let mut v = self.x.as_slice().to_vec();
+        v.extend(self.noise.save());
+        v
+    }
+
+    pub fn load(&mut self, v: &[f64]) -> Result<(), String> {
+        let n = self.x.len() + SensorNoise::SAVED_LEN;
+        if v.len() != n {
+            return Err(format!(
+                "CranePlant state has {} entries, expected {n}",
+                v.len()
+            ));
+        }
+        if v[..8].iter().any(|x| !x.is_finite()) {
+            return Err("FMU state holds invalid numbers".into());
+        }
+        self.noise.load(&v[8..])?;
+        self.x.copy_from_slice(&v[..8]);
+        Ok(())
     }
 }
 
@@ -68,6 +97,11 @@ impl LinearPlant {
 mod tests {
     use super::*;
     use crate::test_support::default_parameters;
+
+    const NOISELESS: NoiseParameters = NoiseParameters {
+        sigma: [0.0; 3],
+        seed: 1,
+    };
 
     #[test]
     fn zoh_of_one_step_equals_two_half_steps() {
@@ -86,7 +120,7 @@ mod tests {
         // docs/model.md §1.5: Kx = Kq (A1 + A2) / (A1² + A2² + Kc Bp); reach it after 5 s of u = 1.
         let p = default_parameters();
         let kx = p.kq * (p.a1 + p.a2) / (p.a1 * p.a1 + p.a2 * p.a2 + p.kc * p.bp);
-        let mut plant = LinearPlant::new(&p);
+        let mut plant = LinearPlant::new(&p, &NOISELESS);
         for _ in 0..5000 {
             plant.step(1.0, 0.0, 1e-3);
         }
@@ -94,6 +128,47 @@ mod tests {
             (plant.x[1] - kx).abs() < 1e-6 * kx,
             "{} vs {kx}",
             plant.x[1]
+        );
+    }
+
+    /// The sensors' noise on the linear variant: the set deviation on each
+    /// output, the same sequence for the same seed, continued bit for bit
+    /// through the FMU state.
+    #[test]
+    fn noise_is_seeded_and_survives_the_state() {
+        let p = default_parameters();
+        let noise = NoiseParameters {
+            sigma: [1e-4, 5e4, 0.05],
+            seed: 7,
+        };
+        let clean = LinearPlant::new(&p, &NOISELESS).measurements(0.0);
+        let mut a = LinearPlant::new(&p, &noise);
+        let mut b = LinearPlant::new(&p, &noise);
+        let mut sum = [0.0; 3];
+        let n = 20_000;
+        for _ in 0..n {
+            let (ya, yb) = (a.measurements(0.0), b.measurements(0.0));
+            assert_eq!(ya, yb);
+            for i in 0..3 {
+                sum[i] += ((ya[i] - clean[i]) / noise.sigma[i]).powi(2);
+            }
+            a.step(0.0, 0.0, 1e-3);
+            b.step(0.0, 0.0, 1e-3);
+        }
+        for s in sum {
+            assert!(((s / n as f64).sqrt() - 1.0).abs() < 0.02, "{s}");
+        }
+        let mut c = LinearPlant::new(&p, &noise);
+        c.load(&a.save()).unwrap();
+        for _ in 0..10 {
+            a.step(0.1, 0.0, 1e-3);
+            c.step(0.1, 0.0, 1e-3);
+            assert_eq!(a.measurements(0.0), c.measurements(0.0));
+        }
+        let other = LinearPlant::new(&p, &NoiseParameters { seed: 8, ..noise });
+        assert_ne!(
+            other.measurements(0.0),
+            LinearPlant::new(&p, &noise).measurements(0.0)
         );
     }
 }

@@ -178,7 +178,7 @@ pub fn variables() -> Vec<V> {
             vr!(sigma_xp),
             0.0,
             "m",
-            "Nonlinear: standard deviation of white noise on xp (0: none)",
+            "Standard deviation of white noise on xp, per communication point, both variants (0: none)",
         )
         .non_negative()
         .display("mm"),
@@ -186,7 +186,7 @@ pub fn variables() -> Vec<V> {
             vr!(sigma_pLe),
             0.0,
             "Pa",
-            "Nonlinear: standard deviation of white noise on pLe (0: none)",
+            "Standard deviation of white noise on pLe, per communication point, both variants (0: none)",
         )
         .non_negative()
         .display("MPa"),
@@ -194,14 +194,14 @@ pub fn variables() -> Vec<V> {
             vr!(sigma_aL),
             0.0,
             "m/s2",
-            "Nonlinear: standard deviation of white noise on aL (0: none)",
+            "Standard deviation of white noise on aL, per communication point, both variants (0: none)",
         )
         .non_negative(),
         V::integer(
             vr!(seed),
             Causality::Parameter,
             Some(1),
-            "Nonlinear: seed of the sensor noise; the same seed gives the same sequence",
+            "Seed of the sensor noise (both variants); the same seed gives the same sequence, fmi2Reset restarts it",
         ),
         V::integer(
             vr!(model_code),

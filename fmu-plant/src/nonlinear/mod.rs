@@ -5,15 +5,14 @@
 //! optional sensor noise. Integrated by Dormand–Prince 5(4) with error control.
 
 pub mod contact;
-pub mod noise;
 pub mod parameters;
 pub mod valve;
 
 use crate::integrator::{DormandPrince, IntegrationError, System};
+use crate::noise::SensorNoise;
 use crane_model::Physical;
 
 use contact::{Contact, end_stop_force};
-use noise::Noise;
 use parameters::NonlinearParameters;
 use valve::Valve;
 
@@ -184,11 +183,8 @@ pub struct NonlinearPlant {
     pub integrator: DormandPrince<N>,
     /// Accepted internal steps of the last step.
     pub n_steps: usize,
-    /// Standard deviations of the noise on (xp, pLe, aL).
-    sigma: [f64; 3],
-    pub noise: Noise,
-    /// The noise sample (standard normal) of the current communication point.
-    pub sample: [f64; 3],
+    /// The sensors' noise (docs/model.md §3.5).
+    pub noise: SensorNoise,
 }
 
 impl NonlinearPlant {
@@ -208,31 +204,19 @@ impl NonlinearPlant {
             1e-1, // ẋV (1/s)
         ]
         .map(|a| a * rtol);
-        let mut plant = NonlinearPlant {
+        NonlinearPlant {
             dynamics,
             s,
             integrator: DormandPrince::new(rtol, atol),
             n_steps: 0,
-            sigma: p.sigma,
-            noise: Noise::new(p.seed),
-            sample: [0.0; 3],
-        };
-        plant.draw_noise();
-        plant
+            noise: SensorNoise::new(&p.noise),
+        }
     }
 
     /// New parameters (a tunable one changed), same state.
     pub fn retune(&mut self, p: &NonlinearParameters) {
         self.dynamics = Dynamics::new(p);
-        self.sigma = p.sigma;
-    }
-
-    fn draw_noise(&mut self) {
-        if self.sigma.iter().any(|&s| s > 0.0) {
-            for z in &mut self.sample {
-                *z = self.noise.normal();
-            }
-        }
+        self.noise.retune(&p.noise);
     }
 
     /// Advance over `h` with u and f held. On failure the state is that of
@@ -252,7 +236,7 @@ impl NonlinearPlant {
             self.integrator.set_memory(memory);
             return r;
         }
-        self.draw_noise();
+        self.noise.draw();
         Ok(())
     }
 
@@ -266,11 +250,7 @@ impl NonlinearPlant {
             s[ix::P1] - d.physical.a2 / d.physical.a1 * s[ix::P2],
             d.load_acceleration(s, f, &fc),
         ];
-        let mut out = [0.0; 3];
-        for i in 0..3 {
-            out[i] = y[i] + self.sigma[i] * self.sample[i];
-        }
-        (out, fc)
+        (self.noise.apply(y), fc)
     }
 
     /// Everything dynamic, as plain numbers (FMU state).
@@ -279,8 +259,7 @@ impl NonlinearPlant {
         let mut v = Vec::with_capacity(N + 12);
         v.extend_from_slice(&self.s);
         v.extend_from_slice(&[m[0], m[1], self.n_steps as f64]);
-        v.extend_from_slice(&self.sample);
-        v.extend_from_slice(&self.noise.to_f64s());
+        v.extend_from_slice(&self.noise.save());
         v
     }
 
@@ -292,17 +271,16 @@ impl NonlinearPlant {
                 N + 12
             ));
         }
-        let noise =
-            Noise::from_f64s(&v[N + 6..]).ok_or("FMU state holds an invalid noise state")?;
+        let mut noise = self.noise.clone();
+        noise.load(&v[N + 3..])?;
         let n_steps = v[N + 2];
-        if !(n_steps >= 0.0 && n_steps.fract() == 0.0) || v[..N + 6].iter().any(|x| !x.is_finite())
+        if !(n_steps >= 0.0 && n_steps.fract() == 0.0) || v[..N + 3].iter().any(|x| !x.is_finite())
         {
             return Err("FMU state holds invalid numbers".into());
         }
         self.s.copy_from_slice(&v[..N]);
         self.integrator.set_memory([v[N], v[N + 1]]);
         self.n_steps = n_steps as usize;
-        self.sample.copy_from_slice(&v[N + 3..N + 6]);
         self.noise = noise;
         Ok(())
     }

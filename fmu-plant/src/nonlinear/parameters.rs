@@ -3,6 +3,7 @@
 
 use fmi2::Values;
 
+use crate::noise::NoiseParameters;
 use crate::parameters::Parameters;
 use crate::vr;
 
@@ -24,8 +25,7 @@ pub struct NonlinearParameters {
     pub x_obstacle: f64,
     pub k_obstacle: f64,
     pub d_obstacle: f64,
-    pub sigma: [f64; 3],
-    pub seed: i32,
+    pub noise: NoiseParameters,
 }
 
 fn positive(name: &str, x: f64) -> Result<(), String> {
@@ -63,12 +63,7 @@ impl NonlinearParameters {
             x_obstacle: v.real(vr::x_obstacle),
             k_obstacle: v.real(vr::k_obstacle),
             d_obstacle: v.real(vr::d_obstacle),
-            sigma: [
-                v.real(vr::sigma_xp),
-                v.real(vr::sigma_pLe),
-                v.real(vr::sigma_aL),
-            ],
-            seed: v.integer(vr::seed),
+            noise: NoiseParameters::from_values(v)?,
         };
         // Each value was checked against its own range when it was set; the
         // checks are repeated here so the model never runs on bad numbers.
@@ -82,9 +77,6 @@ impl NonlinearParameters {
         positive("k_obstacle", p.k_obstacle)?;
         non_negative("d_obstacle", p.d_obstacle)?;
         non_negative("pt", p.pt)?;
-        for (name, s) in ["sigma_xp", "sigma_pLe", "sigma_aL"].iter().zip(p.sigma) {
-            non_negative(name, s)?;
-        }
         if !(p.ps.is_finite() && p.ps > p.pt) {
             return Err(format!(
                 "ps = {} is out of range: must be > pt = {}",

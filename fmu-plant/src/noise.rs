@@ -1,6 +1,111 @@
-//! White sensor noise from a small seeded generator: xoshiro256** (Blackman
-//! and Vigna) seeded through splitmix64, normal deviates by Box–Muller.
-//! Reproducible for a seed, plain state for the FMU state.
+//! The sensors' white noise (docs/model.md §3.5), one model for both
+//! variants: a sensor does not know which model is behind it.
+//! `SensorNoise` adds σ_i n_i to the measurements (xp, pLe, aL), one
+//! standard normal deviate n_i per output and communication point, drawn
+//! from a small seeded generator: xoshiro256** (Blackman and Vigna) seeded
+//! through splitmix64, normal deviates by Box–Muller. Reproducible for a
+//! seed, plain state for the FMU state; off (no draws at all) while every
+//! σ is 0.
+
+use fmi2::Values;
+
+use crate::vr;
+
+/// The noise parameters `sigma_xp`, `sigma_pLe`, `sigma_aL` and `seed`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NoiseParameters {
+    /// Standard deviations on (xp, pLe, aL) (m, Pa, m/s²).
+    pub sigma: [f64; 3],
+    pub seed: i32,
+}
+
+impl NoiseParameters {
+    pub fn from_values(v: &Values) -> Result<Self, String> {
+        let p = NoiseParameters {
+            sigma: [
+                v.real(vr::sigma_xp),
+                v.real(vr::sigma_pLe),
+                v.real(vr::sigma_aL),
+            ],
+            seed: v.integer(vr::seed),
+        };
+        for (name, s) in ["sigma_xp", "sigma_pLe", "sigma_aL"].iter().zip(p.sigma) {
+            if !(s.is_finite() && s >= 0.0) {
+                return Err(format!("{name} = {s} is out of range: must be >= 0"));
+            }
+        }
+        Ok(p)
+    }
+}
+
+/// The noise of the three sensors: σ, the generator and the deviates of
+/// the current communication point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SensorNoise {
+    sigma: [f64; 3],
+    pub noise: Noise,
+    /// The standard normal deviates of the current communication point.
+    pub sample: [f64; 3],
+}
+
+impl SensorNoise {
+    /// Started from `seed`, with the deviates of the first communication point drawn.
+    pub fn new(p: &NoiseParameters) -> Self {
+        let mut n = SensorNoise {
+            sigma: p.sigma,
+            noise: Noise::new(p.seed),
+            sample: [0.0; 3],
+        };
+        n.draw();
+        n
+    }
+
+    /// New σ (tunable retune), same sequence.
+    pub fn retune(&mut self, p: &NoiseParameters) {
+        self.sigma = p.sigma;
+    }
+
+    /// The deviates of the next communication point (none while every σ is 0).
+    pub fn draw(&mut self) {
+        if self.sigma.iter().any(|&s| s > 0.0) {
+            for z in &mut self.sample {
+                *z = self.noise.normal();
+            }
+        }
+    }
+
+    /// The measurements with the noise of this communication point.
+    pub fn apply(&self, y: [f64; 3]) -> [f64; 3] {
+        std::array::from_fn(|i| y[i] + self.sigma[i] * self.sample[i])
+    }
+
+    /// Number of plain numbers of `save`.
+    pub const SAVED_LEN: usize = 9;
+
+    pub fn save(&self) -> [f64; Self::SAVED_LEN] {
+        let g = self.noise.to_f64s();
+        [
+            self.sample[0],
+            self.sample[1],
+            self.sample[2],
+            g[0],
+            g[1],
+            g[2],
+            g[3],
+            g[4],
+            g[5],
+        ]
+    }
+
+    pub fn load(&mut self, v: &[f64]) -> Result<(), String> {
+        if v.len() != Self::SAVED_LEN || v[..3].iter().any(|x| !x.is_finite()) {
+            return Err("FMU state holds an invalid noise state".into());
+        }
+        self.noise = Noise::from_f64s(&v[3..]).ok_or("FMU state holds an invalid noise state")?;
+        self.sample.copy_from_slice(&v[..3]);
+        Ok(())
+    }
+}
 
 /// A seeded source of standard normal deviates.
 #[derive(Clone, Debug, PartialEq)]

@@ -1,0 +1,189 @@
+"""Identification under sensor noise and load changes, against the truth.
+
+The plant's seeded sensor noise (sigma_xp, sigma_pLe, sigma_aL, seed; both
+variants, docs/model.md §3.5) at the levels of ordinary industrial
+transducers (crane.scenario.SENSOR_NOISE: 0.1 mm, 0.05 MPa — a 25 MPa
+sensor at 0.2 % FS — and 0.05 m/s²) and at half of them, over seeds. The
+linear plant gives the exact truth (the numpy oracle: eigenvalues of A for
+ω0, Kx of docs/model.md §1.5, Kp1 from the low-frequency response); the
+nonlinear plant is judged against its linearization at the operating point
+(crane.truth). The identification runs in the default `iv` estimator
+(docs/model.md §4.3); the report's RLS (`identification = report`) is run
+beside it and printed, so the comparison the docs quote is re-measured here.
+
+Where the bounds come from (the design the estimates feed, docs/model.md §5):
+
+- Kx and ω0 within 5 %: K1 = ωa/Kx (63) sets the position loop's crossover
+  ωc (54), so a 5 % error in Kx moves ωc and the closed loop's poles by
+  5 %, inside the overshoot bound of 20 % that point 3 applies (the design's
+  ζa = 0.8 gives 11 %); F3's band-pass (65) is centred on ω0 with corners
+  ω0/8 and 8 ω0, and its phase at a resonance 5 % off is under 3°.
+- Kp1 within 10 %: K3 ∝ 1/Kp1 (69), so 10 % in Kp1 is 10 % in the damping
+  the pressure feedback adds, ζ0e = 0.5 ± 0.05, above the ζ ≳ 0.4 that
+  every closed-loop pole keeps for M2 from 3e4 to 1.2e5 kg
+  (docs/findings.md, ζ0e).
+- The nonlinear plant within 7 %: the linearization is itself a model of a
+  plant whose resonance moves with the piston (ω0 20.98 rad/s at 0.3 m,
+  20.45 at 0.5 m: ±1.3 % about the mean) and whose valve in motion is
+  another linear system than at rest; 2 % on top of the linear plant's 5 %.
+- Noise-free: the iv estimator within the existing tests' 5 % and no
+  more than 1 % of the value from the report's RLS on the same run (the two
+  estimators' results on noise-free data differ only by the closed loop's
+  model mismatch, which both see).
+"""
+import numpy as np
+import pytest
+
+from crane import master, scenario
+from crane.closed_loop_metrics import step_metrics, step_times
+from crane.demo_closed_loop import true_values
+
+H = 1e-3
+STOP = 40.0  # t_adapt = 10 s, then 30 s of adaptive operation
+SEEDS = range(1, 6)
+LEVELS = {"full": 1.0, "half": 0.5}
+METHODS = {"report": 1, "iv": 2}
+RECORD = ["controller.w0_hat", "controller.Kx_hat", "controller.Kp1_hat", "plant.xp"]
+NAMES = ("w0", "Kx", "Kp1")
+BOUND = {"w0": 0.05, "Kx": 0.05, "Kp1": 0.10}
+
+
+def noise(level, seed):
+    return {k: v * LEVELS[level] for k, v in scenario.SENSOR_NOISE.items()} | {"seed": seed}
+
+
+def final_errors(plant, controller, stop=STOP, truth_plant=None):
+    """The relative errors of w0_hat, Kx_hat, Kp1_hat at `stop`."""
+    system = master.closed_loop(plant, controller)
+    system.record = RECORD
+    r = master.run_fmpy(system, stop, H)
+    truth = true_values(truth_plant if truth_plant is not None else plant, r["plant.xp"][-1])
+    return np.array([r[f"controller.{n}_hat"][-1] / truth[n] - 1 for n in NAMES])
+
+
+def distribution(errors):
+    """Per estimate: min … max over seeds (%), and the worst |error|."""
+    e = 100 * np.asarray(errors)
+    return ", ".join(f"{n} {e[:, i].min():+.2f} … {e[:, i].max():+.2f} % (worst {np.abs(e[:, i]).max():.2f})"
+                     for i, n in enumerate(NAMES))
+
+
+def assert_worst_seed(errors, bound=BOUND):
+    worst = np.abs(np.asarray(errors)).max(axis=0)
+    for i, n in enumerate(NAMES):
+        assert worst[i] < bound[n], (n, worst[i], bound[n])
+
+
+def test_linear_plant_noise_is_seeded_and_restarts_at_reset():
+    """The linear variant's sensor noise: the set deviation on each output,
+    the same sequence for the same seed, another for another seed, and
+    fmi2Reset restarts it."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    from crane.paths import PLANT_FMU
+
+    md = read_model_description(str(PLANT_FMU))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(PLANT_FMU)),
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="noisy")
+    fmu.instantiate()
+    sigma = scenario.SENSOR_NOISE
+
+    def run(seed, n=5000):
+        fmu.setupExperiment(startTime=0.0)
+        fmu.enterInitializationMode()
+        fmu.setReal([vr[k] for k in sigma], list(sigma.values()))
+        fmu.setInteger([vr["seed"]], [seed])
+        fmu.exitInitializationMode()
+        ys = []
+        for k in range(n):
+            ys.append(fmu.getReal([vr["xp"], vr["pLe"], vr["aL"]]))
+            fmu.doStep(k * H, H)
+        fmu.reset()
+        return np.array(ys)
+
+    a, b, c = run(7), run(7), run(8)
+    fmu.terminate()
+    fmu.freeInstance()
+    assert np.array_equal(a, b)
+    assert not np.array_equal(a, c)
+    # At rest the linear plant's outputs are xp0, 0, 0: what remains is noise.
+    for j, s in enumerate(sigma.values()):
+        dev = a[:, j] - a[:, j].mean()
+        assert abs(dev.std() / s - 1) < 0.05, (j, dev.std(), s)
+
+
+@pytest.mark.parametrize("level", LEVELS)
+@pytest.mark.parametrize("m2", [3e4, 6e4, 1.2e5])
+def test_linear_plant_estimates_under_noise_over_seeds(m2, level):
+    """Adaptive mode, the report's reference steps, 30 s after t_adapt: the
+    worst of 5 seeds within the bounds of the module notes (iv). The
+    report's RLS on the same runs is printed for the comparison."""
+    errors = {}
+    for name, code in METHODS.items():
+        errors[name] = [final_errors(dict(noise(level, s), M2=m2), {"identification": code}) for s in SEEDS]
+        print(f"\nM2 = {m2:.0e}, noise {level}, {name}: {distribution(errors[name])}", end="")
+    assert_worst_seed(errors["iv"])
+
+
+def test_noise_free_accuracy_is_no_worse_than_the_reports():
+    """Noise off, the same experiment: iv within 5 % and within 1 % of the
+    value of the report's RLS (module notes)."""
+    for m2 in (3e4, 6e4, 1.2e5):
+        e = {name: final_errors({"M2": m2}, {"identification": code}) for name, code in METHODS.items()}
+        print(f"\nM2 = {m2:.0e}, noise-free: " + "; ".join(
+            f"{name} " + ", ".join(f"{n} {100 * v:+.2f} %" for n, v in zip(NAMES, e[name])) for name in e), end="")
+        assert_worst_seed([e["iv"]], {"w0": 0.05, "Kx": 0.05, "Kp1": 0.05})
+        assert (np.abs(e["iv"]) <= np.abs(e["report"]) + 0.01).all(), e
+
+
+@pytest.mark.parametrize("level", LEVELS)
+def test_nonlinear_plant_estimates_under_noise_over_seeds(level):
+    """The report's experiment (crane.scenario: nonlinear plant, dead band
+    compensated, identification frozen for large commands) with noise, 30 s
+    after t_adapt: the worst of 5 seeds within 7 % of the nonlinear plant
+    linearized at the piston's position (crane.truth; module notes)."""
+    plant = {k: v for k, v in scenario.PLANT.items() if k not in scenario.SENSOR_NOISE}
+    errors = [final_errors(plant | noise(level, s), scenario.CONTROLLER, truth_plant=plant) for s in SEEDS]
+    print(f"\nnonlinear plant, noise {level}, iv: {distribution(errors)}", end="")
+    assert_worst_seed(errors, {n: 0.07 for n in NAMES})
+
+
+LOAD_LEVELS = (0.5, 0.3) * 4  # the report's steps every 10 s, to 80 s
+T_CHANGE = 40.0
+
+
+@pytest.mark.parametrize("m2_before, m2_after", [(6e4, 1.2e5), (3e4, 1.2e5), (1.2e5, 3e4)])
+def test_load_change_is_tracked_within_20_s(m2_before, m2_after):
+    """The plant's tunable M2 steps at 40 s (a master event, with a
+    reference step), noise on (seed 1): from 20 s after the change to the
+    end of the run (80 s) the estimates stay within the bounds of the
+    module notes of the new plant's values; the loop stays stable, and
+    every reference step after the change overshoots at most 20 % and
+    settles to 1 mm."""
+    system = master.closed_loop(dict(noise("full", 1), M2=m2_before), {},
+                                xr=master.reference_steps(LOAD_LEVELS),
+                                events=[(T_CHANGE, "plant.M2", m2_after)])
+    system.record = RECORD + ["controller.xr"]
+    r = master.run_fmpy(system, 80.0, H)
+    truth = true_values({"M2": m2_after})
+    late = r["time"] >= T_CHANGE + 20.0
+    errors = np.array([r[f"controller.{n}_hat"][late] / truth[n] - 1 for n in NAMES]).T
+    reached = {}
+    for i, n in enumerate(NAMES):
+        inside = np.abs(r[f"controller.{n}_hat"] / truth[n] - 1) < BOUND[n]
+        after = np.nonzero(~inside & (r["time"] >= T_CHANGE))[0]
+        reached[n] = r["time"][after[-1] + 1] - T_CHANGE if len(after) else 0.0
+    ks = list(step_times(r)) + [len(r)]
+    steps = [step_metrics(r, k0, k1) for k0, k1 in zip(ks[:-1], ks[1:]) if r["time"][k0] >= T_CHANGE - H]
+    print(f"\nM2 {m2_before:.0e} -> {m2_after:.0e} at {T_CHANGE:.0f} s: inside the bounds for good after "
+          + ", ".join(f"{n} {reached[n]:.1f} s" for n in NAMES)
+          + "; from +20 s " + distribution(errors).replace("(worst", "(|max|")
+          + "; overshoot " + ", ".join(f"{100 * m['overshoot']:.1f}" for m in steps) + " %", end="")
+    assert_worst_seed(errors)
+    assert len(steps) == 4
+    for m in steps:
+        assert m["overshoot"] <= 0.20, m
+        assert m["settling_time"] < 8.0, m
+    assert np.abs(r["plant.xp"] - r["controller.xr"])[r["time"] >= 75.0].max() < 1e-3
