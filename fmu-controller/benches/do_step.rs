@@ -1,9 +1,12 @@
 //! What one controller step costs: `cargo bench -p fmu-controller`.
 //!
 //! - `fmi2DoStep` of 1 ms (adaptive mode; the identification runs every
-//!   20th step, T = 0.02 s, so this is the average over both kinds of step);
+//!   20th step, T = 0.02 s, so this is the average over both kinds of step),
+//!   with the default `identification = iv` and with the report's RLS;
 //! - `fmi2SetReal(xr, xp, pLe, aL)` + `fmi2DoStep` + `fmi2GetReal(u)`, the cycle of a master;
-//! - one identification sample (`Identification::update`, both RLS and four filters);
+//! - one identification sample (`Identification::update`: the identifiers
+//!   and four filters), with the IV (the IV, the RLS beside it, the
+//!   auxiliary model) and with the report's RLS;
 //! - `Rls<4>::update` alone;
 //! - `fmi2DoStep` of 1 ms in LQG mode (observer, integrator, impact detector);
 //! - one LQG design (two Riccati equations (37)(40) and the gains), the
@@ -17,7 +20,7 @@ use std::hint::black_box;
 use crane_model::Physical;
 use fmi2::harness::{Bench, Fmu, run_benches};
 use fmu_controller::control_model::ControlModel;
-use fmu_controller::identification::{FilterCorners, Identification};
+use fmu_controller::identification::{FilterCorners, Identification, Method};
 use fmu_controller::lqg::{Design, Structure, Weights};
 use fmu_controller::rls::{Rls, RlsSettings};
 use fmu_controller::{CraneController, vr};
@@ -27,10 +30,11 @@ const REPETITIONS: usize = 11;
 
 /// An initialized controller in `mode`, adaptive from the start so the PID
 /// type with F2, F3 runs.
-fn controller(mode: i32) -> Fmu {
+fn controller(mode: i32, identification: i32) -> Fmu {
     let fmu = Fmu::of::<CraneController>();
     assert_eq!(fmu.set(&[vr::t_adapt], &[0.0]), 0);
     assert_eq!(fmu.set_integer(&[vr::mode], &[mode]), 0);
+    assert_eq!(fmu.set_integer(&[vr::identification], &[identification]), 0);
     fmu.initialize();
     fmu
 }
@@ -58,9 +62,10 @@ fn cycle(fmu: &Fmu, k: usize, h: f64, set_get: bool) -> f64 {
 
 fn main() {
     let h = 1e-3;
-    let adaptive = controller(3);
-    let master = controller(3);
-    let lqg = controller(4);
+    let adaptive = controller(3, 2);
+    let adaptive_report = controller(3, 1);
+    let master = controller(3, 2);
+    let lqg = controller(4, 2);
     let settings = RlsSettings::REPORT;
     let corners = FilterCorners::REPORT;
     let model = ControlModel {
@@ -70,7 +75,8 @@ fn main() {
         kp1: 7.5e5,
         kp2: 0.0,
     };
-    let mut id = Identification::new(settings, corners, model);
+    let mut id = Identification::new(settings, corners, model).with_method(Method::Iv);
+    let mut id_report = Identification::new(settings, corners, model).with_method(Method::Report);
     let mut rls = Rls::<4>::new(&settings, SVector::zeros());
     let plant = Physical::DEFAULT;
     let structure = Structure {
@@ -78,6 +84,16 @@ fn main() {
         disturbance: false,
     };
     let (mut k1, mut k2, mut k3, mut k4, mut k5) = (0, 0, 0, 0, 0);
+    let (mut k6, mut k7) = (0, 0);
+    let sample = |id: &mut Identification, k: usize| {
+        let t = k as f64 * 0.02;
+        id.update(
+            0.1 * (2.0 * t).sin(),
+            0.4 + 0.01 * t.sin(),
+            1e5 * (20.0 * t).sin(),
+            false,
+        );
+    };
     let mut benches = [
         Bench::new(
             "fmi2DoStep (adaptive, h = 1 ms, T = 20 ms)",
@@ -85,6 +101,14 @@ fn main() {
             || {
                 k1 += 1;
                 black_box(cycle(&adaptive, k1, h, false));
+            },
+        ),
+        Bench::new(
+            "fmi2DoStep (adaptive, identification = report)",
+            200_000,
+            || {
+                k6 += 1;
+                black_box(cycle(&adaptive_report, k6, h, false));
             },
         ),
         Bench::new(
@@ -96,18 +120,21 @@ fn main() {
             },
         ),
         Bench::new(
-            "Identification::update (one sample, T = 20 ms)",
+            "Identification::update (one sample, T = 20 ms, iv)",
             100_000,
             || {
                 k3 += 1;
-                let t = k3 as f64 * 0.02;
-                id.update(
-                    0.1 * (2.0 * t).sin(),
-                    0.4 + 0.01 * t.sin(),
-                    1e5 * (20.0 * t).sin(),
-                    false,
-                );
+                sample(&mut id, k3);
                 black_box(&id.model);
+            },
+        ),
+        Bench::new(
+            "Identification::update (one sample, report)",
+            100_000,
+            || {
+                k7 += 1;
+                sample(&mut id_report, k7);
+                black_box(&id_report.model);
             },
         ),
         Bench::new("Rls<4>::update", 200_000, || {

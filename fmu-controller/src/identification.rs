@@ -64,7 +64,9 @@
 //!   Sampled Data*, Springer 2008, ch. 4 (Young) and ch. 5 (Garnier et al.).
 //!   The auxiliary model is integrated by the trapezoidal rule like the
 //!   filters, so its states obey the same bilinear relations and the
-//!   instruments fit the warped θ exactly. The position identifier's only
+//!   instruments fit the warped θ exactly. The IV's prediction error is
+//!   Huber-limited outside the transients of reference moves (`ErrorScale`),
+//!   against unmeasured forces on the load. The position identifier's only
 //!   regressor is the command itself, which is its own instrument: it is
 //!   the same in both.
 
@@ -131,15 +133,22 @@ impl AuxiliaryModel {
 
 /// A running scale of the prediction error and Huber's limit on it
 /// (`Method::Iv`): errors beyond `HUBER_C` times the scale enter the update
-/// at that size. An unmeasured force on the load (a pulse, a contact) rings
-/// pLe with nothing in u to explain it; unlimited, its errors carry both
-/// estimates far off (ω0_hat 8.9 rad/s with the report's RLS and 35 rad/s
-/// with the IV after a 50 kN pulse of 50 ms at M2 = 6e4; limited, the IV
-/// stays at 20.1). The report's RLS beside the IV (the auxiliary model)
-/// is left as the report has it.
-/// The robustified criterion of L. Ljung, T. Söderström, *Theory and
-/// Practice of Recursive Identification*, MIT Press 1983, §5.5 (ρ(ε) of
-/// Huber, P. J. Huber, *Robust Statistics*, Wiley 1981).
+/// at that size, except within `OPEN_AFTER_REFERENCE` of a move of the
+/// reference (commanded excitation, whose transient errors are legitimate
+/// however large). An unmeasured force on the load (a pulse, a contact)
+/// rings pLe with nothing in u to explain it. Measured, 50 kN for 50 ms at
+/// 45 s on the linear plant (M2 = 6e4, noise-free, tests/test_closed_loop.py):
+/// without the limit the IV ends at ω0_hat 35 rad/s, ζ0_hat 0.40, Kp1_hat
+/// −53 %, and the adaptive loop damps the resonance less than P control
+/// does; with it, at 10.4 rad/s, ζ0_hat 0.16, Kp1_hat +30 % (the report's
+/// RLS: 8.9 rad/s, 0.13), and the loop damps it 5 times faster than P
+/// control. A limit that is always on (no opening at reference moves) kept
+/// ω0_hat at 20.1 there, but noise-free it also held back the reference
+/// steps' transients (Kp1_hat −28 % at M2 = 1.2e5). The report's RLS beside
+/// the IV (the auxiliary model) is left as the report has it. The
+/// robustified criterion: L. Ljung, T. Söderström, *Theory and Practice of
+/// Recursive Identification*, MIT Press 1983 (ρ(ε) of P. J. Huber, *Robust
+/// Statistics*, Wiley 1981).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct ErrorScale {
     /// The running mean square of the limited error (0: not started).
@@ -149,21 +158,24 @@ pub struct ErrorScale {
 /// Huber's limit, in running RMS of the prediction error.
 const HUBER_C: f64 = 3.0;
 /// Time constant (s) of the running scale: long against the 50 ms of a
-/// force pulse, short against the reference steps' transients, which it
-/// must let in (at 2 s the IV learnt the first step at M2 = 3e4 too slowly
-/// and ended at ω0 −6 … −17 %).
+/// force pulse, short against the 10 s between reference steps.
 const HUBER_TAU: f64 = 0.5;
+/// How long after the reference moved the IV's errors pass unlimited (s):
+/// the transient of a reference step (settling ~2 s) is commanded
+/// excitation, however large its errors are against the quiet scale.
+const OPEN_AFTER_REFERENCE: f64 = 3.0;
 
 impl ErrorScale {
     /// The error as it enters the update; the scale follows the limited
-    /// error with the weight `rate` per sample.
-    pub fn limit(&mut self, eps: f64, rate: f64) -> f64 {
+    /// error with the weight `rate` per sample. `open`: the error passes
+    /// unlimited (the reference moved: a commanded, known excitation).
+    pub fn limit(&mut self, eps: f64, rate: f64, open: bool) -> f64 {
         if self.s2 <= 0.0 {
             self.s2 = eps * eps;
             return eps;
         }
         let c = HUBER_C * self.s2.sqrt();
-        let e = eps.clamp(-c, c);
+        let e = if open { eps } else { eps.clamp(-c, c) };
         self.s2 += rate * (e * e - self.s2);
         e
     }
@@ -208,6 +220,9 @@ pub struct Identification {
     pub least_squares: Rls<4>,
     /// The scale of the IV's prediction error.
     scale: ErrorScale,
+    /// The reference of the last step and the time since it last moved (s).
+    last_reference: f64,
+    since_reference: f64,
     /// The last estimate with a2 > 0 (what the control law uses).
     pub model: ControlModel,
     /// The valve model whose spool position the pressure identifier sees
@@ -238,6 +253,8 @@ impl Identification {
             auxiliary: AuxiliaryModel::default(),
             least_squares: Rls::new(&settings, initial.pressure_theta(t)),
             scale: ErrorScale::default(),
+            last_reference: f64::NAN,
+            since_reference: 0.0,
             model: initial,
             valve: None,
             overlap: 0.0,
@@ -271,6 +288,18 @@ impl Identification {
         self.large = if large > 0.0 { large } else { f64::INFINITY };
         self.hold = hold.max(0.0);
         self
+    }
+
+    /// Once per communication step h, the position reference: while it
+    /// moved less than `OPEN_AFTER_REFERENCE` ago, the IV's errors pass
+    /// unlimited (`ErrorScale`).
+    pub fn note_reference(&mut self, xr: f64, h: f64) {
+        if xr != self.last_reference {
+            self.since_reference = 0.0;
+        } else {
+            self.since_reference += h;
+        }
+        self.last_reference = xr;
     }
 
     /// Once per communication step h, after the command of the step is
@@ -331,7 +360,8 @@ impl Identification {
                 // The IV's prediction error enters limited (`ErrorScale`).
                 let fit = phi.dot(&self.pressure.theta);
                 let rate = if frozen { 0.0 } else { t / HUBER_TAU };
-                let y = fit + self.scale.limit(p[2] - fit, rate);
+                let open = self.since_reference < OPEN_AFTER_REFERENCE;
+                let y = fit + self.scale.limit(p[2] - fit, rate, open);
                 self.pressure.update_iv(&phi, &zeta, y, frozen);
                 // An IV estimate that is no crane — no stable resonance pair,
                 // or Kp1 ≤ 0, which gives no gains (69) — restarts from the
@@ -377,7 +407,7 @@ impl Identification {
         s.extend([self.overlap, self.hold_left]);
         s.extend(self.auxiliary.save());
         s.extend(self.least_squares.save());
-        s.push(self.scale.s2);
+        s.extend([self.scale.s2, self.last_reference, self.since_reference]);
         s
     }
 
@@ -416,12 +446,14 @@ impl Identification {
         (self.overlap, self.hold_left) = (h[0], h[1]);
         self.auxiliary.load(take(3));
         self.least_squares.load(take(Rls::<4>::SAVED_LEN));
-        self.scale.s2 = take(1)[0];
+        let e = take(3);
+        self.scale.s2 = e[0];
+        (self.last_reference, self.since_reference) = (e[1], e[2]);
         Ok(())
     }
 
     const SAVED_LEN: usize =
-        5 + 5 + 6 + 6 + Rls::<1>::SAVED_LEN + 2 * Rls::<4>::SAVED_LEN + 5 + 3 + 2 + 3 + 1;
+        5 + 5 + 6 + 6 + Rls::<1>::SAVED_LEN + 2 * Rls::<4>::SAVED_LEN + 5 + 3 + 2 + 3 + 3;
 }
 
 #[cfg(test)]

@@ -275,6 +275,7 @@ impl Model for CraneController {
         // Impact detection (§7) in every mode: a latched impact closes the valve.
         let (s, reset) = (&self.settings, values.boolean(vr::impact_reset));
         let impact = self.impact.step(&s.impact, &s.plant, xp, ple, al, reset, h);
+        self.identification.note_reference(xr, h);
         let xr = self.piston_reference(xr, ple, h);
         let applied = self.u;
         self.update_gains();

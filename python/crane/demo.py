@@ -16,7 +16,8 @@ def main() -> int:
     parts = [
         ("open-loop plant, linear model: step, sweep, Bode diagram (Figures 3-5)", demo_plant.run),
         ("open-loop plant, nonlinear model: dead band and end stop", demo_nonlinear.run),
-        ("closed loop on the nonlinear plant: adaptive control from t = 10 s (Figures 14-19)",
+        ("closed loop on the nonlinear plant with sensor noise: adaptive control from t = 10 s "
+         "(Figures 14-19; Figure 20: the report's RLS against instrumental variables)",
          demo_closed_loop.run),
         ("LQG regulator: F1, F2, F3 of (44)-(47) from the FMU's gains (Figures 8-10)", regulator_plots.run),
         ("impact stop on the obstacle and deformation compensation on/off", demo_impact.run),
