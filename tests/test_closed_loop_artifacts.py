@@ -181,7 +181,9 @@ def test_closed_loop_fmu_in_simulate_fmu_matches_the_master(reference):
 def test_closed_loop_fmu_parameters_reach_the_embedded_fmus():
     """A heavier load (plant.M2) and the linear plant (plant.model) given to
     the closed-loop FMU act as in the master given them directly."""
-    plant = {"model": 1, "M2": 1.2e5}
+    # The container's plant starts (scenario.PLANT: the sensor noise) with
+    # the two given on top, as the closed-loop FMU applies them.
+    plant = dict(scenario.PLANT, model=1, M2=1.2e5)
     system = master.System(
         fmus={"plant": (PLANT_FMU, plant), "controller": (CONTROLLER_FMU, scenario.CONTROLLER)},
         inputs={"controller.xr": master.reference_steps()},

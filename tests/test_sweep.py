@@ -45,8 +45,11 @@ def test_a_row_agrees_with_the_master():
         fmus={"plant": (PLANT_FMU, plant), "controller": (CONTROLLER_FMU, scenario.CONTROLLER)},
         inputs={"controller.xr": master.reference_steps()},
         record=["plant.xp", "controller.u", "controller.w0_hat", "controller.xr"]), SECONDS, scenario.STEP)
-    ks = list(step_times(r)) + [len(r)]
-    steps = [step_metrics(r, k0, k1) for k0, k1 in zip(ks[:-1], ks[1:])]
+    # Evaluated on the sweep's 10 ms samples: with the demo's sensor noise
+    # (crane.scenario) the extremes of xp differ between 1 ms and 10 ms samples.
+    r10 = r[::10]
+    ks = list(step_times(r10)) + [len(r10)]
+    steps = [step_metrics(r10, k0, k1) for k0, k1 in zip(ks[:-1], ks[1:])]
     settle = max(m["settling_time"] for m in steps)  # inf: a step not settled within its window
     assert row["settling_time"] == settle or abs(row["settling_time"] - settle) <= 0.01 + 1e-9
     assert row["overshoot"] == pytest.approx(max(m["overshoot"] for m in steps), rel=1e-6, abs=1e-6)
