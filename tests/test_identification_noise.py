@@ -15,9 +15,10 @@ Where the bounds come from (the design the estimates feed, docs/model.md §5):
 
 - Kx and ω0 within 5 %: K1 = ωa/Kx (63) sets the position loop's crossover
   ωc (54), so a 5 % error in Kx moves ωc and the closed loop's poles by
-  5 %, inside the overshoot bound of 20 % that point 3 applies (the design's
-  ζa = 0.8 gives 11 %); F3's band-pass (65) is centred on ω0 with corners
-  ω0/8 and 8 ω0, and its phase at a resonance 5 % off is under 3°.
+  5 %, well inside the 20 % overshoot bound the load-change tests apply
+  (the design's ζa = 0.8 gives 5 % by (58)); F3's band-pass (65) is
+  centred on ω0 with corners ω0/8 and 8 ω0, and its phase at a resonance
+  5 % off is under 1°.
 - Kp1 within 10 %: K3 ∝ 1/Kp1 (69), so 10 % in Kp1 is 10 % in the damping
   the pressure feedback adds, ζ0e = 0.5 ± 0.05, above the ζ ≳ 0.4 that
   every closed-loop pole keeps for M2 from 3e4 to 1.2e5 kg

@@ -543,4 +543,27 @@ mod tests {
         assert!(ls / m.w0 - 1.0 < -0.04, "least squares: w0 {ls}");
         assert!((iv / m.w0 - 1.0).abs() < 0.02, "iv: w0 {iv}");
     }
+
+    /// Huber's limit: an error far beyond the running RMS enters at
+    /// HUBER_C times it, unless the reference just moved; the scale follows.
+    #[test]
+    fn error_scale_limits_outliers_except_after_reference_moves() {
+        let mut e = ErrorScale::default();
+        assert_eq!(e.limit(1.0, 0.04, false), 1.0); // the first error starts the scale
+        for _ in 0..200 {
+            e.limit(1.0, 0.04, false);
+        }
+        assert_eq!(e.limit(100.0, 0.04, false), HUBER_C);
+        assert_eq!(e.limit(-100.0, 0.0, false), -e.s2.sqrt() * HUBER_C);
+        assert_eq!(e.limit(100.0, 0.04, true), 100.0);
+        // The reference's clock: open for OPEN_AFTER_REFERENCE after a move.
+        let mut id = Identification::new(RlsSettings::REPORT, FilterCorners::REPORT, NOMINAL);
+        id.note_reference(0.4, 1e-3);
+        for _ in 0..((OPEN_AFTER_REFERENCE + 0.1) / 1e-3) as usize {
+            id.note_reference(0.4, 1e-3);
+        }
+        assert!(id.since_reference > OPEN_AFTER_REFERENCE);
+        id.note_reference(0.5, 1e-3);
+        assert_eq!(id.since_reference, 0.0);
+    }
 }
