@@ -193,10 +193,10 @@ def test_load_change_keeps_the_loop_stable(m2_before, m2_after):
     assert np.abs(r["plant.xp"] - r["controller.xr"])[r["time"] >= 75.0].max() < 1e-3
 
 
-@pytest.mark.xfail(strict=True, reason="known limitation (docs/findings.md): after a load change the "
-                   "estimates converge over several reference steps, not within 20 s — the 2nd-order "
-                   "model (24) fitted in the closed loop of a controller tuned for the old load is "
-                   "biased, and each retuning moves the bias; measured w0_hat -18 ... -66 % at +20 s")
+@pytest.mark.xfail(strict=True, reason="known limitation (docs/findings.md, Load changes): after a load "
+                   "change the first, limited transient is one the second-order model (24) does not fit, "
+                   "and the estimates take several reference steps to recover, after a load decrease more "
+                   "than 40 s; measured w0_hat at +20 s: -40 %, +1.5 %, -48 % (iv)")
 @pytest.mark.parametrize("m2_before, m2_after", LOAD_CHANGES)
 def test_load_change_estimates_reach_the_new_plant_within_20_s(m2_before, m2_after):
     """From 20 s after the change to the end of the run the estimates stay
