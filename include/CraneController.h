@@ -579,6 +579,17 @@
 #define CraneController_vr_Kbar_f_aL 429
 
 /**
+ * Enumeration: the pressure identifier's estimator, 1 report (RLS), 2 iv.
+ */
+#define CraneController_vr_identification 500
+
+/**
+ * `identification` as a number (Integer alias for libcosim): 0 = as the
+ * enumeration says, 1 report, 2 iv.
+ */
+#define CraneController_vr_identification_code 501
+
+/**
  * Relative uncertainty of M2, M1, Bp in the contact-force estimate (1).
  */
 #define CraneController_vr_impact_uncertainty 550

@@ -225,6 +225,7 @@ impl Model for CraneController {
         })?;
         let (wv, zv) = settings.valve_id;
         let identification = Identification::new(settings.rls, settings.corners, settings.model)
+            .with_method(settings.method)
             .with_valve(valve_model::ValveModel::new(wv, zv))
             .with_large_command_freeze(settings.large_command.0, settings.large_command.1);
         let lqg = match lqg::Design::new(&settings.plant, &settings.weights, settings.lqg_structure)
@@ -277,6 +278,7 @@ impl Model for CraneController {
         // Impact detection (§7) in every mode: a latched impact closes the valve.
         let (s, reset) = (&self.settings, values.boolean(vr::impact_reset));
         let impact = self.impact.step(&s.impact, &s.plant, xp, ple, al, reset, h);
+        self.identification.note_reference(xr, h);
         let xr = self.piston_reference(xr, ple, h);
         let applied = self.u;
         self.update_gains();

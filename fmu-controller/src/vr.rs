@@ -267,6 +267,12 @@ pub const Kbar_f_xp: u32 = 427;
 pub const Kbar_f_pLe: u32 = 428;
 pub const Kbar_f_aL: u32 = 429;
 
+// 500-549: the identification's estimator (docs/model.md §4.3).
+/// Enumeration: the pressure identifier's estimator, 1 report (RLS), 2 iv.
+pub const identification: u32 = 500;
+/// `identification` as a number (Integer alias for libcosim): 0 = as the
+/// enumeration says, 1 report, 2 iv.
+pub const identification_code: u32 = 501;
 // 550-599: impact detection's force criterion (docs/model.md §9).
 /// Relative uncertainty of M2, M1, Bp in the contact-force estimate (1).
 pub const impact_uncertainty: u32 = 550;

@@ -4,6 +4,7 @@
 use fmi2::Values;
 use modeldesc::Num;
 
+use crate::noise::NoiseParameters;
 use crate::parameters::Parameters;
 use crate::vr;
 
@@ -28,8 +29,7 @@ pub struct NonlinearParameters {
     /// Load-holding valves fitted, and their full pilot opening.
     pub load_holding: bool,
     pub pilot_opening: f64,
-    pub sigma: [f64; 3],
-    pub seed: i32,
+    pub noise: NoiseParameters,
 }
 
 fn positive(name: &str, x: f64) -> Result<(), String> {
@@ -69,12 +69,7 @@ impl NonlinearParameters {
             d_obstacle: v.real(vr::d_obstacle),
             load_holding: v.boolean(vr::load_holding),
             pilot_opening: v.real(vr::pilot_opening),
-            sigma: [
-                v.real(vr::sigma_xp),
-                v.real(vr::sigma_pLe),
-                v.real(vr::sigma_aL),
-            ],
-            seed: v.integer(vr::seed),
+            noise: NoiseParameters::from_values(v)?,
         };
         // Each value was checked against its own range when it was set; the
         // checks are repeated here so the model never runs on bad numbers.
@@ -89,9 +84,6 @@ impl NonlinearParameters {
         non_negative("d_obstacle", p.d_obstacle)?;
         positive("pilot_opening", p.pilot_opening)?;
         non_negative("pt", p.pt)?;
-        for (name, s) in ["sigma_xp", "sigma_pLe", "sigma_aL"].iter().zip(p.sigma) {
-            non_negative(name, s)?;
-        }
         if !(p.ps.is_finite() && p.ps > p.pt) {
             return Err(format!(
                 "ps = {} is out of range: must be > pt = {}",
