@@ -4,7 +4,7 @@ the real crane, crane.scenario.SENSOR_NOISE), reference steps every 10 s for
 60 s, identification from t = 0 under P control and the adaptive regulator
 from t = 10 s. The same run with the report's RLS (identification =
 report) beside the default instrumental variables (iv) gives the added
-figure fig20_identification_noise.png. Writes CSV, PNG plots and a text
+figure identification_noise.png. Writes CSV, PNG plots and a text
 summary under out_dir."""
 from pathlib import Path
 
@@ -139,7 +139,7 @@ def run(out_dir: Path, plant_start: dict = NONLINEAR, controller_start: dict = C
     a2.legend(fontsize=8)
     a1.set_title("Identification under sensor noise: " + noise_levels(plant_start, short=True))
     fig.tight_layout()
-    fig.savefig(out_dir / "fig20_identification_noise.png", dpi=110)
+    fig.savefig(out_dir / "identification_noise.png", dpi=110)
     plt.close(fig)
 
     lines = [f"Closed loop, adaptive mode (P control until t_adapt = 10 s), plant {plant_start or 'linear'}, "
@@ -157,7 +157,7 @@ def run(out_dir: Path, plant_start: dict = NONLINEAR, controller_start: dict = C
         v = c(name)[-1]
         lines.append(f"    {name:8s} {v * scale:10.4g} {unit:6s} true {truth[key] * scale:10.4g} ({100 * (v / truth[key] - 1):+.1f} %)")
     truth_r = true_values(plant_start, rr["plant.xp"][-1])
-    lines.append("  final estimate errors, the same run with each estimator (fig20_identification_noise.png):")
+    lines.append("  final estimate errors, the same run with each estimator (identification_noise.png):")
     for label_m, res in (("report (RLS)", rr), ("iv          ", r)):
         lines.append(f"    {label_m} " + ", ".join(
             f"{n}_hat {100 * (res[f'controller.{n}_hat'][-1] / truth_r[n] - 1):+.1f} %" for n in ("w0", "Kx", "Kp1")))
