@@ -140,3 +140,24 @@ def test_the_same_command_runs_on_a_dask_cluster_started_by_hand(tmp_path):
                     p.wait(timeout=20)
                 except subprocess.TimeoutExpired:
                     p.kill()
+
+
+def test_a_point_leaves_the_process_fit_for_the_next_simulation():
+    """The container of the closed-loop FMU keeps the first instance's logger
+    callback after that instance is freed and calls it from the next one; a
+    point must therefore not hand it a callback of its own (it once crashed
+    the next simulate_fmu in the same process). Run apart, in a subprocess."""
+    code = (
+        "from fmpy import simulate_fmu\n"
+        "from crane import master, sweep\n"
+        "v = sweep.closed_loop_variables()\n"
+        "row = sweep.run_point({'plant.M2': -1.0}, sweep.start_values({'plant.M2': -1.0}, v),\n"
+        "                      sweep.CLOSED_LOOP_FMU.read_bytes(), 1.0)\n"
+        "assert 'M2 = -1 is out of range' in row['error'], row['error']\n"
+        "sweep.run_point({}, {}, sweep.CLOSED_LOOP_FMU.read_bytes(), 1.0)\n"
+        "r = simulate_fmu(str(sweep.CLOSED_LOOP_FMU), stop_time=1.0, output_interval=0.01,\n"
+        "                 input=sweep.closed_loop_inputs(master.reference_steps(), 1.0, 0.01), output=['xp'])\n"
+        "print('fine', r['xp'][-1])\n"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0 and "fine" in run.stdout, (run.returncode, run.stderr[-2000:])

@@ -31,8 +31,10 @@ swept parameters.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import hashlib
+import io
 import itertools
 import os
 import sys
@@ -151,21 +153,20 @@ def run_point(point: dict, starts: dict, fmu_bytes: bytes, seconds: float) -> di
 
     row = dict(point)
     row.update({m: np.nan for m in METRICS}, impact=False, t_impact=np.nan, error="", worker=_worker())
-    problems = []  # what the embedded FMUs logged at warning level or worse
-
-    def logger(env, instance, status, category, message):
-        text = message.decode(errors="replace") if isinstance(message, bytes) else str(message)
-        if status >= 1 and text.startswith(("plant.fmu:", "controller.fmu:")):
-            problems.append(text)
+    # What the embedded FMUs log reaches fmpy's default logger, which prints
+    # it; it is read from there. (A logger callback of our own must not be
+    # given: the container keeps the first instance's callback after that
+    # instance is freed and calls it from the next, which then crashes.)
+    log = io.StringIO()
     try:
         h = 0.01  # output interval; the container steps the FMUs at 1 ms inside
         xr = master.reference_steps()
-        r = simulate_fmu(
-            _local_fmu(fmu_bytes), stop_time=seconds, step_size=h, output_interval=h,
-            input=closed_loop_inputs(xr, seconds, h),
-            output=["xp", "u", "impact"] + [e for e, _ in ESTIMATES], start_values=starts,
-            logger=logger,
-        )
+        with contextlib.redirect_stdout(log):
+            r = simulate_fmu(
+                _local_fmu(fmu_bytes), stop_time=seconds, step_size=h, output_interval=h,
+                input=closed_loop_inputs(xr, seconds, h),
+                output=["xp", "u", "impact"] + [e for e, _ in ESTIMATES], start_values=starts,
+            )
         res = {"time": r["time"], "controller.xr": np.array([xr(x) for x in r["time"]]), "plant.xp": r["xp"]}
         ks = list(step_times(res)) + [len(r)]
         steps = [step_metrics(res, k0, k1) for k0, k1 in zip(ks[:-1], ks[1:])]
@@ -180,6 +181,9 @@ def run_point(point: dict, starts: dict, fmu_bytes: bytes, seconds: float) -> di
         for est, key in ESTIMATES:
             row[f"{est}_error"] = float(r[est][-1] / truth[key] - 1.0)
     except Exception as e:  # noqa: BLE001 - a failed point is a result, not an abort
+        problems = [line.split("] ", 1)[-1] for line in log.getvalue().splitlines()
+                    if line.startswith(("[WARNING]", "[ERROR]", "[FATAL]"))
+                    and line.split("] ", 1)[-1].startswith(("plant.fmu:", "controller.fmu:"))]
         said = f" ({'; '.join(problems)})" if problems else ""
         row["error"] = f"{type(e).__name__}: {e}{said}".replace("\n", " ")[:500]
     return row
