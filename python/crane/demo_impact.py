@@ -17,6 +17,7 @@
 
     run(out_dir) -> str   CSV + PNG per part and a summary text
 """
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -59,50 +60,45 @@ def timber_figures(out, plt):
     win = (t >= t[k0] - 0.5) & (t <= t[k0] + 1.5)
     tc = t[k0]
     marks = lambda a: [a.axvline(tc, color="k", ls=":", lw=0.8), a.axvline(t[kd], color="r", ls="--", lw=0.8)]
-    fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-    ax[0].plot(t[win], r["controller.xr"][win], "--", t[win], r["plant.xp"][win], t[win], r["plant.xL"][win])
-    ax[0].axhline(impact_grid.X_OBSTACLE, color="0.5", lw=0.8)
-    ax[0].set_ylabel("m")
-    ax[0].legend(["xr", "xp", "xL", "obstacle surface"])
-    ax[1].plot(t[win], 1e3 * r["plant.vp"][win], t[win], r["controller.u"][win] * 100)
-    ax[1].legend(["vp (mm/s)", "u (%)"])
-    for a in ax:
-        marks(a)
-    ax[0].set_title(f"Fig. 20: lowered onto timber (k = {TIMBER[0]:.0e} N/m) at {1e3 * TIMBER[2]:.0f} mm/s; "
-                    "contact (dotted), detection (dashed)", fontsize=9)
-    ax[-1].set_xlabel("t (s)")
-    fig.tight_layout()
-    fig.savefig(out / "fig20_impact_position.png", dpi=110)
-    plt.close(fig)
-    fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-    ax[0].plot(t[win], r["plant.aL"][win])
-    ax[0].set_ylabel("aL (m/s2)")
-    ax[1].plot(t[win], r["controller.aL_hp"][win])
-    ax[1].axhline(2.0, ls=":", color="r")
-    ax[1].axhline(-2.0, ls=":", color="r")
-    ax[1].set_ylabel("aL high-passed at 60 rad/s")
-    for a in ax:
-        marks(a)
-    ax[0].set_title("Fig. 21: the §7 signals, load acceleration and its high-pass (threshold dotted)", fontsize=9)
-    ax[-1].set_xlabel("t (s)")
-    fig.tight_layout()
-    fig.savefig(out / "fig21_impact_acceleration.png", dpi=110)
-    plt.close(fig)
-    fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-    ax[0].plot(t[win], r["plant.f_contact"][win] / 1e3, t[win], np.abs(r["controller.f_impact_hat"][win]) / 1e3,
-               t[win], r["controller.f_impact_threshold"][win] / 1e3, ":", t[win],
-               r["controller.f_impact_min"][win] / 1e3, "--")
-    ax[0].set_ylabel("kN")
-    ax[0].legend(["f_contact (plant)", "|f_impact_hat|", "threshold", "F_min"])
-    ax[1].plot(t[win], r["plant.pLe"][win] / 1e6, t[win], r["controller.impact"][win])
-    ax[1].legend(["pLe (MPa)", "impact"])
-    for a in ax:
-        marks(a)
-    ax[0].set_title("Fig. 22: contact force, its estimate from (1)+(2) and the force criterion", fontsize=9)
-    ax[-1].set_xlabel("t (s)")
-    fig.tight_layout()
-    fig.savefig(out / "fig22_impact_force.png", dpi=110)
-    plt.close(fig)
+    @contextmanager
+    def two_panels(name, title):
+        """A figure of two panels over the window, contact and detection marked."""
+        fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+        yield ax
+        for a in ax:
+            marks(a)
+        ax[0].set_title(title, fontsize=9)
+        ax[-1].set_xlabel("t (s)")
+        fig.tight_layout()
+        fig.savefig(out / name, dpi=110)
+        plt.close(fig)
+
+    with two_panels("fig20_impact_position.png",
+                    f"Fig. 20: lowered onto timber (k = {TIMBER[0]:.0e} N/m) at {1e3 * TIMBER[2]:.0f} mm/s; "
+                    "contact (dotted), detection (dashed)") as ax:
+        ax[0].plot(t[win], r["controller.xr"][win], "--", t[win], r["plant.xp"][win], t[win], r["plant.xL"][win])
+        ax[0].axhline(impact_grid.X_OBSTACLE, color="0.5", lw=0.8)
+        ax[0].set_ylabel("m")
+        ax[0].legend(["xr", "xp", "xL", "obstacle surface"])
+        ax[1].plot(t[win], 1e3 * r["plant.vp"][win], t[win], r["controller.u"][win] * 100)
+        ax[1].legend(["vp (mm/s)", "u (%)"])
+    with two_panels("fig21_impact_acceleration.png",
+                    "Fig. 21: the §7 signals, load acceleration and its high-pass (threshold dotted)") as ax:
+        ax[0].plot(t[win], r["plant.aL"][win])
+        ax[0].set_ylabel("aL (m/s2)")
+        ax[1].plot(t[win], r["controller.aL_hp"][win])
+        ax[1].axhline(2.0, ls=":", color="r")
+        ax[1].axhline(-2.0, ls=":", color="r")
+        ax[1].set_ylabel("aL high-passed at 60 rad/s")
+    with two_panels("fig22_impact_force.png",
+                    "Fig. 22: contact force, its estimate from (1)+(2) and the force criterion") as ax:
+        ax[0].plot(t[win], r["plant.f_contact"][win] / 1e3, t[win], np.abs(r["controller.f_impact_hat"][win]) / 1e3,
+                   t[win], r["controller.f_impact_threshold"][win] / 1e3, ":", t[win],
+                   r["controller.f_impact_min"][win] / 1e3, "--")
+        ax[0].set_ylabel("kN")
+        ax[0].legend(["f_contact (plant)", "|f_impact_hat|", "threshold", "F_min"])
+        ax[1].plot(t[win], r["plant.pLe"][win] / 1e6, t[win], r["controller.impact"][win])
+        ax[1].legend(["pLe (MPa)", "impact"])
     when = "F_min passed at once" if f["at_once"] else f"{1e3 * f['from_f_min']:.0f} ms after F_min"
     lines = [f"Timber-like obstacle (k = {TIMBER[0]:.0e} N/m, zeta {TIMBER[1]}, {1e3 * f['v_contact']:.0f} mm/s): "
              f"detected by the {['-', 'aL', 'force'][f['cause']]} criterion {1e3 * f['from_contact']:.0f} ms after "
