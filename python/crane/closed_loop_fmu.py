@@ -21,6 +21,7 @@ first step, and the result equals `crane.master`'s bit for bit (tested).
 """
 from __future__ import annotations
 
+import functools
 import json
 import shutil
 import subprocess
@@ -41,6 +42,7 @@ INPUTS = ["controller.xr", "plant.f", "controller.freeze", "controller.impact_re
 HIDDEN = ("Lbar_", "Kbar_", "l0")
 
 
+@functools.lru_cache(maxsize=None)
 def _variables(element):
     return {v.name: v for v in read_model_description(str(ELEMENTS[element])).modelVariables}
 

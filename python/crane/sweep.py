@@ -33,6 +33,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import csv
+import functools
 import hashlib
 import io
 import itertools
@@ -95,6 +96,7 @@ def parse_param(text: str, variables: dict) -> tuple[str, list]:
     return name, out
 
 
+@functools.lru_cache(maxsize=None)
 def enumeration_items(full_name: str):
     """The item names of an enumeration parameter of a component FMU, or None."""
     from fmpy import read_model_description
