@@ -10,619 +10,791 @@
 
 /* Value references of CraneController, one per variable, named as the variable is. */
 /**
- * Piston position reference (m).
+ * Piston position reference
  */
 #define CraneController_vr_xr 0
 
 /**
- * Measured piston position (m), the plant's y1 (16).
+ * Measured piston position, plant output y1 (16)
  */
 #define CraneController_vr_xp 1
 
 /**
- * Measured effective load pressure (Pa), the plant's y2 (17).
+ * Measured effective load pressure, plant output y2 (17)
  */
 #define CraneController_vr_pLe 2
 
 /**
- * Measured load acceleration (m/s2), the plant's y3 (18).
+ * Measured load acceleration, plant output y3 (18)
  */
 #define CraneController_vr_aL 3
 
 /**
- * Boolean: true freezes the identification (a_t = 0) from outside.
+ * True freezes the identification (a_t = 0), e.g. in known nonlinear regions
  */
 #define CraneController_vr_freeze 4
 
 /**
- * Valve command after limit and dead-band compensation (1).
+ * Valve command: limited to u_max, then dead-band compensated
  */
 #define CraneController_vr_u 10
 
 /**
- * Limited command before dead-band compensation: what the identifiers see (1).
+ * Limited command before dead-band compensation; the identifiers' input
  */
 #define CraneController_vr_u_limited 11
 
 /**
- * Integer: the active controller, 1 = proportional, 2 = PID type.
+ * Active controller: 1 proportional, 2 PID type, 3 LQG
  */
 #define CraneController_vr_active_mode 12
 
 /**
- * Estimated velocity gain Kx (m/s per unit u), (23).
+ * Estimated velocity gain Kx per unit u (23)
  */
 #define CraneController_vr_Kx_hat 13
 
 /**
- * Estimated resonance frequency omega0 (rad/s), (24).
+ * Estimated resonance frequency (24)
  */
 #define CraneController_vr_w0_hat 14
 
 /**
- * Estimated resonance damping zeta0 (1), (24).
+ * Estimated resonance damping (24)
  */
 #define CraneController_vr_z0_hat 15
 
 /**
- * Estimated pressure gain Kp1 (Pa.s per unit u), (24).
+ * Estimated pressure gain Kp1 per unit u (24)
  */
 #define CraneController_vr_Kp1_hat 16
 
 /**
- * Estimated pressure gain Kp2 (Pa per unit u), (24).
+ * Estimated pressure gain Kp2 per unit u (24)
  */
 #define CraneController_vr_Kp2_hat 17
 
 /**
- * Forgetting factor of the position identifier (85).
+ * Forgetting factor of the position identifier (85)
  */
 #define CraneController_vr_lambda_x 18
 
 /**
- * Forgetting factor of the pressure identifier (85).
+ * Forgetting factor of the pressure identifier (85)
  */
 #define CraneController_vr_lambda_p 19
 
 /**
- * Covariance trace of the position identifier.
+ * Covariance trace of the position identifier (<= Gamma_max)
  */
 #define CraneController_vr_trace_Px 20
 
 /**
- * Covariance trace of the pressure identifier.
+ * Covariance trace of the pressure identifier (<= Gamma_max)
  */
 #define CraneController_vr_trace_Pp 21
 
 /**
- * Identification bandwidth (1 - lambda_x)/T of the position identifier (1/s), (80).
+ * Identification bandwidth (1 - lambda_x)/T of the position identifier (80)
  */
 #define CraneController_vr_w_idx 22
 
 /**
- * Identification bandwidth (1 - lambda_p)/T of the pressure identifier (1/s), (80).
+ * Identification bandwidth (1 - lambda_p)/T of the pressure identifier (80)
  */
 #define CraneController_vr_w_idp 23
 
 /**
- * Gain K1 = wa/Kx (1/m), (63).
+ * Gain K1 = wa/Kx (63)
  */
 #define CraneController_vr_K1 24
 
 /**
- * Gain K3 (m/Pa, or s2 with acceleration feedback), (69).
+ * Gain K3 (69): m/Pa with pressure feedback, s2 with acceleration feedback
  */
 #define CraneController_vr_K3 25
 
 /**
- * Boolean: the command is limited to u_max in this step.
+ * True while the command is limited to u_max
  */
 #define CraneController_vr_limited 26
 
 /**
- * Dead-zone factor a_t of the position identifier (86); 0 when frozen.
+ * Dead-zone factor a_t of the position identifier (86); 0 when frozen
  */
 #define CraneController_vr_a_x 27
 
 /**
- * Dead-zone factor a_t of the pressure identifier (86); 0 when frozen.
+ * Dead-zone factor a_t of the pressure identifier (86); 0 when frozen
  */
 #define CraneController_vr_a_p 28
 
 /**
- * Enumeration: 1 proportional, 2 fixed, 3 adaptive.
+ * Controller: proportional, fixed (PID type, given model), adaptive or lqg
  */
 #define CraneController_vr_mode 50
 
 /**
- * Enumeration: 1 pressure, 2 acceleration feedback in F3.
+ * Damping feedback of F3: load pressure or load acceleration
  */
 #define CraneController_vr_feedback 51
 
 /**
- * Time at which the adaptive regulator takes over (s).
+ * Adaptive mode: time at which the PID type takes over from P control
  */
 #define CraneController_vr_t_adapt 52
 
 /**
- * Gain of the proportional controller (1/m).
+ * Gain of the proportional controller (also before t_adapt)
  */
 #define CraneController_vr_KP 53
 
 /**
- * Closed position loop frequency omega_a (rad/s), (54)(61).
+ * Closed position loop frequency omega_a (54)(61)
  */
 #define CraneController_vr_wa 54
 
 /**
- * Closed position loop damping zeta_a (1), (54)(61).
+ * Closed position loop damping zeta_a; sets the overshoot (58)
  */
 #define CraneController_vr_za 55
 
 /**
- * Desired resonance damping zeta_0e (1), (69).
+ * Resonance damping zeta_0e given by the feedback F3 (69)
  */
 #define CraneController_vr_z0e 56
 
 /**
- * Band-pass spread r of F3: omega31 = omega0/r, omega32 = omega0 r (1), (65).
+ * F3 band-pass corners omega0/r and omega0*r (65); r > 1
  */
 #define CraneController_vr_spread 57
 
 /**
- * Command limit (1), below the valve's saturation.
+ * Command limit, below the valve's saturation
  */
 #define CraneController_vr_u_max 58
 
 /**
- * Dead-band compensation added to the command (1).
+ * Dead-band compensation: added to the command with its sign
  */
 #define CraneController_vr_u_db 59
 
 /**
- * Cylinder stroke (m).
+ * Cylinder stroke
  */
 #define CraneController_vr_stroke 60
 
 /**
- * Identification is frozen within this distance of the end strokes (m).
+ * Identification is frozen within this distance of an end stroke
  */
 #define CraneController_vr_end_margin 61
 
 /**
- * Boolean: false freezes the identification for the whole run.
+ * False freezes the identification for the whole run
  */
 #define CraneController_vr_identify 62
 
 /**
- * Identification sampling interval T (s).
+ * Identification sampling interval T
  */
 #define CraneController_vr_T 63
 
 /**
- * Lower limit of the identification time constant tau_id0 (s), (90).
+ * Lower limit of the identification time constant; lambda0 = 1 - T/tau_id0 (90)
  */
 #define CraneController_vr_tau_id0 64
 
 /**
- * Small signal amplitude x_min (1), (89).
+ * Small signal amplitude (command units; pressure in MPa); Gamma_max (89). Match it to the excitation: adaptation slows as (signal/x_min)^2
  */
 #define CraneController_vr_x_min 65
 
 /**
- * High-pass corner of the pressure identifier (rad/s).
+ * High-pass corner, pressure identifier
  */
 #define CraneController_vr_w_hp 66
 
 /**
- * Low-pass corner of the pressure identifier (rad/s).
+ * Low-pass corner (order 3), pressure identifier
  */
 #define CraneController_vr_w_lp 67
 
 /**
- * High-pass corner of the position identifier (rad/s).
+ * High-pass corner, position identifier
  */
 #define CraneController_vr_w_hx 68
 
 /**
- * Low-pass corner of the position identifier (rad/s).
+ * Low-pass corner (order 2), position identifier
  */
 #define CraneController_vr_w_lx 69
 
 /**
- * Velocity gain Kx (m/s per unit u).
- */
-#define CraneController_vr_Kx 70
-
-/**
- * Resonance frequency omega0 (rad/s).
- */
-#define CraneController_vr_w0 71
-
-/**
- * Resonance damping zeta0 (1).
- */
-#define CraneController_vr_z0 72
-
-/**
- * Pressure gain Kp1 (Pa.s per unit u).
- */
-#define CraneController_vr_Kp1 73
-
-/**
- * Pressure gain Kp2 (Pa per unit u).
- */
-#define CraneController_vr_Kp2 74
-
-/**
- * Valve natural frequency of the pressure identifier's valve model (rad/s), (10); 0 = off.
+ * Valve natural frequency (data sheet) of the valve model (10) the pressure identifier sees as its input; 0 = off, it sees the command
  */
 #define CraneController_vr_wv_id 200
 
 /**
- * Valve damping of the pressure identifier's valve model (1), (10).
+ * Valve damping (data sheet) of the identifiers' valve model (10)
  */
 #define CraneController_vr_zv_id 201
 
 /**
- * Identification frozen while |u| exceeds this (1); 0 = off.
+ * Identification frozen while the limited command |u| is above this (the valve far open: the nonlinear plant in motion differs from the plant at rest; 0.3 on the report's experiment); 0 = off (a linear plant, or reference steps too frequent to leave time to learn)
  */
 #define CraneController_vr_u_id 250
 
 /**
- * Identification frozen this long after |u| was above u_id (s).
+ * Identification stays frozen this long after |u| was above u_id, so the identifiers' filters forget that segment
  */
 #define CraneController_vr_t_id_hold 251
 
 /**
- * `mode` as a number: 1 proportional, 2 fixed, 3 adaptive, 4 lqg.
+ * mode as a number, for importers that ignore Enumeration variables (libcosim): 0 = as mode says, 1 proportional, 2 fixed, 3 adaptive, 4 lqg
  */
 #define CraneController_vr_mode_code 252
 
 /**
- * `feedback` as a number: 1 pressure, 2 acceleration.
+ * feedback as a number, for importers that ignore Enumeration variables (libcosim): 0 = as feedback says, 1 pressure, 2 acceleration
  */
 #define CraneController_vr_feedback_code 253
 
 /**
- * Piston area, bore side (m2).
- */
-#define CraneController_vr_A1 300
-
-/**
- * Piston area, rod side (m2).
- */
-#define CraneController_vr_A2 301
-
-/**
- * Chamber length (m).
- */
-#define CraneController_vr_l 302
-
-/**
- * Bulk modulus (Pa).
- */
-#define CraneController_vr_beta 303
-
-/**
- * Piston mass (kg).
- */
-#define CraneController_vr_M1 304
-
-/**
- * Load mass referred to the cylinder (kg).
- */
-#define CraneController_vr_M2 305
-
-/**
- * Structure stiffness referred to the cylinder (N/m).
- */
-#define CraneController_vr_K 306
-
-/**
- * Structure damping (N.s/m).
- */
-#define CraneController_vr_B 307
-
-/**
- * Piston friction (N.s/m).
- */
-#define CraneController_vr_Bp 308
-
-/**
- * Valve flow gain (m3/s per unit u).
- */
-#define CraneController_vr_Kq 309
-
-/**
- * Valve flow-pressure coefficient (m3/(s.Pa)).
- */
-#define CraneController_vr_Kc 310
-
-/**
- * Valve natural frequency (rad/s).
- */
-#define CraneController_vr_wv 311
-
-/**
- * Valve damping (1).
- */
-#define CraneController_vr_zv 312
-
-#define CraneController_vr_Q1_1 320
-
-#define CraneController_vr_Q1_2 321
-
-#define CraneController_vr_Q1_3 322
-
-#define CraneController_vr_Q1_4 323
-
-#define CraneController_vr_Q1_5 324
-
-#define CraneController_vr_Q1_6 325
-
-#define CraneController_vr_Q1_7 326
-
-#define CraneController_vr_Q1_8 327
-
-#define CraneController_vr_Q1_9 328
-
-#define CraneController_vr_Q2 329
-
-#define CraneController_vr_R1_1 330
-
-#define CraneController_vr_R1_2 331
-
-#define CraneController_vr_R1_3 332
-
-#define CraneController_vr_R1_4 333
-
-#define CraneController_vr_R1_5 334
-
-#define CraneController_vr_R1_6 335
-
-#define CraneController_vr_R1_7 336
-
-#define CraneController_vr_R1_8 337
-
-#define CraneController_vr_R2_xp 338
-
-#define CraneController_vr_R2_pLe 339
-
-#define CraneController_vr_R2_aL 340
-
-/**
- * Process noise intensity of the disturbance state f (kN2/s), §6.2.
- */
-#define CraneController_vr_R1_f 341
-
-/**
- * Boolean: the LQG feeds back aL besides xp and pLe.
- */
-#define CraneController_vr_lqg_aL 342
-
-/**
- * Boolean: add the deformation estimate to the piston reference.
- */
-#define CraneController_vr_deformation_compensation 350
-
-/**
- * Low-pass corner of the deformation estimate (rad/s).
- */
-#define CraneController_vr_w_deformation 351
-
-/**
- * High-pass corner of the G_xp identifier (rad/s).
- */
-#define CraneController_vr_w_hd 352
-
-/**
- * Low-pass corner of the G_xp identifier (rad/s).
- */
-#define CraneController_vr_w_ld 353
-
-/**
- * Boolean: impact detection on.
- */
-#define CraneController_vr_impact_detection 360
-
-/**
- * High-pass corner on aL (rad/s).
- */
-#define CraneController_vr_w_impact 361
-
-/**
- * Threshold on the high-passed aL (m/s2).
- */
-#define CraneController_vr_impact_threshold 362
-
-/**
- * Low-pass corner of the contact-force estimate (rad/s).
- */
-#define CraneController_vr_w_force 363
-
-/**
- * Corner of the static-force tracker (rad/s).
- */
-#define CraneController_vr_w_static 364
-
-/**
- * Threshold on the contact-force estimate (N); 0 = criterion off.
- */
-#define CraneController_vr_impact_force_threshold 365
-
-/**
- * Boolean: clears the impact latch.
- */
-#define CraneController_vr_impact_reset 370
-
-/**
- * Boolean: an impact was detected (latched until impact_reset).
- */
-#define CraneController_vr_impact 380
-
-/**
- * Estimated contact force (N), from (1)+(2).
- */
-#define CraneController_vr_f_impact_hat 381
-
-/**
- * Estimated deformation xp - xL (m), (98) or f_hat/K (§6.2).
- */
-#define CraneController_vr_deformation_hat 382
-
-/**
- * Estimated Kpx = K/A1 (Pa/m), (114).
- */
-#define CraneController_vr_Kpx_hat 383
-
-/**
- * Estimated static force on the load (N).
- */
-#define CraneController_vr_f_hat 384
-
-/**
- * High-passed load acceleration (m/s2).
- */
-#define CraneController_vr_aL_hp 385
-
-/**
- * LQ gain L (36), SI units, on (xp, vp, xL, vL, p1, p2, xv, vv, x9).
- */
-#define CraneController_vr_Lbar_1 390
-
-#define CraneController_vr_Lbar_2 391
-
-#define CraneController_vr_Lbar_3 392
-
-#define CraneController_vr_Lbar_4 393
-
-#define CraneController_vr_Lbar_5 394
-
-#define CraneController_vr_Lbar_6 395
-
-#define CraneController_vr_Lbar_7 396
-
-#define CraneController_vr_Lbar_8 397
-
-#define CraneController_vr_Lbar_9 398
-
-/**
- * Reference gain l0 of (34) (1/m).
- */
-#define CraneController_vr_l0 399
-
-/**
- * Kalman gain K (39), SI units: `Kbar_<state>_<measurement>`.
- */
-#define CraneController_vr_Kbar_1_xp 400
-
-#define CraneController_vr_Kbar_1_pLe 401
-
-#define CraneController_vr_Kbar_1_aL 402
-
-#define CraneController_vr_Kbar_2_xp 403
-
-#define CraneController_vr_Kbar_2_pLe 404
-
-#define CraneController_vr_Kbar_2_aL 405
-
-#define CraneController_vr_Kbar_3_xp 406
-
-#define CraneController_vr_Kbar_3_pLe 407
-
-#define CraneController_vr_Kbar_3_aL 408
-
-#define CraneController_vr_Kbar_4_xp 409
-
-#define CraneController_vr_Kbar_4_pLe 410
-
-#define CraneController_vr_Kbar_4_aL 411
-
-#define CraneController_vr_Kbar_5_xp 412
-
-#define CraneController_vr_Kbar_5_pLe 413
-
-#define CraneController_vr_Kbar_5_aL 414
-
-#define CraneController_vr_Kbar_6_xp 415
-
-#define CraneController_vr_Kbar_6_pLe 416
-
-#define CraneController_vr_Kbar_6_aL 417
-
-#define CraneController_vr_Kbar_7_xp 418
-
-#define CraneController_vr_Kbar_7_pLe 419
-
-#define CraneController_vr_Kbar_7_aL 420
-
-#define CraneController_vr_Kbar_8_xp 421
-
-#define CraneController_vr_Kbar_8_pLe 422
-
-#define CraneController_vr_Kbar_8_aL 423
-
-#define CraneController_vr_Kbar_9_xp 424
-
-#define CraneController_vr_Kbar_9_pLe 425
-
-#define CraneController_vr_Kbar_9_aL 426
-
-/**
- * Kalman gain rows of the disturbance state f (§6.2), N per unit of the measurement.
- */
-#define CraneController_vr_Kbar_f_xp 427
-
-#define CraneController_vr_Kbar_f_pLe 428
-
-#define CraneController_vr_Kbar_f_aL 429
-
-/**
- * Enumeration: the pressure identifier's estimator, 1 report (RLS), 2 iv.
+ * Estimator of the pressure identifier: report (RLS) or iv (instrumental variables)
  */
 #define CraneController_vr_identification 500
 
 /**
- * `identification` as a number (Integer alias for libcosim): 0 = as the
- * enumeration says, 1 report, 2 iv.
+ * identification as a number, for importers that ignore Enumeration variables (libcosim): 0 = as identification says, 1 report, 2 iv
  */
 #define CraneController_vr_identification_code 501
 
 /**
- * Relative uncertainty of M2, M1, Bp in the contact-force estimate (1).
+ * Model: velocity gain Kx per unit u (fixed mode; start of the identification)
+ */
+#define CraneController_vr_Kx 70
+
+/**
+ * Model: resonance frequency (fixed mode; start of the identification)
+ */
+#define CraneController_vr_w0 71
+
+/**
+ * Model: resonance damping (fixed mode; start of the identification)
+ */
+#define CraneController_vr_z0 72
+
+/**
+ * Model: pressure gain Kp1 per unit u (fixed mode; start of the identification)
+ */
+#define CraneController_vr_Kp1 73
+
+/**
+ * Model: pressure gain Kp2 per unit u (fixed mode; start of the identification)
+ */
+#define CraneController_vr_Kp2 74
+
+/**
+ * Piston area, chamber 1 (bore 125 mm)
+ */
+#define CraneController_vr_A1 300
+
+/**
+ * Annulus area, chamber 2 (rod 70 mm)
+ */
+#define CraneController_vr_A2 301
+
+/**
+ * Chamber length, also the stroke (6)
+ */
+#define CraneController_vr_l 302
+
+/**
+ * Bulk modulus of the oil (6)
+ */
+#define CraneController_vr_beta 303
+
+/**
+ * Piston mass: piston, rod and oil (1)
+ */
+#define CraneController_vr_M1 304
+
+/**
+ * Load mass referred to the cylinder (2)
+ */
+#define CraneController_vr_M2 305
+
+/**
+ * Structural stiffness referred to the cylinder (1)(2)
+ */
+#define CraneController_vr_K 306
+
+/**
+ * Structural damping (1)(2)
+ */
+#define CraneController_vr_B 307
+
+/**
+ * Piston friction (1)
+ */
+#define CraneController_vr_Bp 308
+
+/**
+ * Valve flow gain per unit u (8)(9)
+ */
+#define CraneController_vr_Kq 309
+
+/**
+ * Valve flow-pressure coefficient (8)(9)
+ */
+#define CraneController_vr_Kc 310
+
+/**
+ * Valve bandwidth (10)
+ */
+#define CraneController_vr_wv 311
+
+/**
+ * Valve damping (10)
+ */
+#define CraneController_vr_zv 312
+
+/**
+ * LQG: weight Q1 on xp, design units cm, MPa (35)(48)
+ */
+#define CraneController_vr_Q1_1 320
+
+/**
+ * LQG: weight Q1 on vp, design units cm, MPa (35)(48)
+ */
+#define CraneController_vr_Q1_2 321
+
+/**
+ * LQG: weight Q1 on xL, design units cm, MPa (35)(48)
+ */
+#define CraneController_vr_Q1_3 322
+
+/**
+ * LQG: weight Q1 on vL, design units cm, MPa (35)(48)
+ */
+#define CraneController_vr_Q1_4 323
+
+/**
+ * LQG: weight Q1 on p1, design units cm, MPa (35)(48)
+ */
+#define CraneController_vr_Q1_5 324
+
+/**
+ * LQG: weight Q1 on p2, design units cm, MPa (35)(48)
+ */
+#define CraneController_vr_Q1_6 325
+
+/**
+ * LQG: weight Q1 on xv, design units cm, MPa (35)(48)
+ */
+#define CraneController_vr_Q1_7 326
+
+/**
+ * LQG: weight Q1 on vv, design units cm, MPa (35)(48)
+ */
+#define CraneController_vr_Q1_8 327
+
+/**
+ * LQG: weight Q1 on x9, design units cm, MPa (35)(48)
+ */
+#define CraneController_vr_Q1_9 328
+
+/**
+ * LQG: weight Q2 on u (35)(48)
+ */
+#define CraneController_vr_Q2 329
+
+/**
+ * LQG: state noise intensity R1 on xp, design units cm, MPa (40)(49)
+ */
+#define CraneController_vr_R1_1 330
+
+/**
+ * LQG: state noise intensity R1 on vp, design units cm, MPa (40)(49)
+ */
+#define CraneController_vr_R1_2 331
+
+/**
+ * LQG: state noise intensity R1 on xL, design units cm, MPa (40)(49)
+ */
+#define CraneController_vr_R1_3 332
+
+/**
+ * LQG: state noise intensity R1 on vL, design units cm, MPa (40)(49)
+ */
+#define CraneController_vr_R1_4 333
+
+/**
+ * LQG: state noise intensity R1 on p1, design units cm, MPa (40)(49)
+ */
+#define CraneController_vr_R1_5 334
+
+/**
+ * LQG: state noise intensity R1 on p2, design units cm, MPa (40)(49)
+ */
+#define CraneController_vr_R1_6 335
+
+/**
+ * LQG: state noise intensity R1 on xv, design units cm, MPa (40)(49)
+ */
+#define CraneController_vr_R1_7 336
+
+/**
+ * LQG: state noise intensity R1 on vv, design units cm, MPa (40)(49)
+ */
+#define CraneController_vr_R1_8 337
+
+/**
+ * LQG: measurement noise intensity R2 on xp (cm2) (40)(49)
+ */
+#define CraneController_vr_R2_xp 338
+
+/**
+ * LQG: measurement noise intensity R2 on pLe (MPa2) (40)(49)
+ */
+#define CraneController_vr_R2_pLe 339
+
+/**
+ * LQG: measurement noise intensity R2 on aL ((cm/s2)2; used with lqg_aL) (40)(49)
+ */
+#define CraneController_vr_R2_aL 340
+
+/**
+ * LQG with deformation compensation: noise intensity of the disturbance state f, kN2/s (6.2)
+ */
+#define CraneController_vr_R1_f 341
+
+/**
+ * LQG: feed back the load acceleration aL besides xp and pLe
+ */
+#define CraneController_vr_lqg_aL 342
+
+/**
+ * Add the deformation estimate to the piston reference: pLe/Kpx (98)(114) in PID-type modes, f_hat/K (6.2) in LQG mode
+ */
+#define CraneController_vr_deformation_compensation 350
+
+/**
+ * Low-pass corner of the deformation estimate (98)
+ */
+#define CraneController_vr_w_deformation 351
+
+/**
+ * High-pass corner of the G_xp identifier (109)
+ */
+#define CraneController_vr_w_hd 352
+
+/**
+ * Low-pass corner (order 3) of the G_xp identifier (109)
+ */
+#define CraneController_vr_w_ld 353
+
+/**
+ * Impact detection (7): the high-passed aL above impact_threshold, or the contact-force estimate above its floor, closes the valve
+ */
+#define CraneController_vr_impact_detection 360
+
+/**
+ * High-pass corner on aL for the impact detection (7)
+ */
+#define CraneController_vr_w_impact 361
+
+/**
+ * Impact detection threshold on the high-passed aL
+ */
+#define CraneController_vr_impact_threshold 362
+
+/**
+ * Low-pass corner (order 3) of the contact-force estimate from (1)+(2); its delay ~3/w_force against its noise
+ */
+#define CraneController_vr_w_force 363
+
+/**
+ * Corner of the tracker of the static force before a contact
+ */
+#define CraneController_vr_w_static 364
+
+/**
+ * Floor of the force criterion without noise (0 = criterion off): an impact when |f_impact_hat| exceeds this + 6 standard deviations of the noise (impact_sigma_*) + impact_uncertainty times M2 |aL| + 0.2 (M1 |ap| + Bp |vp|) (docs/model.md 9); any external force on the load (the plant's f, an end stop) counts as a contact
+ */
+#define CraneController_vr_impact_force_threshold 365
+
+/**
+ * Relative uncertainty of the controller's M2 in the contact-force estimate: 0.55 covers loads of M2 +-50 % with a margin (a load beyond that: set M2, or impact_force_threshold = 0)
  */
 #define CraneController_vr_impact_uncertainty 550
 
 /**
- * Sensor noise on xp the force criterion's floor is derived from (m).
+ * Sensor noise (standard deviation per sample) on xp that the force criterion's floor allows for
  */
 #define CraneController_vr_impact_sigma_xp 551
 
 /**
- * Sensor noise on pLe the force criterion's floor is derived from (Pa).
+ * Sensor noise (standard deviation per sample) on pLe that the force criterion's floor allows for
  */
 #define CraneController_vr_impact_sigma_pLe 552
 
 /**
- * Sensor noise on aL the force criterion's floor is derived from (m/s2).
+ * Sensor noise (standard deviation per sample) on aL that the force criterion's floor allows for
  */
 #define CraneController_vr_impact_sigma_aL 553
 
 /**
- * Output: the force criterion's present threshold (N).
+ * True clears the impact latch (and disarms the detection while true)
+ */
+#define CraneController_vr_impact_reset 370
+
+/**
+ * True from an impact detection until impact_reset: the valve is closed
+ */
+#define CraneController_vr_impact 380
+
+/**
+ * Estimated contact force: the drop of A1 pLe - Bp vp - M1 ap - M2 aL ((1)+(2)) from its value before the contact
+ */
+#define CraneController_vr_f_impact_hat 381
+
+/**
+ * Estimated deformation xp - xL: pLe/Kpx low-passed (98), or f_hat/K in LQG mode with deformation compensation (6.2)
+ */
+#define CraneController_vr_deformation_hat 382
+
+/**
+ * Estimated Kpx = K/A1 (114) from the G_xp identifier (109)
+ */
+#define CraneController_vr_Kpx_hat 383
+
+/**
+ * Estimated static force on the load: the LQG observer's disturbance state (6.2), else A1 pLe low-passed (97)
+ */
+#define CraneController_vr_f_hat 384
+
+/**
+ * Load acceleration high-passed at w_impact: the impact detector's signal (7)
+ */
+#define CraneController_vr_aL_hp 385
+
+/**
+ * The force criterion's present threshold on |f_impact_hat|: floor + impact_uncertainty (M2 |aL| + M1 |ap| + Bp |vp|)
  */
 #define CraneController_vr_f_impact_threshold 560
 
 /**
- * Output: the detectability floor F_min (N).
+ * Detectability floor F_min: a contact force the force criterion sees even at the contact's onset, floor / (1 - impact_uncertainty)
  */
 #define CraneController_vr_f_impact_min 561
 
 /**
- * Output, Integer: what set the latch: 0 none, 1 the high-passed aL, 2 the force estimate.
+ * What set the impact latch: 0 none, 1 the high-passed aL, 2 the contact-force estimate
  */
 #define CraneController_vr_impact_cause 562
+
+/**
+ * LQG gain L (36) on xp, SI; u = -L X + l0 xr (34)
+ */
+#define CraneController_vr_Lbar_1 390
+
+/**
+ * LQG gain L (36) on vp, SI; u = -L X + l0 xr (34)
+ */
+#define CraneController_vr_Lbar_2 391
+
+/**
+ * LQG gain L (36) on xL, SI; u = -L X + l0 xr (34)
+ */
+#define CraneController_vr_Lbar_3 392
+
+/**
+ * LQG gain L (36) on vL, SI; u = -L X + l0 xr (34)
+ */
+#define CraneController_vr_Lbar_4 393
+
+/**
+ * LQG gain L (36) on p1, SI; u = -L X + l0 xr (34)
+ */
+#define CraneController_vr_Lbar_5 394
+
+/**
+ * LQG gain L (36) on p2, SI; u = -L X + l0 xr (34)
+ */
+#define CraneController_vr_Lbar_6 395
+
+/**
+ * LQG gain L (36) on xv, SI; u = -L X + l0 xr (34)
+ */
+#define CraneController_vr_Lbar_7 396
+
+/**
+ * LQG gain L (36) on vv, SI; u = -L X + l0 xr (34)
+ */
+#define CraneController_vr_Lbar_8 397
+
+/**
+ * LQG gain L (36) on x9, SI; u = -L X + l0 xr (34)
+ */
+#define CraneController_vr_Lbar_9 398
+
+/**
+ * LQG reference gain l0 of (34) = L_1 + L_3
+ */
+#define CraneController_vr_l0 399
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row xp, column xp
+ */
+#define CraneController_vr_Kbar_1_xp 400
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row xp, column pLe
+ */
+#define CraneController_vr_Kbar_1_pLe 401
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row xp, column aL
+ */
+#define CraneController_vr_Kbar_1_aL 402
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row vp, column xp
+ */
+#define CraneController_vr_Kbar_2_xp 403
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row vp, column pLe
+ */
+#define CraneController_vr_Kbar_2_pLe 404
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row vp, column aL
+ */
+#define CraneController_vr_Kbar_2_aL 405
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row xL, column xp
+ */
+#define CraneController_vr_Kbar_3_xp 406
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row xL, column pLe
+ */
+#define CraneController_vr_Kbar_3_pLe 407
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row xL, column aL
+ */
+#define CraneController_vr_Kbar_3_aL 408
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row vL, column xp
+ */
+#define CraneController_vr_Kbar_4_xp 409
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row vL, column pLe
+ */
+#define CraneController_vr_Kbar_4_pLe 410
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row vL, column aL
+ */
+#define CraneController_vr_Kbar_4_aL 411
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row p1, column xp
+ */
+#define CraneController_vr_Kbar_5_xp 412
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row p1, column pLe
+ */
+#define CraneController_vr_Kbar_5_pLe 413
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row p1, column aL
+ */
+#define CraneController_vr_Kbar_5_aL 414
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row p2, column xp
+ */
+#define CraneController_vr_Kbar_6_xp 415
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row p2, column pLe
+ */
+#define CraneController_vr_Kbar_6_pLe 416
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row p2, column aL
+ */
+#define CraneController_vr_Kbar_6_aL 417
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row xv, column xp
+ */
+#define CraneController_vr_Kbar_7_xp 418
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row xv, column pLe
+ */
+#define CraneController_vr_Kbar_7_pLe 419
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row xv, column aL
+ */
+#define CraneController_vr_Kbar_7_aL 420
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row vv, column xp
+ */
+#define CraneController_vr_Kbar_8_xp 421
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row vv, column pLe
+ */
+#define CraneController_vr_Kbar_8_pLe 422
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row vv, column aL
+ */
+#define CraneController_vr_Kbar_8_aL 423
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row x9, column xp; row 9 is (-1, 0, 0)
+ */
+#define CraneController_vr_Kbar_9_xp 424
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row x9, column pLe; row 9 is (-1, 0, 0)
+ */
+#define CraneController_vr_Kbar_9_pLe 425
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row x9, column aL; row 9 is (-1, 0, 0)
+ */
+#define CraneController_vr_Kbar_9_aL 426
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row f (6.2; 0 without deformation compensation in LQG mode), column xp
+ */
+#define CraneController_vr_Kbar_f_xp 427
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row f (6.2; 0 without deformation compensation in LQG mode), column pLe
+ */
+#define CraneController_vr_Kbar_f_pLe 428
+
+/**
+ * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row f (6.2; 0 without deformation compensation in LQG mode), column aL
+ */
+#define CraneController_vr_Kbar_f_aL 429
+
+/* End of the value references of CraneController. */
 
 #ifdef __cplusplus
 extern "C" {

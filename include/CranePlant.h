@@ -10,260 +10,261 @@
 
 /* Value references of CranePlant, one per variable, named as the variable is. */
 /**
- * Valve command, normalized (1); |u| <= 1 is the valve's range.
+ * Valve command, normalized; |u| <= 1 is the valve's range
  */
 #define CranePlant_vr_u 0
 
 /**
- * External force on the load (N); positive pushes the load toward -x, as in (2).
+ * External force on the load; positive pushes the load toward -x (2)
  */
 #define CranePlant_vr_f 1
 
 /**
- * Piston position (m), measurement y1 (16).
+ * Piston position xP, measurement y1 (16)
  */
 #define CranePlant_vr_xp 10
 
 /**
- * Effective load pressure p1 - (A2/A1) p2 (Pa), measurement y2 (17).
+ * Effective load pressure p1 - (A2/A1) p2, measurement y2 (17)
  */
 #define CranePlant_vr_pLe 11
 
 /**
- * Load acceleration (m/s2), measurement y3 (18).
+ * Load acceleration, measurement y3 (18)
  */
 #define CranePlant_vr_aL 12
 
 /**
- * Load position referred to the cylinder (m).
+ * Load position xL, referred to the cylinder
  */
 #define CranePlant_vr_xL 13
 
 /**
- * Piston velocity (m/s).
+ * Piston velocity
  */
 #define CranePlant_vr_vp 14
 
 /**
- * Load velocity (m/s).
+ * Load velocity
  */
 #define CranePlant_vr_vL 15
 
 /**
- * Pressure in chamber 1 (Pa).
+ * Chamber 1 pressure (linear model: deviation from the operating point; nonlinear: absolute)
  */
 #define CranePlant_vr_p1 16
 
 /**
- * Pressure in chamber 2 (Pa).
+ * Chamber 2 pressure (linear model: deviation from the operating point; nonlinear: absolute)
  */
 #define CranePlant_vr_p2 17
 
 /**
- * Valve spool position, normalized (1).
+ * Valve spool position, normalized (nonlinear: saturated, |xv| <= 1)
  */
 #define CranePlant_vr_xv 18
 
 /**
- * Piston area, chamber 1 (m2).
- */
-#define CranePlant_vr_A1 50
-
-/**
- * Annulus area, chamber 2 (m2).
- */
-#define CranePlant_vr_A2 51
-
-/**
- * Chamber length and stroke (m).
- */
-#define CranePlant_vr_l 52
-
-/**
- * Bulk modulus of the oil (Pa).
- */
-#define CranePlant_vr_beta 53
-
-/**
- * Piston mass (kg).
- */
-#define CranePlant_vr_M1 54
-
-/**
- * Load mass referred to the cylinder (kg); tunable.
- */
-#define CranePlant_vr_M2 55
-
-/**
- * Structural stiffness referred to the cylinder (N/m).
- */
-#define CranePlant_vr_K 56
-
-/**
- * Structural damping (N.s/m).
- */
-#define CranePlant_vr_B 57
-
-/**
- * Piston friction (N.s/m).
- */
-#define CranePlant_vr_Bp 58
-
-/**
- * Valve flow gain (m3/s per unit u).
- */
-#define CranePlant_vr_Kq 59
-
-/**
- * Valve flow-pressure coefficient (m3/(s.Pa)).
- */
-#define CranePlant_vr_Kc 60
-
-/**
- * Valve bandwidth (rad/s).
- */
-#define CranePlant_vr_wv 61
-
-/**
- * Valve damping (1).
- */
-#define CranePlant_vr_zv 62
-
-/**
- * Initial piston position (m).
- */
-#define CranePlant_vr_xp0 63
-
-/**
- * Contact force of the obstacle on the load (N), >= 0.
+ * Nonlinear: contact force of the obstacle on the load (>= 0; 0 in the linear model)
  */
 #define CranePlant_vr_f_contact 19
 
 /**
- * End-stop force on the piston (N), +x positive.
+ * Nonlinear: end-stop force on the piston, +x positive (0 in the linear model)
  */
 #define CranePlant_vr_f_stop 20
 
 /**
- * Integer: internal integrator steps of the last doStep.
+ * Nonlinear: accepted integrator steps in the last doStep (0 in the linear model)
  */
 #define CranePlant_vr_n_steps 21
 
 /**
- * Enumeration: 1 = linear, 2 = nonlinear.
+ * Piston area, chamber 1 (bore 125 mm)
+ */
+#define CranePlant_vr_A1 50
+
+/**
+ * Annulus area, chamber 2 (rod 70 mm)
+ */
+#define CranePlant_vr_A2 51
+
+/**
+ * Chamber length, also the stroke (6)
+ */
+#define CranePlant_vr_l 52
+
+/**
+ * Bulk modulus of the oil (6)
+ */
+#define CranePlant_vr_beta 53
+
+/**
+ * Piston mass: piston, rod and oil (1)
+ */
+#define CranePlant_vr_M1 54
+
+/**
+ * Load mass referred to the cylinder (2)
+ */
+#define CranePlant_vr_M2 55
+
+/**
+ * Structural stiffness referred to the cylinder (1)(2)
+ */
+#define CranePlant_vr_K 56
+
+/**
+ * Structural damping (1)(2)
+ */
+#define CranePlant_vr_B 57
+
+/**
+ * Piston friction (1)
+ */
+#define CranePlant_vr_Bp 58
+
+/**
+ * Valve flow gain per unit u (8)(9)
+ */
+#define CranePlant_vr_Kq 59
+
+/**
+ * Valve flow-pressure coefficient (8)(9)
+ */
+#define CranePlant_vr_Kc 60
+
+/**
+ * Valve bandwidth (10)
+ */
+#define CranePlant_vr_wv 61
+
+/**
+ * Valve damping (10)
+ */
+#define CranePlant_vr_zv 62
+
+/**
+ * Initial piston position, 0 <= xp0 <= l
+ */
+#define CranePlant_vr_xp0 63
+
+/**
+ * Which plant: linear (deviation pressures) or nonlinear (absolute pressures)
  */
 #define CranePlant_vr_model 100
 
 /**
- * Supply pressure (Pa, absolute).
+ * Nonlinear: supply pressure, absolute
  */
 #define CranePlant_vr_ps 101
 
 /**
- * Tank pressure (Pa, absolute).
+ * Nonlinear: tank pressure, absolute; pt < ps
  */
 #define CranePlant_vr_pt 102
 
 /**
- * Dead volume of chamber 1 (m3).
+ * Nonlinear: dead volume of chamber 1, V1 = V01 + A1 xP
  */
 #define CranePlant_vr_V01 103
 
 /**
- * Dead volume of chamber 2 (m3).
+ * Nonlinear: dead volume of chamber 2, V2 = V02 + A2 (l - xP)
  */
 #define CranePlant_vr_V02 104
 
 /**
- * Static load force on the load mass, gravity of boom and load (N).
+ * Nonlinear: static load on the load mass (gravity of boom and load), toward -x; default (A1 - A2)(ps + pt)/2, the valve's leakage equilibrium
  */
 #define CranePlant_vr_F0 105
 
 /**
- * Spool overlap (dead band), fraction of the spool's range (1).
+ * Nonlinear: spool overlap (dead band), fraction of the spool's range
  */
 #define CranePlant_vr_overlap 106
 
 /**
- * Regularization pressure of the orifice law near dp = 0 (Pa).
+ * Nonlinear: regularization pressure of the orifice law (7) near dp = 0
  */
 #define CranePlant_vr_dp_reg 107
 
 /**
- * Largest pump flow (m3/s).
- */
-#define CranePlant_vr_q_pump 108
-
-/**
- * End-stop stiffness (N/m).
- */
-#define CranePlant_vr_k_stop 109
-
-/**
- * End-stop damping (N.s/m).
- */
-#define CranePlant_vr_d_stop 110
-
-/**
- * Boolean: obstacle under the load present.
- */
-#define CranePlant_vr_obstacle 111
-
-/**
- * Load position at which the obstacle is touched (m).
- */
-#define CranePlant_vr_x_obstacle 112
-
-/**
- * Obstacle stiffness (N/m).
- */
-#define CranePlant_vr_k_obstacle 113
-
-/**
- * Obstacle damping (N.s/m).
- */
-#define CranePlant_vr_d_obstacle 114
-
-/**
- * Standard deviation of the noise on xp (m).
- */
-#define CranePlant_vr_sigma_xp 115
-
-/**
- * Standard deviation of the noise on pLe (Pa).
- */
-#define CranePlant_vr_sigma_pLe 116
-
-/**
- * Standard deviation of the noise on aL (m/s2).
- */
-#define CranePlant_vr_sigma_aL 117
-
-/**
- * Integer: seed of the sensor noise.
- */
-#define CranePlant_vr_seed 118
-
-/**
- * Integer: the variant for importers that ignore Enumeration variables
- * (libcosim): 0 = as `model` says, 1 = linear, 2 = nonlinear.
- */
-#define CranePlant_vr_model_code 119
-
-/**
- * Pressure below which the oil's effective bulk modulus falls (Pa).
+ * Nonlinear: cavitation; below this absolute pressure the oil's effective bulk modulus falls smoothly toward 0 (air and vapour come out of solution), so a chamber drawn empty stays near 0 instead of going negative
  */
 #define CranePlant_vr_p_cav 120
 
 /**
- * Boolean: a pilot-operated check valve between each service port and its chamber.
+ * Nonlinear: largest pump flow; supply flow demanded beyond it is not delivered
+ */
+#define CranePlant_vr_q_pump 108
+
+/**
+ * Nonlinear: end-stop stiffness at xP = 0 and xP = l
+ */
+#define CranePlant_vr_k_stop 109
+
+/**
+ * Nonlinear: end-stop damping
+ */
+#define CranePlant_vr_d_stop 110
+
+/**
+ * Nonlinear: an obstacle under the load at xL = x_obstacle
+ */
+#define CranePlant_vr_obstacle 111
+
+/**
+ * Nonlinear: load position xL below which the obstacle is in contact
+ */
+#define CranePlant_vr_x_obstacle 112
+
+/**
+ * Nonlinear: obstacle stiffness; default F0/1 cm (the default load deforms it 1 cm)
+ */
+#define CranePlant_vr_k_obstacle 113
+
+/**
+ * Nonlinear: obstacle damping
+ */
+#define CranePlant_vr_d_obstacle 114
+
+/**
+ * Nonlinear: load-holding valves, a pilot-operated check valve between each service port and its chamber: flow into a chamber passes, flow out only as far as the spool's opening toward that chamber's drain pilots it open, so a closed valve's leakage cannot let the load creep (off: the plant linearizes to the linear model)
  */
 #define CranePlant_vr_load_holding 170
 
 /**
- * Spool opening beyond the overlap that fully pilots a check valve open (1).
+ * Nonlinear: spool opening beyond the overlap at which the pilot has fully opened a load-holding check valve (pilot ratio expressed as opening); partly open below it, 3 s^2 - 2 s^3 of s = opening / pilot_opening
  */
 #define CranePlant_vr_pilot_opening 171
+
+/**
+ * Standard deviation of white noise on xp, per communication point, both variants (0: none)
+ */
+#define CranePlant_vr_sigma_xp 115
+
+/**
+ * Standard deviation of white noise on pLe, per communication point, both variants (0: none)
+ */
+#define CranePlant_vr_sigma_pLe 116
+
+/**
+ * Standard deviation of white noise on aL, per communication point, both variants (0: none)
+ */
+#define CranePlant_vr_sigma_aL 117
+
+/**
+ * Seed of the sensor noise (both variants); the same seed gives the same sequence, fmi2Reset restarts it
+ */
+#define CranePlant_vr_seed 118
+
+/**
+ * model as a number, for importers that ignore Enumeration variables (libcosim): 0 = as model says, 1 linear, 2 nonlinear
+ */
+#define CranePlant_vr_model_code 119
+
+/* End of the value references of CranePlant. */
 
 #ifdef __cplusplus
 extern "C" {

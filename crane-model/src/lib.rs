@@ -6,8 +6,8 @@
 //!
 //! Pure physics: no FFI and no `fmi2` (a model crate defines the link-time
 //! hook of `fmi2::export_model!`, so one model crate cannot link another;
-//! both link this one). Each model crate gives the value references of the
-//! parameters (its own `vr.rs` constants, which the C header shows).
+//! both link this one). Each model crate places the parameters in its own
+//! variable table, at its own value references.
 
 mod physical;
 mod scale;
@@ -18,5 +18,5 @@ mod zoh;
 pub use physical::{Physical, PhysicalVrs};
 pub use scale::Mpa;
 pub use state_space::StateSpace;
-pub use variables::{LoadMass, parameter_variables};
+pub use variables::{Parameter, parameter};
 pub use zoh::Zoh;

@@ -20,7 +20,7 @@ pub struct Physical {
 }
 
 /// The value references of the 13 parameters in one model (each model
-/// crate's `vr.rs` constants: `crane_model::physical_vrs!()` where `vr` is
+/// crate's `vr` constants: `crane_model::physical_vrs!()` where `vr` is
 /// in scope).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct PhysicalVrs {

@@ -1,61 +1,124 @@
-//! The check that ties a model's generated C header to its model
-//! description: the header names every variable as
-//! `<modelIdentifier>_vr_<name>` with its value reference, and names nothing
-//! else with that prefix. (`xtask`'s tests check that the header is what
-//! cbindgen makes from the sources.) Each model crate calls it from its own
-//! test, so no crate has to link two models, whose libraries both define the
-//! `fmi2*` hook symbol.
+//! The value-reference part of a model's C header, made from its variable
+//! table: one `#define <modelIdentifier>_vr_<name> <vr>` per variable, under
+//! the variable's description, the same text the model description and the
+//! HTML documentation carry. `xtask headers` puts it into
+//! `include/<modelIdentifier>.h` (the packager prints it with
+//! `--print-c-value-references`) and each model crate's header test checks
+//! the checked-in header against it, so no crate has to link two models,
+//! whose libraries both define the `fmi2*` hook symbol. (`xtask`'s tests
+//! check the rest of the header against cbindgen.)
 
-use std::collections::BTreeMap;
+use std::collections::BTreeSet;
 
 use modeldesc::ModelDescription;
 
-/// `Ok` if `header` (the text of `include/<modelIdentifier>.h`) defines
-/// exactly one `<modelIdentifier>_vr_<name>` constant per variable of `md`,
-/// with its value reference; otherwise what disagrees.
-pub fn check(md: &ModelDescription, header: &str) -> Result<(), String> {
-    let prefix = format!("{}_vr_", md.model_identifier);
-    let mut found = BTreeMap::<String, u32>::new();
-    for l in header.lines() {
-        let Some(rest) = l.trim().strip_prefix("#define ") else {
-            continue;
-        };
-        let Some(rest) = rest.strip_prefix(&prefix) else {
-            continue;
-        };
-        let (name, value) = rest
-            .split_once(char::is_whitespace)
-            .ok_or_else(|| format!("{prefix}{rest}: not #define NAME VALUE"))?;
-        let value: u32 = value
-            .trim()
-            .parse()
-            .map_err(|_| format!("{prefix}{name} is not a plain integer: {value}"))?;
-        if found.insert(name.to_string(), value).is_some() {
-            return Err(format!("{prefix}{name} is defined twice"));
-        }
-    }
-    let mut want = BTreeMap::<String, u32>::new();
+/// The first line of the block.
+pub fn begin(model_identifier: &str) -> String {
+    format!(
+        "/* Value references of {model_identifier}, one per variable, named as the variable is. */"
+    )
+}
+
+/// The last line of the block.
+pub fn end(model_identifier: &str) -> String {
+    format!("/* End of the value references of {model_identifier}. */")
+}
+
+/// The block of `#define`s of `md`, from `begin` to `end`, each under its
+/// variable's description as a doc comment.
+pub fn value_references(md: &ModelDescription) -> String {
+    let id = md.model_identifier;
+    let mut out = begin(id) + "\n";
     for v in &md.variables {
-        if want.insert(v.name.to_string(), v.value_reference).is_some() {
-            return Err(format!("variable {} is described twice", v.name));
+        // A description cannot end the comment early.
+        let text = v.description.replace("*/", "* /");
+        out += &format!(
+            "/**\n * {text}\n */\n#define {id}_vr_{} {}\n\n",
+            v.name, v.value_reference
+        );
+    }
+    out + &end(id)
+}
+
+/// The value-reference block of a header text, `begin` to `end` inclusive.
+pub fn block<'a>(model_identifier: &str, header: &'a str) -> Option<&'a str> {
+    let (b, e) = (begin(model_identifier), end(model_identifier));
+    let start = header.find(&b)?;
+    let stop = start + header[start..].find(&e)? + e.len();
+    Some(&header[start..stop])
+}
+
+/// `Ok` if `header` (the text of `include/<modelIdentifier>.h`) holds
+/// exactly the block `value_references(md)` and names no other
+/// `<modelIdentifier>_vr_` constant; otherwise what disagrees.
+pub fn check(md: &ModelDescription, header: &str) -> Result<(), String> {
+    let id = md.model_identifier;
+    let want = value_references(md);
+    let got =
+        block(id, header).ok_or_else(|| format!("no value-reference block: {}", begin(id)))?;
+    if got != want {
+        let (line, (a, b)) = (got.lines().zip(want.lines()).enumerate())
+            .find(|(_, (a, b))| a != b)
+            .unwrap_or((
+                got.lines().count().min(want.lines().count()),
+                ("<end>", "<end>"),
+            ));
+        return Err(format!(
+            "the value-reference block differs from the variable table at its line {}: \
+             header {a:?}, table {b:?}",
+            line + 1
+        ));
+    }
+    let prefix = format!("#define {id}_vr_");
+    let defined = |text: &str| -> BTreeSet<String> {
+        (text.lines())
+            .filter_map(|l| l.trim().strip_prefix(&prefix))
+            .map(|l| l.split_whitespace().next().unwrap_or("").to_string())
+            .collect()
+    };
+    let outside = header.replacen(got, "", 1);
+    match defined(&outside).into_iter().next() {
+        Some(extra) => Err(format!("{id}_vr_{extra} is defined outside the block")),
+        None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use modeldesc::{DefaultExperiment, Variable as V};
+
+    fn md() -> ModelDescription {
+        ModelDescription {
+            model_identifier: "M",
+            description: "",
+            version: "1",
+            variables: vec![
+                V::input(0.0, "m", "a position */ closed").at(3, "x"),
+                V::output("1", "a gain").at(7, "k"),
+            ],
+            log_categories: &[],
+            default_experiment: DefaultExperiment {
+                start_time: 0.0,
+                stop_time: 1.0,
+                tolerance: 1e-6,
+                step_size: 1e-3,
+            },
+            documentation: "",
         }
     }
-    let mut problems = Vec::new();
-    for (name, vr) in &want {
-        match found.get(name) {
-            None => problems.push(format!("{prefix}{name} missing (value reference {vr})")),
-            Some(h) if h != vr => {
-                problems.push(format!("{prefix}{name} is {h}, the description says {vr}"))
-            }
-            _ => {}
-        }
-    }
-    for name in found.keys().filter(|n| !want.contains_key(*n)) {
-        problems.push(format!("{prefix}{name} names no variable"));
-    }
-    if problems.is_empty() {
-        Ok(())
-    } else {
-        Err(problems.join("; "))
+
+    #[test]
+    fn the_block_is_checked_line_by_line_and_nothing_else_may_define() {
+        let md = md();
+        let block = value_references(&md);
+        assert!(block.contains("/**\n * a position * / closed\n */\n#define M_vr_x 3\n"));
+        let header = format!("#include \"fmi2Functions.h\"\n{block}\nvoid f(void);\n");
+        assert_eq!(check(&md, &header), Ok(()));
+        let stale = header.replace("a gain", "a stale gain");
+        assert!(check(&md, &stale).unwrap_err().contains("line"));
+        let extra = format!("{header}#define M_vr_y 9\n");
+        assert!(check(&md, &extra).unwrap_err().contains("M_vr_y"));
+        assert!(check(&md, "").is_err());
     }
 }

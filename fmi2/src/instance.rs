@@ -173,7 +173,7 @@ impl<M: Model> Instance<M> {
     fn non_finite_output(&self, values: &Values) -> Option<String> {
         (self.table.outputs.iter())
             .find(|&&(vr, _)| !values.real(vr).is_finite())
-            .map(|&(vr, name)| format!("{name} = {}", Num(values.real(vr))))
+            .map(|(vr, name)| format!("{name} = {}", Num(values.real(*vr))))
     }
 
     /// Check restored values as `set` checks values.
@@ -407,7 +407,7 @@ impl<M: Model> Component for Instance<M> {
         // Never hand out a non-finite number (an output the model cannot
         // represent with these parameters and inputs): nothing is written.
         if let Some(&vr) = vrs.iter().find(|&&vr| !self.values.real(vr).is_finite()) {
-            let name = self.table.get(vr).map_or("?", |v| v.name);
+            let name = self.table.get(vr).map_or("?", |v| &v.name);
             return Err(Failure::usage(format!(
                 "{name} = {} is not a finite number: the model cannot represent it with these \
                  parameters and inputs; nothing was written",
@@ -447,10 +447,10 @@ impl<M: Model> Component for Instance<M> {
                 model.outputs(&mut probe);
                 (self.table.outputs.iter())
                     .find(|&&(vr, _)| !probe.real(vr).is_finite())
-                    .map_or(Ok(()), |&(vr, name)| {
+                    .map_or(Ok(()), |(vr, name)| {
                         Err(format!(
                             "with these parameters {name} = {}",
-                            Num(probe.real(vr))
+                            Num(probe.real(*vr))
                         ))
                     })
             });

@@ -39,12 +39,16 @@ fn parse(args: &[String]) -> Result<(Vec<(Platform, PathBuf)>, PathBuf), String>
 
 /// `PROGRAM --lib linux64=libfmu_x.so [--lib win64=fmu_x.dll] --out dir`:
 /// writes `dir/<modelIdentifier>.fmu`. `PROGRAM --print-fmi3-description`
-/// prints the FMI 3.0 model description of the same model.
+/// prints the FMI 3.0 model description of the same model,
+/// `--print-c-value-references` the value-reference block of its C header.
 pub fn package_main<M: Model>() {
     let args: Vec<String> = std::env::args().collect();
-    if args.get(1).map(String::as_str) == Some("--print-fmi3-description") {
-        print!("{}", M::description().to_xml3());
-        return;
+    match args.get(1).map(String::as_str) {
+        Some("--print-fmi3-description") => return print!("{}", M::description().to_xml3()),
+        Some("--print-c-value-references") => {
+            return println!("{}", crate::header::value_references(&M::description()));
+        }
+        _ => {}
     }
     let (libs, out) = parse(&args[1..]).unwrap_or_else(|e| {
         eprintln!("{e}\nusage: {} {USAGE}", args[0]);

@@ -1,9 +1,7 @@
 //! The framework's semantics, checked on a first-order lag `T y' = u - y`
 //! (exact solution known), through the safe `Component` face and through
 //! the exported C functions.
-#![allow(non_upper_case_globals)]
-
-use modeldesc::{Causality, DefaultExperiment, DependencyKind, ModelDescription, Variable as V};
+use modeldesc::{DefaultExperiment, ModelDescription};
 
 use crate::instance::{Component, Instance};
 use crate::logger::Logger;
@@ -13,14 +11,21 @@ use crate::state_machine::State;
 use crate::types::Status;
 use crate::values::{ScalarType, Values};
 
-mod vr {
-    pub const u: u32 = 0;
-    pub const y: u32 = 1;
-    pub const T: u32 = 2;
-    pub const y0: u32 = 3;
-    pub const on: u32 = 4;
-    pub const expu: u32 = 5;
+mod table {
+    use modeldesc::{Causality, DependencyKind, Variable as V};
+
+    modeldesc::variables! {
+        u = 0 => V::input(0.0, "1", "input");
+        y = 1 => V::output("1", "output");
+        T = 2 => V::parameter(0.5, "s", "time constant").positive().tunable();
+        y0 = 3 => V::parameter(0.0, "1", "initial output").range(-10.0, 10.0);
+        on = 4 => V::boolean(Causality::Input, Some(true), "input on");
+        // exp(u) feeds through from u, and overflows for u > 709.
+        expu = 5 => V::output("1", "exp(u)").feeds_through(&[("u", DependencyKind::Dependent)]);
+    }
 }
+
+use table::vr;
 
 struct Lag {
     t: f64,
@@ -33,18 +38,7 @@ impl Model for Lag {
             model_identifier: "Lag",
             description: "first-order lag",
             version: "1",
-            variables: vec![
-                V::input((vr::u, "u"), 0.0, "1", "input"),
-                V::output((vr::y, "y"), "1", "output"),
-                V::parameter((vr::T, "T"), 0.5, "s", "time constant")
-                    .positive()
-                    .tunable(),
-                V::parameter((vr::y0, "y0"), 0.0, "1", "initial output").range(-10.0, 10.0),
-                V::boolean((vr::on, "on"), Causality::Input, Some(true), "input on"),
-                // exp(u) feeds through from u, and overflows for u > 709.
-                V::output((vr::expu, "expu"), "1", "exp(u)")
-                    .feeds_through(&[("u", DependencyKind::Dependent)]),
-            ],
+            variables: table::variables(),
             log_categories: crate::LOG_CATEGORIES,
             default_experiment: DefaultExperiment {
                 start_time: 0.0,
@@ -507,31 +501,24 @@ fn c_abi_instantiate() -> crate::types::fmi2Component {
     }
 }
 
-/// `header::check` accepts exactly the header that names each variable once
-/// with its value reference, and says what disagrees otherwise.
+/// `header::check` accepts exactly the header whose value-reference block
+/// is the table's, and says what disagrees otherwise.
 #[test]
 fn header_check_names_every_disagreement() {
     let md = Lag::description();
-    let good = "#define Lag_vr_u 0\n#define Lag_vr_y 1\n  #define Lag_vr_T 2\n\
-                #define Lag_vr_y0 3\n#define Lag_vr_on 4\n#define Lag_vr_expu 5\n#define OTHER_vr_x 9\n";
-    assert_eq!(crate::header::check(&md, good), Ok(()));
-    let wrong = good.replace("Lag_vr_y 1", "Lag_vr_y 7");
-    let e = crate::header::check(&md, &wrong).unwrap_err();
-    assert!(e.contains("Lag_vr_y is 7"), "{e}");
-    let missing = good.replace("#define Lag_vr_on 4\n", "#define Lag_vr_extra 5\n");
-    let e = crate::header::check(&md, &missing).unwrap_err();
-    assert!(
-        e.contains("Lag_vr_on missing") && e.contains("Lag_vr_extra names no variable"),
-        "{e}"
-    );
-    let twice = format!("{good}#define Lag_vr_u 0\n");
-    assert!(
-        crate::header::check(&md, &twice)
-            .unwrap_err()
-            .contains("twice")
-    );
-    let e = crate::header::check(&md, "#define Lag_vr_u x\n").unwrap_err();
-    assert!(e.contains("not a plain integer"), "{e}");
+    let block = crate::header::value_references(&md);
+    let good = format!("#include \"fmi2Functions.h\"\n{block}\n#define OTHER_vr_x 9\n");
+    assert_eq!(crate::header::check(&md, &good), Ok(()));
+    for (bad, says) in [
+        (good.replace("Lag_vr_y 1", "Lag_vr_y 7"), "Lag_vr_y 7"),
+        (good.replace(" * time constant", " * a stale text"), "a stale text"),
+        (good.replace("#define Lag_vr_on 4\n", ""), "Lag_vr_on 4"),
+        (format!("{good}#define Lag_vr_u 0\n"), "Lag_vr_u is defined outside"),
+        ("#define Lag_vr_u 0\n".to_string(), "no value-reference block"),
+    ] {
+        let e = crate::header::check(&md, &bad).unwrap_err();
+        assert!(e.contains(says), "{e}");
+    }
 }
 
 // ----- Boundaries a hostile importer probes -------------------------------

@@ -12,7 +12,7 @@ pub struct Table {
     /// Position in `variables` of each value reference.
     index: Vec<Option<usize>>,
     /// (value reference, name) of the Real outputs.
-    pub outputs: Vec<(u32, &'static str)>,
+    pub outputs: Vec<(u32, modeldesc::Text)>,
 }
 
 impl Table {
@@ -29,7 +29,7 @@ impl Table {
         }
         let outputs = (md.variables.iter())
             .filter(|v| v.causality == Causality::Output && matches!(v.kind, Kind::Real { .. }))
-            .map(|v| (v.value_reference, v.name))
+            .map(|v| (v.value_reference, v.name.clone()))
             .collect();
         Table {
             variables: md.variables.clone(),

@@ -36,8 +36,9 @@ pub mod rls;
 pub mod settings;
 pub mod state_variable_filter;
 pub mod valve_model;
-mod variables;
-pub mod vr;
+pub mod variables;
+
+pub use variables::vr;
 
 use fmi2::{Experiment, Model, StateReader, StateWriter, StepFailure, Values};
 use modeldesc::{DefaultExperiment, ModelDescription, Num};
@@ -165,34 +166,16 @@ impl CraneController {
 
     /// L̄, l0 and K̄ (36)(39) in SI units as outputs (0 without a design).
     fn lqg_gain_outputs(&self, values: &mut Values) {
-        use vr::*;
-        let lr = [
-            Lbar_1, Lbar_2, Lbar_3, Lbar_4, Lbar_5, Lbar_6, Lbar_7, Lbar_8, Lbar_9,
-        ];
-        let kr = [
-            [Kbar_1_xp, Kbar_1_pLe, Kbar_1_aL],
-            [Kbar_2_xp, Kbar_2_pLe, Kbar_2_aL],
-            [Kbar_3_xp, Kbar_3_pLe, Kbar_3_aL],
-            [Kbar_4_xp, Kbar_4_pLe, Kbar_4_aL],
-            [Kbar_5_xp, Kbar_5_pLe, Kbar_5_aL],
-            [Kbar_6_xp, Kbar_6_pLe, Kbar_6_aL],
-            [Kbar_7_xp, Kbar_7_pLe, Kbar_7_aL],
-            [Kbar_8_xp, Kbar_8_pLe, Kbar_8_aL],
-            [Kbar_9_xp, Kbar_9_pLe, Kbar_9_aL],
-        ];
-        let kf = [Kbar_f_xp, Kbar_f_pLe, Kbar_f_aL];
         let (lg, l0v, kg, fg) = match self.laws.lqg.as_ref().map(|law| &law.design) {
             Some(d) => (d.l_si(), d.l0_si(), d.kbar_si(), d.kbar_f_si()),
             None => ([0.0; 9], 0.0, [[0.0; 3]; 9], [0.0; 3]),
         };
-        for i in 0..9 {
-            values.set(lr[i], lg[i]);
-            for j in 0..3 {
-                values.set(kr[i][j], kg[i][j]);
-            }
+        // The families Lbar_<i> and Kbar_<row>_<measurement>, row-major.
+        for (i, l) in (vr::Lbar..).zip(lg) {
+            values.set(i, l);
         }
-        for j in 0..3 {
-            values.set(kf[j], fg[j]);
+        for (i, k) in (vr::Kbar..).zip(kg.iter().chain([&fg]).flatten()) {
+            values.set(i, *k);
         }
         values.set(vr::l0, l0v);
     }
@@ -261,11 +244,8 @@ impl Model for CraneController {
     }
 
     fn retune(&mut self, values: &Values) -> Result<(), String> {
-        let s = Settings::from_values(values)?;
-        self.settings.kp = s.kp;
-        self.settings.design = s.design;
-        self.settings.u_max = s.u_max;
-        self.settings.u_db = s.u_db;
+        // Only tunable parameters can have changed since `new`.
+        self.settings = Settings::from_values(values)?;
         self.laws.retune(&self.settings);
         self.update_gains();
         Ok(())
@@ -427,6 +407,29 @@ mod tests {
         let md = CraneController::description();
         assert_eq!(md.problems(), Vec::<String>::new());
         assert_eq!(md.initial_unknowns(), md.outputs());
+    }
+
+    /// `outputs` writes every output of the table, in every mode.
+    #[test]
+    fn outputs_write_every_output_of_the_table() {
+        let md = CraneController::description();
+        for mode in 1..=4 {
+            let mut v = values();
+            v.set(vr::mode, mode as f64);
+            let mut c = CraneController::new(&v, &Experiment::default()).unwrap();
+            for &i in &md.outputs() {
+                v.set(md.variables[i - 1].value_reference, f64::NAN);
+            }
+            c.outputs(&mut v);
+            for &i in &md.outputs() {
+                let var = &md.variables[i - 1];
+                assert!(
+                    v.real(var.value_reference).is_finite(),
+                    "{} not written",
+                    var.name
+                );
+            }
+        }
     }
 
     #[test]

@@ -107,7 +107,8 @@ impl Weights {
         q2: 1.0,
         r1: [0.01, 0.0, 0.01, 1.0, 0.0, 0.0, 0.0, 0.0],
         r2: [1e-4, 10.0, 1.0],
-        r1_f: 1e-2,
+        // §6.2 has no value: the FMU's default, a slow disturbance.
+        r1_f: 1e2,
     };
 }
 

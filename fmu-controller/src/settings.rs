@@ -55,16 +55,15 @@ pub struct Settings {
 /// The value references of the controller's copy of the plant's parameters.
 pub const PHYSICAL_VRS: PhysicalVrs = crane_model::physical_vrs!();
 
+/// The weights from the families Q1_<i>, R1_<i>, R2_<measurement>.
 fn weights(v: &Values) -> Weights {
-    use vr::*;
-    let q1 = [Q1_1, Q1_2, Q1_3, Q1_4, Q1_5, Q1_6, Q1_7, Q1_8, Q1_9];
-    let r1 = [R1_1, R1_2, R1_3, R1_4, R1_5, R1_6, R1_7, R1_8];
+    let family = |first: u32, i: usize| v.real(first + i as u32);
     Weights {
-        q1: q1.map(|r| v.real(r)),
-        q2: v.real(Q2),
-        r1: r1.map(|r| v.real(r)),
-        r2: [v.real(R2_xp), v.real(R2_pLe), v.real(R2_aL)],
-        r1_f: v.real(R1_f),
+        q1: std::array::from_fn(|i| family(vr::Q1, i)),
+        q2: v.real(vr::Q2),
+        r1: std::array::from_fn(|i| family(vr::R1, i)),
+        r2: std::array::from_fn(|j| family(vr::R2, j)),
+        r1_f: v.real(vr::R1_f),
     }
 }
 

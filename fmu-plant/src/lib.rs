@@ -7,8 +7,9 @@ pub mod linear;
 pub mod noise;
 pub mod nonlinear;
 pub mod parameters;
-mod variables;
-pub mod vr;
+pub mod variables;
+
+pub use variables::vr;
 
 use fmi2::{Experiment, Model, StateReader, StateWriter, StepFailure, Values};
 use modeldesc::{DefaultExperiment, ModelDescription};
@@ -19,22 +20,6 @@ use crate::noise::NoiseParameters;
 use crate::nonlinear::NonlinearPlant;
 use crate::nonlinear::parameters::NonlinearParameters;
 use crate::parameters::Parameters;
-
-/// The outputs, in the order `Model::outputs` computes them.
-pub const OUTPUTS: [u32; 12] = [
-    vr::xp,
-    vr::pLe,
-    vr::aL,
-    vr::xL,
-    vr::vp,
-    vr::vL,
-    vr::p1,
-    vr::p2,
-    vr::xv,
-    vr::f_contact,
-    vr::f_stop,
-    vr::n_steps,
-];
 
 /// The variant the `model` parameter selects (one per instance, so the
 /// variants' size difference does not matter).
@@ -108,32 +93,43 @@ impl Model for CranePlant {
         let f = values.real(vr::f);
         let out = match self {
             CranePlant::Linear(p) => {
-                let (x, y) = (p.x, p.measurements(f));
+                let (x, [xp, ple, al]) = (p.x, p.measurements(f));
                 [
-                    y[0], y[1], y[2], x[2], x[1], x[3], x[4], x[5], x[6], 0.0, 0.0, 0.0,
+                    (vr::xp, xp),
+                    (vr::pLe, ple),
+                    (vr::aL, al),
+                    (vr::xL, x[2]),
+                    (vr::vp, x[1]),
+                    (vr::vL, x[3]),
+                    (vr::p1, x[4]),
+                    (vr::p2, x[5]),
+                    (vr::xv, x[6]),
+                    (vr::f_contact, 0.0),
+                    (vr::f_stop, 0.0),
+                    (vr::n_steps, 0.0),
                 ]
             }
             CranePlant::Nonlinear(p) => {
                 use nonlinear::ix;
-                let (y, fc) = p.measurements(f);
+                let ([xp, ple, al], fc) = p.measurements(f);
                 let s = &p.s;
                 [
-                    y[0],
-                    y[1],
-                    y[2],
-                    s[ix::XP] + s[ix::DL],
-                    s[ix::VP],
-                    s[ix::VL],
-                    s[ix::P1],
-                    s[ix::P2],
-                    nonlinear::valve::Valve::saturated(s[ix::XV]),
-                    fc.contact,
-                    fc.stop,
-                    p.n_steps as f64,
+                    (vr::xp, xp),
+                    (vr::pLe, ple),
+                    (vr::aL, al),
+                    (vr::xL, s[ix::XP] + s[ix::DL]),
+                    (vr::vp, s[ix::VP]),
+                    (vr::vL, s[ix::VL]),
+                    (vr::p1, s[ix::P1]),
+                    (vr::p2, s[ix::P2]),
+                    (vr::xv, nonlinear::valve::Valve::saturated(s[ix::XV])),
+                    (vr::f_contact, fc.contact),
+                    (vr::f_stop, fc.stop),
+                    (vr::n_steps, p.n_steps as f64),
                 ]
             }
         };
-        for (r, value) in OUTPUTS.into_iter().zip(out) {
+        for (r, value) in out {
             values.set(r, value);
         }
     }
@@ -179,5 +175,28 @@ mod tests {
         assert_eq!(md.problems(), Vec::<String>::new());
         assert_eq!(md.outputs().len(), 12);
         assert_eq!(md.initial_unknowns(), md.outputs());
+    }
+
+    /// `outputs` writes every output of the table, in both variants.
+    #[test]
+    fn outputs_write_every_output_of_the_table() {
+        let md = CranePlant::description();
+        for variant in [1.0, 2.0] {
+            let mut values = test_support::default_values();
+            values.set(vr::model, variant);
+            let mut plant = CranePlant::new(&values, &Experiment::default()).unwrap();
+            for &i in &md.outputs() {
+                values.set(md.variables[i - 1].value_reference, f64::NAN);
+            }
+            plant.outputs(&mut values);
+            for &i in &md.outputs() {
+                let v = &md.variables[i - 1];
+                assert!(
+                    values.real(v.value_reference).is_finite(),
+                    "{} not written",
+                    v.name
+                );
+            }
+        }
     }
 }

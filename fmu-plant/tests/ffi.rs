@@ -38,7 +38,18 @@ fn guid() -> CString {
 
 fn outputs(fmu: &Fmu) -> Vec<f64> {
     // The Real outputs of both variants (without f_contact, f_stop, n_steps).
-    fmu.get(&fmu_plant::OUTPUTS[..9]).expect("outputs")
+    let both = [
+        vr::xp,
+        vr::pLe,
+        vr::aL,
+        vr::xL,
+        vr::vp,
+        vr::vL,
+        vr::p1,
+        vr::p2,
+        vr::xv,
+    ];
+    fmu.get(&both).expect("outputs")
 }
 
 fn bits(xs: &[f64]) -> Vec<u64> {

@@ -75,12 +75,18 @@ impl ModelDescription {
             .collect()
     }
 
-    /// The units the variables name, in the order of `units::UNITS`.
-    pub fn units(&self) -> Vec<&'static units::Unit> {
-        units::UNITS
-            .iter()
-            .filter(|u| self.variables.iter().any(|v| v.unit() == Some(u.name)))
-            .collect()
+    /// The units the variables name, in the order of their first use
+    /// (names that are no unit expression are left out: see `problems`).
+    pub fn units(&self) -> Vec<units::Unit> {
+        let mut out: Vec<units::Unit> = Vec::new();
+        for u in self.variables.iter().filter_map(Variable::unit) {
+            if !out.iter().any(|d| d.name == u)
+                && let Ok(def) = units::unit(u)
+            {
+                out.push(def);
+            }
+        }
+        out
     }
 
     /// Problems that would make the description invalid; empty when it is sound.
@@ -105,10 +111,16 @@ impl ModelDescription {
                     ));
                 }
             }
-            if let Kind::Real { unit, display_unit } = v.kind {
-                match unit.map(|u| (u, units::unit(u))) {
-                    Some((u, None)) => out.push(format!("{}: unit {u} is not defined", v.name)),
-                    Some((_, Some(def))) => {
+            if v.name.is_empty() || v.value_reference == u32::MAX {
+                out.push(format!(
+                    "a variable without name or value reference: {:?}",
+                    v.description
+                ));
+            }
+            if let Kind::Real { unit, display_unit } = &v.kind {
+                match unit.as_deref().map(|u| (u, units::unit(u))) {
+                    Some((_, Err(e))) => out.push(format!("{}: {e}", v.name)),
+                    Some((_, Ok(def))) => {
                         if let Some(d) =
                             display_unit.filter(|d| !def.display.iter().any(|x| x.name == *d))
                         {
@@ -142,7 +154,7 @@ impl ModelDescription {
                     v.name
                 ));
             }
-            for (input, _) in v.feedthrough {
+            for &(input, _) in v.feedthrough {
                 if !self
                     .by_name(input)
                     .is_some_and(|i| i.causality == Causality::Input)

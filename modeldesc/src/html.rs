@@ -40,12 +40,12 @@ pub fn documentation(md: &ModelDescription, platforms: &[Platform]) -> String {
         rows.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{}</td><td>{causality} ({:?})</td><td>{kind}</td>\
              <td>{}</td><td>{start}</td><td>{}</td><td>{}</td></tr>\n",
-            escape(v.name),
+            escape(&v.name),
             v.value_reference,
             v.variability,
             v.unit().unwrap_or("1"),
             escape(&range),
-            escape(v.description),
+            escape(&v.description),
         ));
     }
     format!(

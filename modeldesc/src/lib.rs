@@ -14,4 +14,6 @@ pub mod xml3;
 
 pub use description::{DefaultExperiment, ModelDescription};
 pub use number::Num;
-pub use variable::{Bound, Causality, DependencyKind, Initial, Kind, Variability, Variable};
+pub use variable::{
+    Bound, Causality, DependencyKind, Initial, Kind, Rows, Text, Variability, Variable,
+};

@@ -1,7 +1,14 @@
 //! One row of a model's variable table: everything the model description,
-//! the run-time checks and the C header know about a variable.
+//! the run-time checks and the C header know about a variable. A model
+//! declares its rows once, with `variables!`, which also makes the
+//! value-reference constants.
+
+use std::borrow::Cow;
 
 use crate::number::Num;
+
+/// A name, description or unit: a literal, or text made from name lists (families).
+pub type Text = Cow<'static, str>;
 
 /// FMI 2.0 causality (§2.2.7 of the standard).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -60,7 +67,7 @@ pub struct Bound {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Kind {
     Real {
-        unit: Option<&'static str>,
+        unit: Option<Text>,
         display_unit: Option<&'static str>,
     },
     Integer,
@@ -74,9 +81,9 @@ pub enum Kind {
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Variable {
-    pub name: &'static str,
+    pub name: Text,
     pub value_reference: u32,
-    pub description: &'static str,
+    pub description: Text,
     pub causality: Causality,
     pub variability: Variability,
     pub kind: Kind,
@@ -91,24 +98,21 @@ pub struct Variable {
 }
 
 impl Variable {
-    fn real(
-        (value_reference, name): (u32, &'static str),
+    /// A row not yet placed: `variables!` gives it its name and value reference.
+    fn unplaced(
         causality: Causality,
         variability: Variability,
+        kind: Kind,
         start: Option<f64>,
-        unit: &'static str,
-        description: &'static str,
+        description: Text,
     ) -> Self {
         Variable {
-            name,
-            value_reference,
+            name: Cow::Borrowed(""),
+            value_reference: u32::MAX,
             description,
             causality,
             variability,
-            kind: Kind::Real {
-                unit: (unit != "1" && !unit.is_empty()).then_some(unit),
-                display_unit: None,
-            },
+            kind,
             start,
             min: None,
             max: None,
@@ -116,10 +120,31 @@ impl Variable {
         }
     }
 
+    fn real(
+        causality: Causality,
+        variability: Variability,
+        start: Option<f64>,
+        unit: impl Into<Text>,
+        description: impl Into<Text>,
+    ) -> Self {
+        let unit = unit.into();
+        let kind = Kind::Real {
+            unit: (unit != "1" && !unit.is_empty()).then_some(unit),
+            display_unit: None,
+        };
+        Self::unplaced(causality, variability, kind, start, description.into())
+    }
+
+    /// This row under `name` at value reference `vr` (what `variables!` does).
+    pub fn at(mut self, vr: u32, name: impl Into<Text>) -> Self {
+        self.value_reference = vr;
+        self.name = name.into();
+        self
+    }
+
     /// A continuous Real input with its start value.
-    pub fn input(vr: (u32, &'static str), start: f64, unit: &'static str, d: &'static str) -> Self {
+    pub fn input(start: f64, unit: impl Into<Text>, d: impl Into<Text>) -> Self {
         Self::real(
-            vr,
             Causality::Input,
             Variability::Continuous,
             Some(start),
@@ -129,26 +154,13 @@ impl Variable {
     }
 
     /// A continuous Real output (initial = calculated, no start value).
-    pub fn output(vr: (u32, &'static str), unit: &'static str, d: &'static str) -> Self {
-        Self::real(
-            vr,
-            Causality::Output,
-            Variability::Continuous,
-            None,
-            unit,
-            d,
-        )
+    pub fn output(unit: impl Into<Text>, d: impl Into<Text>) -> Self {
+        Self::real(Causality::Output, Variability::Continuous, None, unit, d)
     }
 
     /// A fixed Real parameter; `.tunable()` makes it changeable during a run.
-    pub fn parameter(
-        vr: (u32, &'static str),
-        start: f64,
-        unit: &'static str,
-        d: &'static str,
-    ) -> Self {
+    pub fn parameter(start: f64, unit: impl Into<Text>, d: impl Into<Text>) -> Self {
         Self::real(
-            vr,
             Causality::Parameter,
             Variability::Fixed,
             Some(start),
@@ -159,88 +171,59 @@ impl Variable {
 
     /// A fixed enumeration parameter whose start is item number `start` (1-based).
     pub fn enumeration(
-        (value_reference, name): (u32, &'static str),
         type_name: &'static str,
         items: &'static [(&'static str, &'static str)],
         start: usize,
-        description: &'static str,
+        description: impl Into<Text>,
     ) -> Self {
-        Variable {
-            name,
-            value_reference,
-            description,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            kind: Kind::Enumeration { type_name, items },
-            start: Some(start as f64),
-            min: Some(Bound {
-                value: 1.0,
-                inclusive: true,
-            }),
-            max: Some(Bound {
-                value: items.len() as f64,
-                inclusive: true,
-            }),
-            feedthrough: &[],
-        }
+        let kind = Kind::Enumeration { type_name, items };
+        let v = Self::unplaced(
+            Causality::Parameter,
+            Variability::Fixed,
+            kind,
+            Some(start as f64),
+            description.into(),
+        );
+        v.range(1.0, items.len() as f64)
+    }
+
+    /// The Integer alias of the enumeration parameter `of` with these
+    /// items, for importers that ignore Enumeration variables (libcosim): 0
+    /// = as `of` says, otherwise the item's value, which wins.
+    pub fn enumeration_alias(of: &str, items: &[(&str, &str)]) -> Self {
+        let list: Vec<String> = (items.iter().enumerate())
+            .map(|(i, (name, _))| format!("{} {name}", i + 1))
+            .collect();
+        let d = format!(
+            "{of} as a number, for importers that ignore Enumeration variables (libcosim): \
+             0 = as {of} says, {}",
+            list.join(", ")
+        );
+        Self::integer(Causality::Parameter, Some(0), d).range(0.0, items.len() as f64)
     }
 
     /// A Boolean variable of the given causality (parameters are fixed,
     /// inputs and outputs discrete).
-    pub fn boolean(
-        vr: (u32, &'static str),
-        causality: Causality,
-        start: Option<bool>,
-        description: &'static str,
-    ) -> Self {
-        Self::discrete(
-            vr,
-            Kind::Boolean,
-            causality,
-            start.map(|b| b as u8 as f64),
-            description,
-        )
+    pub fn boolean(causality: Causality, start: Option<bool>, d: impl Into<Text>) -> Self {
+        Self::discrete(Kind::Boolean, causality, start.map(|b| b as u8 as f64), d)
     }
 
     /// An Integer variable (parameters fixed, others discrete).
-    pub fn integer(
-        vr: (u32, &'static str),
-        causality: Causality,
-        start: Option<i32>,
-        description: &'static str,
-    ) -> Self {
-        Self::discrete(
-            vr,
-            Kind::Integer,
-            causality,
-            start.map(f64::from),
-            description,
-        )
+    pub fn integer(causality: Causality, start: Option<i32>, d: impl Into<Text>) -> Self {
+        Self::discrete(Kind::Integer, causality, start.map(f64::from), d)
     }
 
     fn discrete(
-        (value_reference, name): (u32, &'static str),
         kind: Kind,
         causality: Causality,
         start: Option<f64>,
-        description: &'static str,
+        description: impl Into<Text>,
     ) -> Self {
         let variability = match causality {
             Causality::Parameter => Variability::Fixed,
             _ => Variability::Discrete,
         };
-        Variable {
-            name,
-            value_reference,
-            description,
-            causality,
-            variability,
-            kind,
-            start,
-            min: None,
-            max: None,
-            feedthrough: &[],
-        }
+        Self::unplaced(causality, variability, kind, start, description.into())
     }
 
     /// An output that depends directly on these inputs (see `feedthrough`).
@@ -363,19 +346,94 @@ impl Variable {
         }
     }
 
-    pub fn unit(&self) -> Option<&'static str> {
-        match self.kind {
-            Kind::Real { unit, .. } => unit,
+    pub fn unit(&self) -> Option<&str> {
+        match &self.kind {
+            Kind::Real { unit, .. } => unit.as_deref(),
             _ => None,
         }
     }
 }
 
-/// `vr!(name)` is `(vr::name, "name")`: the value-reference constant and the
-/// variable's name written once (the constant is what the C header shows).
+/// What one line of `variables!` declares: one variable, or a family of
+/// them at consecutive value references.
+pub enum Rows {
+    One(Variable),
+    /// Named `<family>_<label>`, each element's `name` holding its label.
+    Family(Vec<Variable>),
+}
+
+impl From<Variable> for Rows {
+    fn from(v: Variable) -> Self {
+        Rows::One(v)
+    }
+}
+
+impl Rows {
+    /// A family of one variable per label, e.g. a gain per state: `row`
+    /// makes the element of label number `i`.
+    pub fn family(labels: &[&str], row: impl Fn(usize) -> Variable) -> Rows {
+        Rows::Family(
+            (labels.iter().enumerate())
+                .map(|(i, l)| row(i).at(u32::MAX, l.to_string()))
+                .collect(),
+        )
+    }
+
+    /// A family over two name lists, row-major: element (i, j) is labelled
+    /// `<rows[i]>_<cols[j]>`, e.g. a gain matrix.
+    pub fn matrix(rows: &[&str], cols: &[&str], cell: impl Fn(usize, usize) -> Variable) -> Rows {
+        let mut out = Vec::with_capacity(rows.len() * cols.len());
+        for (i, r) in rows.iter().enumerate() {
+            for (j, c) in cols.iter().enumerate() {
+                out.push(cell(i, j).at(u32::MAX, format!("{r}_{c}")));
+            }
+        }
+        Rows::Family(out)
+    }
+
+    /// The rows under `name` from value reference `first` on.
+    pub fn place(self, first: u32, name: &'static str) -> Vec<Variable> {
+        match self {
+            Rows::One(v) => vec![v.at(first, name)],
+            Rows::Family(vs) => (vs.into_iter().zip(first..))
+                .map(|(v, vr)| {
+                    let label = v.name.clone();
+                    v.at(vr, format!("{name}_{label}"))
+                })
+                .collect(),
+        }
+    }
+}
+
+/// A model's variable table, one line per variable or family:
+///
+/// ```text
+/// modeldesc::variables! {
+///     u = 0 => V::input(0.0, "1", "Valve command").range(-10.0, 10.0);
+///     xp = 10 => V::output("m", "Piston position (16)").display("mm");
+///     Lbar = 390 => Rows::family(&STATES, |i| V::output(...));
+/// }
+/// ```
+///
+/// makes `pub mod vr` with `pub const u: u32 = 0;` … (a family's constant is
+/// its first value reference) and `pub fn variables() -> Vec<Variable>`, the
+/// rows in the order written. The C header and the model description are
+/// made from the rows.
 #[macro_export]
-macro_rules! vr {
-    ($name:ident) => {
-        (vr::$name, stringify!($name))
+macro_rules! variables {
+    ($($name:ident = $vr:literal => $row:expr;)*) => {
+        /// Value references, one constant per variable (a family's is that of
+        /// its first element), named as the variable is.
+        #[allow(non_upper_case_globals)]
+        pub mod vr {
+            $(pub const $name: u32 = $vr;)*
+        }
+
+        /// The variable table, in the order of the declarations.
+        pub fn variables() -> ::std::vec::Vec<$crate::Variable> {
+            let mut rows = ::std::vec::Vec::new();
+            $(rows.extend($crate::Rows::from($row).place($vr, stringify!($name)));)*
+            rows
+        }
     };
 }

@@ -114,7 +114,7 @@ impl UnitDefinitions {
 #[derive(Serialize)]
 pub(crate) struct UnitXml {
     #[serde(rename = "@name")]
-    name: &'static str,
+    name: String,
     #[serde(rename = "BaseUnit")]
     base: BaseUnitXml,
     #[serde(rename = "DisplayUnit")]
@@ -216,11 +216,11 @@ struct ModelVariables {
 #[derive(Serialize)]
 struct ScalarVariable {
     #[serde(rename = "@name")]
-    name: &'static str,
+    name: String,
     #[serde(rename = "@valueReference")]
     value_reference: u32,
-    #[serde(rename = "@description", skip_serializing_if = "str::is_empty")]
-    description: &'static str,
+    #[serde(rename = "@description", skip_serializing_if = "String::is_empty")]
+    description: String,
     #[serde(rename = "@causality")]
     causality: &'static str,
     #[serde(rename = "@variability")]
@@ -240,7 +240,7 @@ struct ScalarVariable {
 #[derive(Serialize)]
 struct RealXml {
     #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
-    unit: Option<&'static str>,
+    unit: Option<String>,
     #[serde(rename = "@displayUnit", skip_serializing_if = "Option::is_none")]
     display_unit: Option<&'static str>,
     #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
@@ -388,9 +388,9 @@ fn scalar_variable(v: &Variable) -> ScalarVariable {
         max: v.max.map(|b| int(b.value)),
     };
     let mut sv = ScalarVariable {
-        name: v.name,
+        name: v.name.to_string(),
         value_reference: v.value_reference,
-        description: v.description,
+        description: v.description.to_string(),
         causality: causality(v.causality),
         variability: variability(v.variability),
         initial,
@@ -399,11 +399,11 @@ fn scalar_variable(v: &Variable) -> ScalarVariable {
         boolean: None,
         enumeration: None,
     };
-    match v.kind {
+    match &v.kind {
         Kind::Real { unit, display_unit } => {
             sv.real = Some(RealXml {
-                unit,
-                display_unit,
+                unit: unit.as_deref().map(str::to_string),
+                display_unit: *display_unit,
                 start: opt_double(v.start),
                 min: opt_double(v.min.map(|b| b.value)),
                 max: opt_double(v.max.map(|b| b.value)),
@@ -495,9 +495,13 @@ pub fn to_xml(md: &ModelDescription, guid: &str) -> String {
 /// The units the variables name and the `extra` ones, with their display
 /// units (both versions).
 pub(crate) fn unit_definitions(md: &ModelDescription, extra: &[&str]) -> UnitDefinitions {
-    let named = md.units();
-    let units = (crate::units::UNITS.iter())
-        .filter(|u| named.iter().any(|n| n.name == u.name) || extra.contains(&u.name))
+    let mut named = md.units();
+    for e in extra {
+        if !named.iter().any(|u| u.name == *e) {
+            named.push(crate::units::unit(e).expect("a unit expression"));
+        }
+    }
+    let units = (named.into_iter())
         .map(|u| UnitXml {
             name: u.name,
             base: BaseUnitXml {

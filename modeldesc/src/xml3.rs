@@ -124,11 +124,11 @@ enum VariableXml {
 #[derive(Serialize)]
 struct Attributes {
     #[serde(rename = "@name")]
-    name: &'static str,
+    name: String,
     #[serde(rename = "@valueReference")]
     value_reference: u32,
-    #[serde(rename = "@description", skip_serializing_if = "str::is_empty")]
-    description: &'static str,
+    #[serde(rename = "@description", skip_serializing_if = "String::is_empty")]
+    description: String,
     #[serde(rename = "@causality")]
     causality: &'static str,
     #[serde(rename = "@variability")]
@@ -138,7 +138,7 @@ struct Attributes {
     #[serde(rename = "@declaredType", skip_serializing_if = "Option::is_none")]
     declared_type: Option<&'static str>,
     #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
-    unit: Option<&'static str>,
+    unit: Option<String>,
     #[serde(rename = "@displayUnit", skip_serializing_if = "Option::is_none")]
     display_unit: Option<&'static str>,
     #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
@@ -171,9 +171,9 @@ fn variable(v: &Variable) -> VariableXml {
     let initial = initial_attribute(v);
     let int = |x: f64| format!("{}", x as i64);
     let mut a = Attributes {
-        name: v.name,
+        name: v.name.to_string(),
         value_reference: v.value_reference,
-        description: v.description,
+        description: v.description.to_string(),
         causality: causality(v.causality),
         variability: variability(v.variability),
         initial,
@@ -184,10 +184,10 @@ fn variable(v: &Variable) -> VariableXml {
         max: None,
         start: None,
     };
-    match v.kind {
+    match &v.kind {
         Kind::Real { unit, display_unit } => {
-            a.unit = unit;
-            a.display_unit = display_unit;
+            a.unit = unit.as_deref().map(str::to_string);
+            a.display_unit = *display_unit;
             a.start = opt_double(v.start);
             a.min = opt_double(v.min.map(|b| b.value));
             a.max = opt_double(v.max.map(|b| b.value));
@@ -214,14 +214,14 @@ fn variable(v: &Variable) -> VariableXml {
 
 fn time() -> VariableXml {
     VariableXml::Float64(Attributes {
-        name: "time",
+        name: "time".into(),
         value_reference: TIME_VALUE_REFERENCE,
-        description: "Simulation time",
+        description: "Simulation time".into(),
         causality: "independent",
         variability: "continuous",
         initial: None,
         declared_type: None,
-        unit: Some("s"),
+        unit: Some("s".into()),
         display_unit: None,
         min: None,
         max: None,

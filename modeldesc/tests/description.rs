@@ -2,28 +2,39 @@
 //! description with every kind of variable.
 
 use modeldesc::package::{Platform, fmu_bytes};
-use modeldesc::{Causality, DefaultExperiment, ModelDescription, Variable as V};
+use modeldesc::{DefaultExperiment, ModelDescription, Variable as V};
 
-const MODES: &[(&str, &str)] = &[("slow", "the slow one"), ("fast", "the fast one")];
+/// A probe model's table, written as a model crate writes its own.
+mod probe {
+    use modeldesc::{Causality, Rows, Variable as V};
+
+    pub const MODES: &[(&str, &str)] = &[("slow", "the slow one"), ("fast", "the fast one")];
+
+    modeldesc::variables! {
+        u = 0 => V::input(0.0, "1", "input");
+        p = 1 => V::output("Pa", "pressure")
+            .display("MPa")
+            .feeds_through(&[("u", modeldesc::DependencyKind::Fixed)]);
+        k = 2 => V::parameter(1.2272e-2, "m2", "area").positive();
+        m = 3 => V::parameter(6.0e4, "kg", "mass").positive().tunable();
+        mode = 4 => V::enumeration("Mode", MODES, 2, "mode");
+        hit = 5 => V::boolean(Causality::Output, None, "hit");
+        n = 6 => V::integer(Causality::Output, None, "count");
+        gain = 10 => Rows::matrix(&["x", "v"], &["p", "u"], |i, j| {
+            let unit = modeldesc::units::per(["m", "m/s"][i], ["Pa", "1"][j]);
+            V::output(unit, format!("gain {i} {j}"))
+        });
+    }
+}
 
 fn description() -> ModelDescription {
+    let mut variables = probe::variables();
+    variables.truncate(7); // the gain family is checked on its own
     ModelDescription {
         model_identifier: "Probe",
         description: "a probe <with> & \"specials\"",
         version: "1.0",
-        variables: vec![
-            V::input((0, "u"), 0.0, "1", "input"),
-            V::output((1, "p"), "Pa", "pressure")
-                .display("MPa")
-                .feeds_through(&[("u", modeldesc::DependencyKind::Fixed)]),
-            V::parameter((2, "k"), 1.2272e-2, "m2", "area").positive(),
-            V::parameter((3, "m"), 6.0e4, "kg", "mass")
-                .positive()
-                .tunable(),
-            V::enumeration((4, "mode"), "Mode", MODES, 2, "mode"),
-            V::boolean((5, "hit"), Causality::Output, None, "hit"),
-            V::integer((6, "n"), Causality::Output, None, "count"),
-        ],
+        variables,
         log_categories: &[("logAll", "everything")],
         default_experiment: DefaultExperiment {
             start_time: 0.0,
@@ -41,8 +52,48 @@ fn structure_is_derived_from_the_variables() {
     assert!(md.problems().is_empty(), "{:?}", md.problems());
     assert_eq!(md.outputs(), vec![2, 6, 7]);
     assert_eq!(md.initial_unknowns(), vec![2, 6, 7]);
-    let units: Vec<_> = md.units().iter().map(|u| u.name).collect();
-    assert_eq!(units, ["m2", "Pa", "kg"]);
+    let units: Vec<_> = md.units().into_iter().map(|u| u.name).collect();
+    assert_eq!(units, ["Pa", "m2", "kg"]);
+}
+
+#[test]
+fn the_table_macro_places_rows_and_families() {
+    assert_eq!((probe::vr::u, probe::vr::mode, probe::vr::gain), (0, 4, 10));
+    let v = probe::variables();
+    let family: Vec<_> = v[7..]
+        .iter()
+        .map(|v| {
+            (
+                v.name.to_string(),
+                v.value_reference,
+                v.unit().map(str::to_string),
+            )
+        })
+        .collect();
+    let unit = |u: &str| Some(u.to_string());
+    assert_eq!(
+        family,
+        [
+            ("gain_x_p".to_string(), 10, unit("m/Pa")),
+            ("gain_x_u".to_string(), 11, unit("m")),
+            ("gain_v_p".to_string(), 12, unit("(m/s)/Pa")),
+            ("gain_v_u".to_string(), 13, unit("m/s")),
+        ]
+    );
+    assert_eq!(v[9].description, "gain 1 0");
+    let mut md = description();
+    md.variables = v;
+    assert!(md.problems().is_empty(), "{:?}", md.problems());
+    let xml = md.to_xml();
+    let unit = xml
+        .split(r#"<Unit name="(m/s)/Pa">"#)
+        .nth(1)
+        .expect("the unit defined");
+    assert!(
+        unit.trim_start()
+            .starts_with(r#"<BaseUnit kg="-1" m="2" s="1"/>"#),
+        "{unit}"
+    );
 }
 
 #[test]
@@ -99,11 +150,13 @@ fn guid_is_a_hash_of_the_content() {
 #[test]
 fn problems_are_found() {
     let mut md = description();
-    md.variables.push(V::output((1, "p"), "furlong", "bad"));
+    md.variables.push(V::output("furlong", "bad").at(1, "p"));
+    md.variables.push(V::output("m", "never placed"));
     let p = md.problems().join("\n");
     assert!(p.contains("duplicate variable name p"), "{p}");
     assert!(p.contains("share value reference 1"), "{p}");
-    assert!(p.contains("unit furlong is not defined"), "{p}");
+    assert!(p.contains("p: unit: unknown symbol \"furlong\""), "{p}");
+    assert!(p.contains("without name or value reference"), "{p}");
     let mut md = description();
     md.variables[1].feedthrough = &[("k", modeldesc::DependencyKind::Dependent)];
     md.variables[2].feedthrough = &[("u", modeldesc::DependencyKind::Dependent)];
@@ -170,12 +223,9 @@ fn the_fmi3_description_says_the_same_in_fmi3_terms() {
 #[test]
 fn a_variable_may_not_take_fmi3_times_name_or_value_reference() {
     let mut md = description();
-    md.variables.push(V::output((7, "time"), "s", "a clash"));
-    md.variables.push(V::output(
-        (modeldesc::xml3::TIME_VALUE_REFERENCE, "t2"),
-        "s",
-        "another",
-    ));
+    md.variables.push(V::output("s", "a clash").at(7, "time"));
+    md.variables
+        .push(V::output("s", "another").at(modeldesc::xml3::TIME_VALUE_REFERENCE, "t2"));
     let p = md.problems().join("\n");
     assert!(p.contains("time: the name time"), "{p}");
     assert!(

@@ -1,10 +1,9 @@
 //! The checked-in headers are what cbindgen makes from the sources now, and
 //! they say what the C API is: the 34 standard functions under their own
-//! names, the value references of each model, nothing else.
+//! names, and the block of value references (checked against the variable
+//! table by each model crate's header test), nothing else.
 
-use std::collections::BTreeMap;
-
-use xtask::{MODELS, ModelCrate, generate, header_path, workspace_root};
+use xtask::{MODELS, ModelCrate, generate, header_path, value_reference_block, workspace_root};
 
 /// The FMI 2.0 common and co-simulation functions (fmi2Functions.h).
 const FMI2_FUNCTIONS: [&str; 34] = [
@@ -84,40 +83,15 @@ fn declared_functions(code: &str) -> Vec<String> {
     names
 }
 
-/// `#define NAME VALUE` lines.
-fn defines(code: &str) -> BTreeMap<String, String> {
-    code.lines()
-        .filter_map(|l| l.trim().strip_prefix("#define "))
-        .filter_map(|l| {
-            let mut it = l.split_whitespace();
-            Some((it.next()?.to_string(), it.next().unwrap_or("").to_string()))
-        })
-        .collect()
-}
-
-/// The `pub const NAME: u32 = VALUE;` items of the model's `vr.rs`.
-fn vr_rs(model: &ModelCrate) -> BTreeMap<String, String> {
-    let path = workspace_root().join(model.dir).join("src/vr.rs");
-    let src = std::fs::read_to_string(&path).expect("vr.rs");
-    src.lines()
-        .filter_map(|l| l.trim().strip_prefix("pub const "))
-        .map(|l| {
-            let (name, rest) = l.split_once(':').expect("pub const NAME: u32 = VALUE;");
-            let value = rest.split_once('=').expect("= VALUE").1;
-            (
-                name.trim().to_string(),
-                value.trim().trim_end_matches(';').trim().to_string(),
-            )
-        })
-        .collect()
-}
-
 #[test]
 fn checked_in_headers_are_what_cbindgen_makes_now() {
     let root = workspace_root();
     for model in MODELS {
-        let fresh = generate(&root, model).expect("cbindgen");
+        // The value references are the model crate's header test's: keep
+        // the checked-in block, compare the rest with cbindgen's.
         let old = checked_in(model);
+        let block = value_reference_block(&old).expect("a value-reference block");
+        let fresh = generate(&root, model, block).expect("cbindgen");
         if fresh != old {
             let (line, (a, b)) = (old.lines().chain(std::iter::repeat("<end of file>")))
                 .zip(fresh.lines().chain(std::iter::repeat("<end of file>")))
@@ -164,20 +138,5 @@ fn headers_use_the_official_types_and_hide_the_rust_hook() {
                 model.name
             );
         }
-    }
-}
-
-#[test]
-fn headers_define_every_value_reference_of_vr_rs_by_its_name() {
-    for model in MODELS {
-        let want: BTreeMap<String, String> = vr_rs(model)
-            .into_iter()
-            .map(|(name, value)| (format!("{}_vr_{name}", model.name), value))
-            .collect();
-        assert!(!want.is_empty());
-        let guard = format!("{}_H", model.name.to_uppercase());
-        let mut got = defines(&code(&checked_in(model)));
-        got.remove(&guard);
-        assert_eq!(got, want, "{}", model.name);
     }
 }
