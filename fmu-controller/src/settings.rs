@@ -11,16 +11,17 @@ use crate::impact::ImpactSettings;
 use crate::lqg::{Structure, Weights};
 use crate::pid_type::{Design, Feedback};
 use crate::rls::RlsSettings;
+use crate::variables::{FEEDBACKS, IDENTIFICATIONS, MODES};
 use crate::vr;
 
-/// The enumeration parameter `mode`.
+/// The enumeration parameter `mode` (its items: `variables::MODES`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
-    Proportional = 1,
-    Fixed = 2,
-    Adaptive = 3,
+    Proportional,
+    Fixed,
+    Adaptive,
     /// LQG with integral action (§3.1).
-    Lqg = 4,
+    Lqg,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -69,14 +70,18 @@ fn weights(v: &Values) -> Weights {
 
 impl Settings {
     pub fn from_values(v: &Values) -> Result<Self, String> {
-        let mode = match v.enumeration(vr::mode, vr::mode_code) {
-            1 => Mode::Proportional,
-            2 => Mode::Fixed,
-            4 => Mode::Lqg,
+        // An enumeration's value is its item's place in the table's list.
+        let item = |items: &[(&'static str, &str)], e: u32, alias: u32| {
+            items[v.enumeration(e, alias) as usize - 1].0
+        };
+        let mode = match item(MODES, vr::mode, vr::mode_code) {
+            "proportional" => Mode::Proportional,
+            "fixed" => Mode::Fixed,
+            "lqg" => Mode::Lqg,
             _ => Mode::Adaptive,
         };
-        let feedback = match v.enumeration(vr::feedback, vr::feedback_code) {
-            2 => Feedback::Acceleration,
+        let feedback = match item(FEEDBACKS, vr::feedback, vr::feedback_code) {
+            "acceleration" => Feedback::Acceleration,
             _ => Feedback::Pressure,
         };
         let s = Settings {
@@ -100,8 +105,8 @@ impl Settings {
                 tau_id0: v.real(vr::tau_id0),
                 x_min: v.real(vr::x_min),
             },
-            method: match v.enumeration(vr::identification, vr::identification_code) {
-                1 => Method::Report,
+            method: match item(IDENTIFICATIONS, vr::identification, vr::identification_code) {
+                "report" => Method::Report,
                 _ => Method::Iv,
             },
             corners: FilterCorners {
@@ -193,5 +198,36 @@ impl Settings {
             ));
         }
         Ok(s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi2::Model;
+
+    /// Every item of each enumeration selects its own variant (a name the
+    /// match does not know would fall to the default and repeat it).
+    #[test]
+    fn each_enumeration_item_selects_its_own_variant() {
+        let table = fmi2::values::Table::new(&crate::CraneController::description());
+        let mut seen = Vec::new();
+        for (i, _) in MODES.iter().enumerate() {
+            let mut v = table.start_values();
+            v.set(vr::mode, (i + 1) as f64);
+            seen.push(Settings::from_values(&v).unwrap().mode);
+        }
+        assert_eq!(seen, [Mode::Proportional, Mode::Fixed, Mode::Adaptive, Mode::Lqg]);
+        let pick = |e: u32, i: usize| {
+            let mut v = table.start_values();
+            v.set(e, i as f64);
+            Settings::from_values(&v).unwrap()
+        };
+        assert_eq!(FEEDBACKS.len(), 2);
+        assert_eq!(pick(vr::feedback, 1).design.feedback, Feedback::Pressure);
+        assert_eq!(pick(vr::feedback, 2).design.feedback, Feedback::Acceleration);
+        assert_eq!(IDENTIFICATIONS.len(), 2);
+        assert_eq!(pick(vr::identification, 1).method, Method::Report);
+        assert_eq!(pick(vr::identification, 2).method, Method::Iv);
     }
 }

@@ -43,7 +43,7 @@ fn main() {
     let h = 1e-3;
     let values = fmi2::values::Table::new(&CranePlant::description()).start_values();
     let params = Parameters::from_values(&values).unwrap();
-    let noise = NoiseParameters::from_values(&values).unwrap();
+    let noise = NoiseParameters::from_values(&values);
     let ss = StateSpace::new(&params);
     let linear = Fmu::running::<CranePlant>();
     let master = Fmu::running::<CranePlant>();

@@ -61,7 +61,7 @@ impl Model for CranePlant {
         } else {
             Ok(CranePlant::Linear(LinearPlant::new(
                 &Parameters::from_values(values)?,
-                &NoiseParameters::from_values(values)?,
+                &NoiseParameters::from_values(values),
             )))
         }
     }
@@ -70,7 +70,7 @@ impl Model for CranePlant {
         match self {
             CranePlant::Linear(p) => p.retune(
                 &Parameters::from_values(values)?,
-                &NoiseParameters::from_values(values)?,
+                &NoiseParameters::from_values(values),
             ),
             CranePlant::Nonlinear(p) => p.retune(&NonlinearParameters::from_values(values)?),
         }

@@ -20,21 +20,15 @@ pub struct NoiseParameters {
 }
 
 impl NoiseParameters {
-    pub fn from_values(v: &Values) -> Result<Self, String> {
-        let p = NoiseParameters {
+    pub fn from_values(v: &Values) -> Self {
+        NoiseParameters {
             sigma: [
                 v.real(vr::sigma_xp),
                 v.real(vr::sigma_pLe),
                 v.real(vr::sigma_aL),
             ],
             seed: v.integer(vr::seed),
-        };
-        for (name, s) in ["sigma_xp", "sigma_pLe", "sigma_aL"].iter().zip(p.sigma) {
-            if !(s.is_finite() && s >= 0.0) {
-                return Err(format!("{name} = {s} is out of range: must be >= 0"));
-            }
         }
-        Ok(p)
     }
 }
 

@@ -32,22 +32,6 @@ pub struct NonlinearParameters {
     pub noise: NoiseParameters,
 }
 
-fn positive(name: &str, x: f64) -> Result<(), String> {
-    if x.is_finite() && x > 0.0 {
-        Ok(())
-    } else {
-        Err(format!("{name} = {} is out of range: must be > 0", Num(x)))
-    }
-}
-
-fn non_negative(name: &str, x: f64) -> Result<(), String> {
-    if x.is_finite() && x >= 0.0 {
-        Ok(())
-    } else {
-        Err(format!("{name} = {} is out of range: must be >= 0", Num(x)))
-    }
-}
-
 impl NonlinearParameters {
     pub fn from_values(v: &Values) -> Result<Self, String> {
         let p = NonlinearParameters {
@@ -69,36 +53,16 @@ impl NonlinearParameters {
             d_obstacle: v.real(vr::d_obstacle),
             load_holding: v.boolean(vr::load_holding),
             pilot_opening: v.real(vr::pilot_opening),
-            noise: NoiseParameters::from_values(v)?,
+            noise: NoiseParameters::from_values(v),
         };
-        // Each value was checked against its own range when it was set; the
-        // checks are repeated here so the model never runs on bad numbers.
-        positive("V01", p.v01)?;
-        positive("V02", p.v02)?;
-        positive("dp_reg", p.dp_reg)?;
-        positive("p_cav", p.p_cav)?;
-        positive("q_pump", p.q_pump)?;
-        positive("k_stop", p.k_stop)?;
-        non_negative("d_stop", p.d_stop)?;
-        positive("k_obstacle", p.k_obstacle)?;
-        non_negative("d_obstacle", p.d_obstacle)?;
-        positive("pilot_opening", p.pilot_opening)?;
-        non_negative("pt", p.pt)?;
-        if !(p.ps.is_finite() && p.ps > p.pt) {
+        // Each value is within its own range (the variable table's, checked
+        // at set); what is checked here is how they combine.
+        if p.ps <= p.pt {
             return Err(format!(
                 "ps = {} is out of range: must be > pt = {}",
                 Num(p.ps),
                 Num(p.pt)
             ));
-        }
-        if !(0.0..1.0).contains(&p.overlap) {
-            return Err(format!(
-                "overlap = {} is out of range: must be in [0, 1)",
-                Num(p.overlap)
-            ));
-        }
-        if !p.x_obstacle.is_finite() || !p.f0.is_finite() {
-            return Err("x_obstacle and F0 must be finite numbers".into());
         }
         // The cylinder must be able to hold the static load at rest (p1, p2 in [pt, ps]).
         let (a1, a2) = (p.base.a1, p.base.a2);
