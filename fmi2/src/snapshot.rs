@@ -1,12 +1,15 @@
 //! FMU state as versioned plain bytes (no pointers): a header naming the
 //! format and the model's GUID, the payload, and a checksum, so corrupted or
-//! foreign bytes are refused instead of being loaded.
+//! foreign bytes are refused instead of being loaded. A model writes its
+//! state as named sections (`reals`, `flag`, `count`, `words`, nested
+//! `part`s); reading one checks its name, its length and that its numbers
+//! are finite, and an error names the section (`identification.rls.theta`).
 
 use modeldesc::guid::fnv1a_128;
 
 const MAGIC: &[u8; 8] = b"CRANEFMU";
 /// Bump when the payload layout changes.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// Appends plain little-endian values.
 #[derive(Default)]
@@ -41,16 +44,148 @@ impl StateWriter {
     pub fn into_bytes(self) -> Vec<u8> {
         self.bytes
     }
+
+    fn tag(&mut self, name: &str) {
+        self.bytes(name.as_bytes());
+    }
+
+    /// The section `name`: a run of numbers.
+    pub fn reals(&mut self, name: &str, xs: &[f64]) {
+        self.tag(name);
+        self.f64s(xs);
+    }
+
+    /// The section `name`: one number.
+    pub fn real(&mut self, name: &str, x: f64) {
+        self.reals(name, &[x]);
+    }
+
+    /// The section `name`: a flag.
+    pub fn flag(&mut self, name: &str, b: bool) {
+        self.tag(name);
+        self.bool(b);
+    }
+
+    /// The section `name`: a count.
+    pub fn count(&mut self, name: &str, n: u64) {
+        self.tag(name);
+        self.u64(n);
+    }
+
+    /// The section `name`: words of a generator's state.
+    pub fn words(&mut self, name: &str, xs: &[u64]) {
+        self.tag(name);
+        self.u64(xs.len() as u64);
+        xs.iter().for_each(|&x| self.u64(x));
+    }
+
+    /// The section `name`: the sections `f` writes (a part of the model).
+    pub fn part(&mut self, name: &str, f: impl FnOnce(&mut StateWriter)) {
+        let mut inner = StateWriter::default();
+        f(&mut inner);
+        self.tag(name);
+        self.bytes(&inner.bytes);
+    }
 }
 
 /// Reads what `StateWriter` wrote; every read is bounds-checked.
 pub struct StateReader<'a> {
     bytes: &'a [u8],
+    /// The names of the parts being read, for messages: `a.b.`.
+    path: String,
 }
 
 impl<'a> StateReader<'a> {
     pub fn new(bytes: &'a [u8]) -> Self {
-        StateReader { bytes }
+        StateReader {
+            bytes,
+            path: String::new(),
+        }
+    }
+
+    fn error(&self, name: &str, what: impl std::fmt::Display) -> String {
+        format!("FMU state section {}{name}: {what}", self.path)
+    }
+
+    /// The tag of section `name`, or what stands there instead.
+    fn tag(&mut self, name: &str) -> Result<(), String> {
+        let found = self.bytes().map_err(|e| self.error(name, e))?;
+        if found != name.as_bytes() {
+            return Err(self.error(
+                name,
+                format!(
+                    "found section {:?} in its place",
+                    String::from_utf8_lossy(found)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The numbers of section `name`, each finite.
+    pub fn reals_any(&mut self, name: &str) -> Result<Vec<f64>, String> {
+        self.tag(name)?;
+        let xs = self.f64s().map_err(|e| self.error(name, e))?;
+        if let Some(i) = xs.iter().position(|x| !x.is_finite()) {
+            return Err(self.error(name, format!("number {i} is {}", xs[i])));
+        }
+        Ok(xs)
+    }
+
+    /// The `N` numbers of section `name`, each finite.
+    pub fn reals<const N: usize>(&mut self, name: &str) -> Result<[f64; N], String> {
+        let xs = self.reals_any(name)?;
+        xs.as_slice()
+            .try_into()
+            .map_err(|_| self.error(name, format!("{} numbers where {N} belong", xs.len())))
+    }
+
+    /// The one number of section `name`, finite.
+    pub fn real(&mut self, name: &str) -> Result<f64, String> {
+        Ok(self.reals::<1>(name)?[0])
+    }
+
+    pub fn flag(&mut self, name: &str) -> Result<bool, String> {
+        self.tag(name)?;
+        self.bool().map_err(|e| self.error(name, e))
+    }
+
+    pub fn count(&mut self, name: &str) -> Result<u64, String> {
+        self.tag(name)?;
+        self.u64().map_err(|e| self.error(name, e))
+    }
+
+    /// The `N` words of section `name`.
+    pub fn words<const N: usize>(&mut self, name: &str) -> Result<[u64; N], String> {
+        self.tag(name)?;
+        let n = self.len(8).map_err(|e| self.error(name, e))?;
+        if n != N {
+            return Err(self.error(name, format!("{n} words where {N} belong")));
+        }
+        let mut out = [0; N];
+        for w in &mut out {
+            *w = self.u64().map_err(|e| self.error(name, e))?;
+        }
+        Ok(out)
+    }
+
+    /// The part `name`: `f` reads its sections, all of them.
+    pub fn part<T>(
+        &mut self,
+        name: &str,
+        f: impl FnOnce(&mut StateReader<'a>) -> Result<T, String>,
+    ) -> Result<T, String> {
+        self.tag(name)?;
+        let bytes = self.bytes().map_err(|e| self.error(name, e))?;
+        let mut inner = StateReader {
+            bytes,
+            path: format!("{}{name}.", self.path),
+        };
+        let out = f(&mut inner)?;
+        if !inner.bytes.is_empty() {
+            return Err(self.error(name, "has more sections than this library reads"));
+        }
+        Ok(out)
     }
 
     fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
@@ -100,6 +235,11 @@ impl<'a> StateReader<'a> {
         self.take(n)
     }
 
+    /// Whether sections are left to read (a part's optional last section).
+    pub fn has_more(&self) -> bool {
+        !self.bytes.is_empty()
+    }
+
     /// Succeeds only when everything was read.
     pub fn finish(&self) -> Result<(), String> {
         if self.bytes.is_empty() {
@@ -108,6 +248,24 @@ impl<'a> StateReader<'a> {
             Err("FMU state has trailing bytes".into())
         }
     }
+}
+
+/// The bytes `save` writes.
+pub fn to_bytes(save: impl FnOnce(&mut StateWriter)) -> Vec<u8> {
+    let mut w = StateWriter::default();
+    save(&mut w);
+    w.into_bytes()
+}
+
+/// What `load` reads from `bytes`, all of them.
+pub fn from_bytes<T>(
+    bytes: &[u8],
+    load: impl FnOnce(&mut StateReader) -> Result<T, String>,
+) -> Result<T, String> {
+    let mut r = StateReader::new(bytes);
+    let out = load(&mut r)?;
+    r.finish()?;
+    Ok(out)
 }
 
 /// Wrap `payload` with the header and checksum.
@@ -172,6 +330,51 @@ mod tests {
         }
         assert!(open("{g}", &sealed[..sealed.len() - 1]).is_err());
         assert!(open("{g}", b"").is_err());
+    }
+
+    #[test]
+    fn sections_are_checked_by_name_length_and_value() {
+        let mut w = StateWriter::default();
+        w.part("filter", |w| {
+            w.reals("z", &[1.0, 2.0]);
+            w.flag("started", true);
+        });
+        w.count("samples", 7);
+        w.words("rng", &[1, 2]);
+        let bytes = w.into_bytes();
+        let read = |r: &mut StateReader| -> Result<_, String> {
+            let z = r.part("filter", |r| Ok((r.reals::<2>("z")?, r.flag("started")?)))?;
+            Ok((z, r.count("samples")?, r.words::<2>("rng")?))
+        };
+        let mut r = StateReader::new(&bytes);
+        assert_eq!(read(&mut r), Ok((([1.0, 2.0], true), 7, [1, 2])));
+        r.finish().unwrap();
+        // Another length, another name, a non-finite number: refused, named.
+        let mut r = StateReader::new(&bytes);
+        let e = r.part("filter", |r| r.reals::<3>("z")).unwrap_err();
+        assert_eq!(e, "FMU state section filter.z: 2 numbers where 3 belong");
+        let mut r = StateReader::new(&bytes);
+        let e = r.part("filter", |r| r.reals::<2>("y")).unwrap_err();
+        assert!(
+            e.starts_with("FMU state section filter.y: found section \"z\""),
+            "{e}"
+        );
+        let mut w = StateWriter::default();
+        w.reals("x", &[0.0, f64::NAN]);
+        let bytes = w.into_bytes();
+        let e = StateReader::new(&bytes).reals::<2>("x").unwrap_err();
+        assert_eq!(e, "FMU state section x: number 1 is NaN");
+        // A part with more sections than are read.
+        let mut w = StateWriter::default();
+        w.part("p", |w| {
+            w.real("a", 1.0);
+            w.real("b", 2.0);
+        });
+        let bytes = w.into_bytes();
+        let e = StateReader::new(&bytes)
+            .part("p", |r| r.real("a"))
+            .unwrap_err();
+        assert!(e.contains("more sections"), "{e}");
     }
 
     #[test]

@@ -511,10 +511,19 @@ fn header_check_names_every_disagreement() {
     assert_eq!(crate::header::check(&md, &good), Ok(()));
     for (bad, says) in [
         (good.replace("Lag_vr_y 1", "Lag_vr_y 7"), "Lag_vr_y 7"),
-        (good.replace(" * time constant", " * a stale text"), "a stale text"),
+        (
+            good.replace(" * time constant", " * a stale text"),
+            "a stale text",
+        ),
         (good.replace("#define Lag_vr_on 4\n", ""), "Lag_vr_on 4"),
-        (format!("{good}#define Lag_vr_u 0\n"), "Lag_vr_u is defined outside"),
-        ("#define Lag_vr_u 0\n".to_string(), "no value-reference block"),
+        (
+            format!("{good}#define Lag_vr_u 0\n"),
+            "Lag_vr_u is defined outside",
+        ),
+        (
+            "#define Lag_vr_u 0\n".to_string(),
+            "no value-reference block",
+        ),
     ] {
         let e = crate::header::check(&md, &bad).unwrap_err();
         assert!(e.contains(says), "{e}");

@@ -26,6 +26,7 @@
 //! The §6.2 state-space form (the disturbance force as an observer state)
 //! lives in `lqg.rs`.
 
+use fmi2::{StateReader, StateWriter};
 use nalgebra::SVector;
 
 use crate::rls::{Rls, RlsSettings};
@@ -105,34 +106,23 @@ impl Deformation {
         self.filtered
     }
 
-    pub fn save(&self) -> Vec<f64> {
-        let mut v = self.xp.save();
-        v.extend(self.ple.save());
-        v.extend(self.rls.theta.iter());
-        v.extend(self.rls.p.iter());
-        v.extend([
-            self.rls.forgetting_factor,
-            self.rls.dead_zone_factor,
-            self.kpx,
-            self.filtered,
-            self.started as u8 as f64,
-        ]);
-        v
+    /// The dynamic state (FMU state).
+    pub fn save(&self, w: &mut StateWriter) {
+        w.part("xp", |w| self.xp.save(w));
+        w.part("pLe", |w| self.ple.save(w));
+        w.part("G_xp", |w| self.rls.save(w));
+        w.real("Kpx", self.kpx);
+        w.real("filtered", self.filtered);
+        w.flag("started", self.started);
     }
 
-    pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        if s.len() != 6 + 6 + 4 + 16 + 5 {
-            return Err("deformation state has the wrong length".into());
-        }
-        self.xp.load(&s[0..6])?;
-        self.ple.load(&s[6..12])?;
-        self.rls.theta.copy_from_slice(&s[12..16]);
-        self.rls.p.copy_from_slice(&s[16..32]);
-        self.rls.forgetting_factor = s[32];
-        self.rls.dead_zone_factor = s[33];
-        self.kpx = s[34];
-        self.filtered = s[35];
-        self.started = s[36] != 0.0;
+    pub fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
+        r.part("xp", |r| self.xp.load(r))?;
+        r.part("pLe", |r| self.ple.load(r))?;
+        r.part("G_xp", |r| self.rls.load(r))?;
+        self.kpx = r.real("Kpx")?;
+        self.filtered = r.real("filtered")?;
+        self.started = r.flag("started")?;
         Ok(())
     }
 }

@@ -73,6 +73,7 @@
 use nalgebra::SVector;
 
 use crane_model::Mpa;
+use fmi2::{StateReader, StateWriter};
 
 use crate::control_model::ControlModel;
 use crate::rls::{Rls, RlsSettings};
@@ -122,12 +123,14 @@ impl AuxiliaryModel {
         self.w = w;
     }
 
-    fn save(&self) -> [f64; 3] {
-        [self.x[0], self.x[1], self.w]
+    fn save(&self, w: &mut StateWriter) {
+        w.reals("x", &self.x);
+        w.real("w", self.w);
     }
 
-    fn load(&mut self, s: &[f64]) {
-        (self.x, self.w) = ([s[0], s[1]], s[2]);
+    fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
+        (self.x, self.w) = (r.reals("x")?, r.real("w")?);
+        Ok(())
     }
 }
 
@@ -389,71 +392,60 @@ impl Identification {
         }
     }
 
-    pub fn save(&self) -> Vec<f64> {
-        let mut s = Vec::new();
-        for f in [
-            self.u_x.save(),
-            self.xp.save(),
-            self.u_p.save(),
-            self.ple.save(),
-        ] {
-            s.extend(f);
-        }
-        s.extend(self.position.save());
-        s.extend(self.pressure.save());
+    /// The dynamic state (FMU state), a section per part.
+    pub fn save(&self, w: &mut StateWriter) {
+        w.part("u_x", |w| self.u_x.save(w));
+        w.part("xp", |w| self.xp.save(w));
+        w.part("u_p", |w| self.u_p.save(w));
+        w.part("pLe", |w| self.ple.save(w));
+        w.part("position", |w| self.position.save(w));
+        w.part("pressure", |w| self.pressure.save(w));
         let m = self.model;
-        s.extend([m.kx, m.w0, m.z0, m.kp1, m.kp2]);
-        s.extend(self.valve.as_ref().map_or([0.0; 3], ValveModel::save));
-        s.extend([self.overlap, self.hold_left]);
-        s.extend(self.auxiliary.save());
-        s.extend(self.least_squares.save());
-        s.extend([self.scale.s2, self.last_reference, self.since_reference]);
-        s
+        w.reals("model", &[m.kx, m.w0, m.z0, m.kp1, m.kp2]);
+        if let Some(v) = &self.valve {
+            w.part("valve", |w| v.save(w));
+        }
+        w.real("overlap", self.overlap);
+        w.real("hold_left", self.hold_left);
+        w.part("auxiliary", |w| self.auxiliary.save(w));
+        w.part("least_squares", |w| self.least_squares.save(w));
+        w.real("error_scale", self.scale.s2);
+        w.reals("reference", &[self.last_reference, self.since_reference]);
     }
 
-    pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        if s.len() != Self::SAVED_LEN {
+    /// Restores `save`'s sections into identification built from the same
+    /// parameters; the model's w0 must be > 0 (an estimate with a2 > 0).
+    pub fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
+        r.part("u_x", |r| self.u_x.load(r))?;
+        r.part("xp", |r| self.xp.load(r))?;
+        r.part("u_p", |r| self.u_p.load(r))?;
+        r.part("pLe", |r| self.ple.load(r))?;
+        r.part("position", |r| self.position.load(r))?;
+        r.part("pressure", |r| self.pressure.load(r))?;
+        let [kx, w0, z0, kp1, kp2] = r.reals("model")?;
+        if w0 <= 0.0 {
             return Err(format!(
-                "identification state has {} numbers, expected {}",
-                s.len(),
-                Self::SAVED_LEN
+                "FMU state section identification.model: w0 = {w0} must be > 0"
             ));
         }
-        let mut at = 0;
-        let mut take = |n: usize| {
-            at += n;
-            &s[at - n..at]
-        };
-        self.u_x.load(take(5))?;
-        self.xp.load(take(5))?;
-        self.u_p.load(take(6))?;
-        self.ple.load(take(6))?;
-        self.position.load(take(Rls::<1>::SAVED_LEN));
-        self.pressure.load(take(Rls::<4>::SAVED_LEN));
-        let m = take(5);
         self.model = ControlModel {
-            kx: m[0],
-            w0: m[1],
-            z0: m[2],
-            kp1: m[3],
-            kp2: m[4],
+            kx,
+            w0,
+            z0,
+            kp1,
+            kp2,
         };
-        let v = take(3);
         if let Some(valve) = &mut self.valve {
-            valve.load(v);
+            r.part("valve", |r| valve.load(r))?;
         }
-        let h = take(2);
-        (self.overlap, self.hold_left) = (h[0], h[1]);
-        self.auxiliary.load(take(3));
-        self.least_squares.load(take(Rls::<4>::SAVED_LEN));
-        let e = take(3);
-        self.scale.s2 = e[0];
-        (self.last_reference, self.since_reference) = (e[1], e[2]);
+        self.overlap = r.real("overlap")?;
+        self.hold_left = r.real("hold_left")?;
+        r.part("auxiliary", |r| self.auxiliary.load(r))?;
+        r.part("least_squares", |r| self.least_squares.load(r))?;
+        self.scale.s2 = r.real("error_scale")?;
+        [self.last_reference, self.since_reference] = r.reals("reference")?;
         Ok(())
     }
-
-    const SAVED_LEN: usize =
-        5 + 5 + 6 + 6 + Rls::<1>::SAVED_LEN + 2 * Rls::<4>::SAVED_LEN + 5 + 3 + 2 + 3 + 3;
 }
 
 #[cfg(test)]

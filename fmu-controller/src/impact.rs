@@ -20,6 +20,7 @@
 
 use crate::state_variable_filter::StateVariableFilter;
 use crane_model::Physical;
+use fmi2::{StateReader, StateWriter};
 
 /// Standard deviations of the noise on a Gaussian statistic that the force
 /// criterion's floor lies above: P(N(0,1) > 6) = 1e-9 per sample, and the
@@ -250,7 +251,7 @@ impl ImpactDetector {
                 let (_, old) = self.filters.as_ref().expect("checked");
                 let mut f = [mk(), mk(), mk()];
                 for (n, o) in f.iter_mut().zip(old) {
-                    n.load(&o.save()).expect("same filter order");
+                    n.continue_from(o);
                 }
                 self.filters = Some((h, f));
                 self.floor = s.force_floor(p, h);
@@ -314,72 +315,63 @@ impl ImpactDetector {
         self.impact
     }
 
-    pub fn save(&self) -> Vec<f64> {
-        let mut v = vec![
-            self.hp_out,
-            self.hp_in,
-            self.impact as u8 as f64,
-            self.f_total,
-            self.f_static,
-            self.started as u8 as f64,
-            self.weight,
-            self.samples,
-            self.uncertain,
-            self.uncertain_static,
-            self.floor,
-            self.cause as u8 as f64,
-        ];
-        match &self.filters {
-            Some((h, f)) => {
-                v.push(*h);
-                for fi in f {
-                    v.extend(fi.save());
+    /// The dynamic state (FMU state).
+    pub fn save(&self, w: &mut StateWriter) {
+        w.reals("high_pass", &[self.hp_in, self.hp_out]);
+        w.flag("impact", self.impact);
+        w.count("cause", self.cause as u64);
+        w.reals("force", &[self.f_total, self.f_static]);
+        w.reals("uncertain", &[self.uncertain, self.uncertain_static]);
+        w.reals("static_weight", &[self.weight, self.samples]);
+        w.real("floor", self.floor);
+        w.flag("started", self.started);
+        if let Some((h, f)) = &self.filters {
+            w.part("force_filters", |w| {
+                w.real("h", *h);
+                for (name, fi) in ["xp", "pLe", "aL"].iter().zip(f) {
+                    w.part(name, |w| fi.save(w));
                 }
-            }
-            None => v.push(0.0),
+            });
         }
-        v
     }
 
-    pub fn load(&mut self, s: &ImpactSettings, v: &[f64]) -> Result<(), String> {
-        const HEAD: usize = 13;
-        let bad = || "impact detector state has the wrong length".to_string();
-        if v.len() < HEAD {
-            return Err(bad());
-        }
-        self.hp_out = v[0];
-        self.hp_in = v[1];
-        self.impact = v[2] != 0.0;
-        self.f_total = v[3];
-        self.f_static = v[4];
-        self.started = v[5] != 0.0;
-        self.weight = v[6];
-        self.samples = v[7];
-        self.uncertain = v[8];
-        self.uncertain_static = v[9];
-        self.floor = v[10];
-        self.cause = match v[11] as u8 {
+    /// Restores `save`'s sections; `s` builds the force filters.
+    pub fn load(&mut self, s: &ImpactSettings, r: &mut StateReader) -> Result<(), String> {
+        [self.hp_in, self.hp_out] = r.reals("high_pass")?;
+        self.impact = r.flag("impact")?;
+        self.cause = match r.count("cause")? {
+            0 => Cause::None,
             1 => Cause::Acceleration,
             2 => Cause::Force,
-            _ => Cause::None,
-        };
-        let h = v[HEAD - 1];
-        if h == 0.0 {
-            if v.len() != HEAD {
-                return Err(bad());
+            c => {
+                return Err(format!(
+                    "FMU state section impact.cause: {c} is no cause (0, 1, 2)"
+                ));
             }
-            self.filters = None;
-            return Ok(());
-        }
-        if v.len() != HEAD + 3 * 6 || h.is_nan() || h <= 0.0 {
-            return Err(bad());
-        }
-        let mk = || StateVariableFilter::<3>::new(0.0, s.w_force, h);
-        let mut f = [mk(), mk(), mk()];
-        for (i, fi) in f.iter_mut().enumerate() {
-            fi.load(&v[HEAD + 6 * i..HEAD + 6 + 6 * i])?;
-        }
-        self.filters = Some((h, f));
+        };
+        [self.f_total, self.f_static] = r.reals("force")?;
+        [self.uncertain, self.uncertain_static] = r.reals("uncertain")?;
+        [self.weight, self.samples] = r.reals("static_weight")?;
+        self.floor = r.real("floor")?;
+        self.started = r.flag("started")?;
+        self.filters = if r.has_more() {
+            Some(r.part("force_filters", |r| {
+                let h = r.real("h")?;
+                if h <= 0.0 {
+                    return Err(format!(
+                        "FMU state section impact.force_filters.h: {h} must be > 0"
+                    ));
+                }
+                let mk = || StateVariableFilter::<3>::new(0.0, s.w_force, h);
+                let mut f = [mk(), mk(), mk()];
+                for (name, fi) in ["xp", "pLe", "aL"].iter().zip(&mut f) {
+                    r.part(name, |r| fi.load(r))?;
+                }
+                Ok((h, f))
+            })?)
+        } else {
+            None
+        };
         Ok(())
     }
 }
@@ -523,7 +515,8 @@ mod tests {
             d.step(&s, &DEFAULT, 0.4 + k as f64 * 1e-3, 5e6, 0.1, false, 1e-3);
         }
         let mut e = ImpactDetector::default();
-        e.load(&s, &d.save()).unwrap();
+        let bytes = fmi2::snapshot::to_bytes(|w| d.save(w));
+        fmi2::snapshot::from_bytes(&bytes, |r| e.load(&s, r)).unwrap();
         assert_eq!(d, e);
     }
 }

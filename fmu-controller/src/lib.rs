@@ -319,75 +319,64 @@ impl Model for CraneController {
     }
 
     fn save(&self, w: &mut StateWriter) {
-        w.f64s(&self.identification.save());
-        w.f64s(&self.laws.pid.filters.save());
+        w.part("identification", |w| self.identification.save(w));
+        w.part("pid_type", |w| self.laws.pid.filters.save(w));
         let g = self.laws.pid.gains;
-        w.f64s(&[g.k1, g.k3, g.wa, g.wi, g.w0, g.spread]);
-        w.f64s(&[
-            self.command.unlimited,
-            self.command.limited,
-            self.u,
-            self.start_time,
-        ]);
-        w.u64(self.samples);
-        w.bool(self.command.is_limited);
-        w.bool(self.limited_since_sample);
-        w.bool(self.laws.active == Active::PidType);
-        w.bool(self.laws.active == Active::Lqg);
-        let lqg = self.laws.lqg.as_ref();
-        w.f64s(&lqg.map(|l| l.state.save()).unwrap_or_default());
-        w.f64s(&self.deformation.save());
-        w.f64s(&self.impact.save());
-        w.f64s(&[self.deformation_hat, self.f_hat]);
+        w.reals("gains", &[g.k1, g.k3, g.wa, g.wi, g.w0, g.spread]);
+        let c = self.command;
+        w.reals("command", &[c.unlimited, c.limited, self.u]);
+        w.flag("limited", c.is_limited);
+        w.flag("limited_since_sample", self.limited_since_sample);
+        w.real("start_time", self.start_time);
+        w.count("samples", self.samples);
+        w.count("active", self.laws.active as u64);
+        if let Some(l) = &self.laws.lqg {
+            w.part("lqg", |w| l.state.save(w));
+        }
+        w.part("deformation", |w| self.deformation.save(w));
+        w.part("impact", |w| self.impact.save(w));
+        w.reals("estimates", &[self.deformation_hat, self.f_hat]);
     }
 
     fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
-        self.identification.load(&r.f64s()?)?;
-        self.laws.pid.filters.load(&r.f64s()?)?;
-        let g = r.f64s()?;
-        let c = r.f64s()?;
-        if g.len() != 6 || c.len() != 4 {
-            return Err("CraneController state has the wrong length".into());
-        }
+        r.part("identification", |r| self.identification.load(r))?;
+        r.part("pid_type", |r| self.laws.pid.filters.load(r))?;
+        let [k1, k3, wa, wi, w0, spread] = r.reals("gains")?;
         self.laws.pid.gains = Gains {
-            k1: g[0],
-            k3: g[1],
-            wa: g[2],
-            wi: g[3],
-            w0: g[4],
-            spread: g[5],
+            k1,
+            k3,
+            wa,
+            wi,
+            w0,
+            spread,
         };
-        self.samples = r.u64()?;
+        let [unlimited, limited, u] = r.reals("command")?;
         self.command = Command {
-            unlimited: c[0],
-            limited: c[1],
-            is_limited: r.bool()?,
+            unlimited,
+            limited,
+            is_limited: r.flag("limited")?,
         };
-        self.u = c[2];
-        self.start_time = c[3];
-        self.limited_since_sample = r.bool()?;
-        self.laws.active = if r.bool()? {
-            Active::PidType
-        } else {
-            Active::Proportional
+        self.u = u;
+        self.limited_since_sample = r.flag("limited_since_sample")?;
+        self.start_time = r.real("start_time")?;
+        self.samples = r.count("samples")?;
+        self.laws.active = match r.count("active")? {
+            1 => Active::Proportional,
+            2 => Active::PidType,
+            3 if self.laws.lqg.is_some() => Active::Lqg,
+            a => {
+                return Err(format!(
+                    "FMU state section active: {a} is no controller of this instance"
+                ));
+            }
         };
-        if r.bool()? {
-            self.laws.active = Active::Lqg;
+        if let Some(lqg) = self.laws.lqg.as_mut() {
+            r.part("lqg", |r| lqg.state.load(r))?;
         }
-        let l = r.f64s()?;
-        match self.laws.lqg.as_mut() {
-            Some(lqg) => lqg.state.load(&l)?,
-            None if l.is_empty() => {}
-            None => return Err("CraneController state has an LQG state but no LQG design".into()),
-        }
-        self.deformation.load(&r.f64s()?)?;
-        self.impact.load(&self.settings.impact, &r.f64s()?)?;
-        let e = r.f64s()?;
-        if e.len() != 2 {
-            return Err("CraneController state has the wrong length".into());
-        }
-        self.deformation_hat = e[0];
-        self.f_hat = e[1];
+        r.part("deformation", |r| self.deformation.load(r))?;
+        let s = &self.settings.impact;
+        r.part("impact", |r| self.impact.load(s, r))?;
+        [self.deformation_hat, self.f_hat] = r.reals("estimates")?;
         Ok(())
     }
 }
@@ -427,6 +416,42 @@ mod tests {
                     v.real(var.value_reference).is_finite(),
                     "{} not written",
                     var.name
+                );
+            }
+        }
+    }
+
+    /// The state sections restore a controller that continues bit for bit,
+    /// in every mode, with the deformation compensation on.
+    #[test]
+    fn saved_state_continues_bit_for_bit_in_every_mode() {
+        for mode in 1..=4 {
+            let mut v = values();
+            v.set(vr::mode, mode as f64);
+            v.set(vr::t_adapt, 0.1);
+            v.set(vr::deformation_compensation, 1.0);
+            let e = Experiment::default();
+            let mut a = CraneController::new(&v, &e).unwrap();
+            let step = |c: &mut CraneController, v: &mut Values, k: usize| {
+                let t = k as f64 * 1e-3;
+                v.set(vr::xr, 0.4 + 0.1 * (t * 3.0).sin());
+                v.set(vr::pLe, 4e6 + 1e5 * (t * 20.0).sin());
+                c.do_step(v, t, 1e-3).unwrap();
+                c.outputs(v);
+                v.as_slice().iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+            };
+            for k in 0..300 {
+                step(&mut a, &mut v, k);
+            }
+            let bytes = fmi2::snapshot::to_bytes(|w| a.save(w));
+            let mut b = CraneController::new(&v, &e).unwrap();
+            fmi2::snapshot::from_bytes(&bytes, |r| b.load(r)).unwrap();
+            let mut vb = v.clone();
+            for k in 300..400 {
+                assert_eq!(
+                    step(&mut a, &mut v, k),
+                    step(&mut b, &mut vb, k),
+                    "mode {mode}"
                 );
             }
         }

@@ -8,6 +8,8 @@
 //! coefficients are recomputed every step from the current gains (cheap),
 //! the filter states are kept, so gain changes do not jolt the command.
 
+use fmi2::{StateReader, StateWriter};
+
 use crate::actuator::Command;
 use crate::control_model::ControlModel;
 use crate::law::{ControlLaw, Inputs};
@@ -149,31 +151,22 @@ impl PidType {
         self.integral = (u_prev - g.k1 * self.error).clamp(-u_max, u_max);
     }
 
-    pub fn save(&self) -> [f64; 9] {
-        [
-            self.integral,
-            self.f2_state,
-            self.f2_in,
-            self.f3_state[0],
-            self.f3_state[1],
-            self.f3_in,
-            self.started as u8 as f64,
-            self.error,
-            0.0,
-        ]
+    /// The dynamic state (FMU state).
+    pub fn save(&self, w: &mut StateWriter) {
+        w.real("integral", self.integral);
+        w.reals("F2", &[self.f2_state, self.f2_in]);
+        w.reals("F3", &[self.f3_state[0], self.f3_state[1], self.f3_in]);
+        w.flag("started", self.started);
+        w.real("error", self.error);
     }
 
-    pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        if s.len() != 9 {
-            return Err("PID-type state has the wrong length".into());
-        }
-        self.integral = s[0];
-        self.f2_state = s[1];
-        self.f2_in = s[2];
-        self.f3_state = [s[3], s[4]];
-        self.f3_in = s[5];
-        self.started = s[6] != 0.0;
-        self.error = s[7];
+    pub fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
+        self.integral = r.real("integral")?;
+        [self.f2_state, self.f2_in] = r.reals("F2")?;
+        let [a, b, f3_in] = r.reals("F3")?;
+        (self.f3_state, self.f3_in) = ([a, b], f3_in);
+        self.started = r.flag("started")?;
+        self.error = r.real("error")?;
         Ok(())
     }
 }

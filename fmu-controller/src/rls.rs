@@ -1,6 +1,7 @@
 //! Recursive least squares with the adjustable forgetting factor of the
 //! report (§4.1–4.4, eqs. (76)–(90)); fixed size, no allocation per step.
 
+use fmi2::{StateReader, StateWriter};
 use nalgebra::{SMatrix, SVector};
 
 /// The RLS manager's two settings (report Fig. 13): the shortest
@@ -71,23 +72,43 @@ impl<const N: usize> Rls<N> {
         self.gamma_max
     }
 
-    /// Numbers of `save`: θ, P, λ_t, a_t.
-    pub const SAVED_LEN: usize = N + N * N + 2;
-
-    /// The dynamic state as plain numbers (for the FMU state): θ, P, λ_t, a_t.
-    pub fn save(&self) -> impl Iterator<Item = f64> + '_ {
-        self.theta
-            .iter()
-            .chain(self.p.iter())
-            .copied()
-            .chain([self.forgetting_factor, self.dead_zone_factor])
+    /// The dynamic state (FMU state): θ, P, λ_t, a_t.
+    pub fn save(&self, w: &mut StateWriter) {
+        w.reals("theta", self.theta.as_slice());
+        w.reals("P", self.p.as_slice());
+        w.real("lambda", self.forgetting_factor);
+        w.real("a", self.dead_zone_factor);
     }
 
-    /// Restores `save`'s numbers (`s` has `SAVED_LEN` of them).
-    pub fn load(&mut self, s: &[f64]) {
-        self.theta.copy_from_slice(&s[..N]);
-        self.p.copy_from_slice(&s[N..N + N * N]);
-        (self.forgetting_factor, self.dead_zone_factor) = (s[N + N * N], s[N + N * N + 1]);
+    /// Restores `save`'s sections: P with a positive diagonal, λ in
+    /// (0, 1], a in [0, 1].
+    pub fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
+        let theta = r.reals_any("theta")?;
+        let p = r.reals_any("P")?;
+        let (lambda, a) = (r.real("lambda")?, r.real("a")?);
+        if theta.len() != N || p.len() != N * N {
+            return Err(format!(
+                "FMU state: an estimator of {N} parameters holds {} and {} numbers",
+                theta.len(),
+                p.len()
+            ));
+        }
+        let p = SMatrix::<f64, N, N>::from_column_slice(&p);
+        if (0..N).any(|i| p[(i, i)] <= 0.0) {
+            return Err(
+                "FMU state: an estimator's covariance P has a diagonal element <= 0".into(),
+            );
+        }
+        if !(lambda > 0.0 && lambda <= 1.0 && (0.0..=1.0).contains(&a)) {
+            return Err(format!(
+                "FMU state: an estimator's lambda = {lambda} (must be in (0, 1]) or a = {a} \
+                 (must be in [0, 1]) is out of range"
+            ));
+        }
+        self.theta.copy_from_slice(&theta);
+        self.p = p;
+        (self.forgetting_factor, self.dead_zone_factor) = (lambda, a);
+        Ok(())
     }
 
     /// Γ_t = trace P_t.

@@ -217,7 +217,10 @@ mod tests {
             v.set(vr::mode, (i + 1) as f64);
             seen.push(Settings::from_values(&v).unwrap().mode);
         }
-        assert_eq!(seen, [Mode::Proportional, Mode::Fixed, Mode::Adaptive, Mode::Lqg]);
+        assert_eq!(
+            seen,
+            [Mode::Proportional, Mode::Fixed, Mode::Adaptive, Mode::Lqg]
+        );
         let pick = |e: u32, i: usize| {
             let mut v = table.start_values();
             v.set(e, i as f64);
@@ -225,7 +228,10 @@ mod tests {
         };
         assert_eq!(FEEDBACKS.len(), 2);
         assert_eq!(pick(vr::feedback, 1).design.feedback, Feedback::Pressure);
-        assert_eq!(pick(vr::feedback, 2).design.feedback, Feedback::Acceleration);
+        assert_eq!(
+            pick(vr::feedback, 2).design.feedback,
+            Feedback::Acceleration
+        );
         assert_eq!(IDENTIFICATIONS.len(), 2);
         assert_eq!(pick(vr::identification, 1).method, Method::Report);
         assert_eq!(pick(vr::identification, 2).method, Method::Iv);

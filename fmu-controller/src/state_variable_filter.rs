@@ -5,6 +5,7 @@
 //! are the filtered signal and its first M − 1 derivatives, so the
 //! regression works on the continuous-time model (91).
 
+use fmi2::{StateReader, StateWriter};
 use nalgebra::{DMatrix, SMatrix, SVector};
 
 #[derive(Clone, Debug, PartialEq)]
@@ -86,21 +87,26 @@ impl<const M: usize> StateVariableFilter<M> {
         &self.z
     }
 
-    /// The dynamic state as plain numbers (for the FMU state).
-    pub fn save(&self) -> Vec<f64> {
-        let mut s = self.z.as_slice().to_vec();
-        s.extend([self.hp_in, self.hp_out, self.started as u8 as f64]);
-        s
+    /// Takes over the state of `other` (a filter of other coefficients).
+    pub fn continue_from(&mut self, other: &Self) {
+        self.z = other.z;
+        (self.hp_in, self.hp_out) = (other.hp_in, other.hp_out);
+        self.started = other.started;
     }
 
-    pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        if s.len() != M + 3 {
-            return Err("state-variable filter state has the wrong length".into());
-        }
-        self.z.copy_from_slice(&s[..M]);
-        self.hp_in = s[M];
-        self.hp_out = s[M + 1];
-        self.started = s[M + 2] != 0.0;
+    /// The dynamic state (FMU state).
+    pub fn save(&self, w: &mut StateWriter) {
+        w.reals("z", self.z.as_slice());
+        w.reals("high_pass", &[self.hp_in, self.hp_out]);
+        w.flag("started", self.started);
+    }
+
+    pub fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
+        let z: [f64; M] = r.reals("z")?;
+        let [hp_in, hp_out] = r.reals("high_pass")?;
+        self.started = r.flag("started")?;
+        self.z.copy_from_slice(&z);
+        (self.hp_in, self.hp_out) = (hp_in, hp_out);
         Ok(())
     }
 }

@@ -2,6 +2,7 @@
 //! as the plant receives it (see `identification`).
 
 use crane_model::Zoh;
+use fmi2::{StateReader, StateWriter};
 use nalgebra::{Matrix3, SVector, U3};
 
 use crate::actuator::effective_opening;
@@ -60,13 +61,16 @@ impl ValveModel {
         self.pending = u;
     }
 
-    pub(crate) fn save(&self) -> [f64; 3] {
-        [self.x[0], self.x[1], self.pending]
+    pub(crate) fn save(&self, w: &mut StateWriter) {
+        w.reals("x", self.x.as_slice());
+        w.real("pending", self.pending);
     }
 
-    pub(crate) fn load(&mut self, s: &[f64]) {
-        self.x = SVector::<f64, 2>::new(s[0], s[1]);
-        self.pending = s[2];
+    pub(crate) fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
+        let [x0, x1] = r.reals("x")?;
+        self.pending = r.real("pending")?;
+        self.x = SVector::<f64, 2>::new(x0, x1);
+        Ok(())
     }
 }
 

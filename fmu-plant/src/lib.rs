@@ -136,16 +136,15 @@ impl Model for CranePlant {
 
     fn save(&self, w: &mut StateWriter) {
         match self {
-            CranePlant::Linear(p) => w.f64s(&p.save()),
-            CranePlant::Nonlinear(p) => w.f64s(&p.save()),
+            CranePlant::Linear(p) => w.part("linear", |w| p.save(w)),
+            CranePlant::Nonlinear(p) => w.part("nonlinear", |w| p.save(w)),
         }
     }
 
     fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
-        let x = r.f64s()?;
         match self {
-            CranePlant::Linear(p) => p.load(&x),
-            CranePlant::Nonlinear(p) => p.load(&x),
+            CranePlant::Linear(p) => r.part("linear", |r| p.load(r)),
+            CranePlant::Nonlinear(p) => r.part("nonlinear", |r| p.load(r)),
         }
     }
 }

@@ -6,6 +6,7 @@ use nalgebra::{SMatrix, SVector, U10};
 
 pub use crane_model::StateSpace;
 use crane_model::{Mpa, Zoh};
+use fmi2::{StateReader, StateWriter};
 
 use crate::noise::{NoiseParameters, SensorNoise};
 use crate::parameters::Parameters;
@@ -69,26 +70,16 @@ impl LinearPlant {
         self.noise.apply([y[0], y[1], y[2]])
     }
 
-    /// Everything dynamic, as plain numbers (FMU state): x, then the noise.
-    pub fn save(&self) -> Vec<f64> {
-        let mut v = self.x.as_slice().to_vec();
-        v.extend(self.noise.save());
-        v
+    /// Everything dynamic (FMU state): x and the noise.
+    pub fn save(&self, w: &mut StateWriter) {
+        w.reals("x", self.x.as_slice());
+        w.part("noise", |w| self.noise.save(w));
     }
 
-    pub fn load(&mut self, v: &[f64]) -> Result<(), String> {
-        let n = self.x.len() + SensorNoise::SAVED_LEN;
-        if v.len() != n {
-            return Err(format!(
-                "CranePlant state has {} entries, expected {n}",
-                v.len()
-            ));
-        }
-        if v[..8].iter().any(|x| !x.is_finite()) {
-            return Err("FMU state holds invalid numbers".into());
-        }
-        self.noise.load(&v[8..])?;
-        self.x.copy_from_slice(&v[..8]);
+    pub fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
+        let x: [f64; 8] = r.reals("x")?;
+        r.part("noise", |r| self.noise.load(r))?;
+        self.x.copy_from_slice(&x);
         Ok(())
     }
 }
@@ -159,7 +150,8 @@ mod tests {
             assert!(((s / n as f64).sqrt() - 1.0).abs() < 0.02, "{s}");
         }
         let mut c = LinearPlant::new(&p, &noise);
-        c.load(&a.save()).unwrap();
+        let saved = fmi2::snapshot::to_bytes(|w| a.save(w));
+        fmi2::snapshot::from_bytes(&saved, |r| c.load(r)).unwrap();
         for _ in 0..10 {
             a.step(0.1, 0.0, 1e-3);
             c.step(0.1, 0.0, 1e-3);

@@ -7,7 +7,7 @@
 //! seed, plain state for the FMU state; off (no draws at all) while every
 //! σ is 0.
 
-use fmi2::Values;
+use fmi2::{StateReader, StateWriter, Values};
 
 use crate::vr;
 
@@ -74,29 +74,16 @@ impl SensorNoise {
     }
 
     /// Number of plain numbers of `save`.
-    pub const SAVED_LEN: usize = 9;
-
-    pub fn save(&self) -> [f64; Self::SAVED_LEN] {
-        let g = self.noise.to_f64s();
-        [
-            self.sample[0],
-            self.sample[1],
-            self.sample[2],
-            g[0],
-            g[1],
-            g[2],
-            g[3],
-            g[4],
-            g[5],
-        ]
+    /// The FMU state: the deviates of this communication point and the generator.
+    pub fn save(&self, w: &mut StateWriter) {
+        w.reals("sample", &self.sample);
+        w.part("generator", |w| self.noise.save(w));
     }
 
-    pub fn load(&mut self, v: &[f64]) -> Result<(), String> {
-        if v.len() != Self::SAVED_LEN || v[..3].iter().any(|x| !x.is_finite()) {
-            return Err("FMU state holds an invalid noise state".into());
-        }
-        self.noise = Noise::from_f64s(&v[3..]).ok_or("FMU state holds an invalid noise state")?;
-        self.sample.copy_from_slice(&v[..3]);
+    pub fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
+        let sample = r.reals("sample")?;
+        self.noise = r.part("generator", Noise::load)?;
+        self.sample = sample;
         Ok(())
     }
 }
@@ -160,36 +147,26 @@ impl Noise {
     }
 
     /// The generator state as plain numbers (bit patterns), for FMU state.
-    pub fn to_f64s(&self) -> [f64; 6] {
-        [
-            f64::from_bits(self.s[0]),
-            f64::from_bits(self.s[1]),
-            f64::from_bits(self.s[2]),
-            f64::from_bits(self.s[3]),
-            if self.spare.is_some() { 1.0 } else { 0.0 },
-            self.spare.unwrap_or(0.0),
-        ]
+    pub fn save(&self, w: &mut StateWriter) {
+        w.words("xoshiro", &self.s);
+        w.flag("has_spare", self.spare.is_some());
+        w.real("spare", self.spare.unwrap_or(0.0));
     }
 
-    pub fn from_f64s(v: &[f64]) -> Option<Self> {
-        if v.len() != 6 {
-            return None;
-        }
-        let s = [
-            v[0].to_bits(),
-            v[1].to_bits(),
-            v[2].to_bits(),
-            v[3].to_bits(),
-        ];
+    pub fn load(r: &mut StateReader) -> Result<Self, String> {
+        let s = r.words("xoshiro")?;
         if s == [0; 4] {
-            return None; // xoshiro's one forbidden state
+            return Err(
+                "FMU state section generator.xoshiro: 0, the generator's one forbidden state"
+                    .into(),
+            );
         }
-        let spare = match v[4] {
-            0.0 => None,
-            1.0 => Some(v[5]),
-            _ => return None,
-        };
-        Some(Noise { s, spare })
+        let has_spare = r.flag("has_spare")?;
+        let spare = r.real("spare")?;
+        Ok(Noise {
+            s,
+            spare: has_spare.then_some(spare),
+        })
     }
 }
 
@@ -226,7 +203,10 @@ mod tests {
     fn state_round_trip_continues_the_sequence() {
         let mut a = Noise::new(3);
         a.normal();
-        let mut b = Noise::from_f64s(&a.to_f64s()).unwrap();
+        let mut w = StateWriter::default();
+        a.save(&mut w);
+        let bytes = w.into_bytes();
+        let mut b = Noise::load(&mut StateReader::new(&bytes)).unwrap();
         for _ in 0..5 {
             assert_eq!(a.normal().to_bits(), b.normal().to_bits());
         }

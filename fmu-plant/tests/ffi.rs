@@ -861,6 +861,15 @@ fn hand_made_state(state: u64) -> Vec<u8> {
 
 /// As `hand_made_state`, with the start values changed by `edit`.
 fn hand_made_state_with(state: u64, edit: impl Fn(&mut fmi2::Values)) -> Vec<u8> {
+    hand_made_model_state(state, edit, None)
+}
+
+/// As `hand_made_state_with`, with the model's own sections `model` if given.
+fn hand_made_model_state(
+    state: u64,
+    edit: impl Fn(&mut fmi2::Values),
+    model: Option<&[u8]>,
+) -> Vec<u8> {
     let md = CranePlant::description();
     let mut values = fmi2::values::Table::new(&md).start_values();
     edit(&mut values);
@@ -873,8 +882,52 @@ fn hand_made_state_with(state: u64, edit: impl Fn(&mut fmi2::Values)) -> Vec<u8>
     w.bool(false);
     w.f64(0.0); // no stop time
     w.f64s(values.as_slice());
-    w.bool(false); // no model state
+    w.bool(model.is_some());
+    if let Some(m) = model {
+        w.bytes(m);
+    }
     fmi2::snapshot::seal(&md.guid(), &w.into_bytes())
+}
+
+/// The model's sections of a crafted state go through the same checks: a
+/// non-finite state, a section of another length or name, a generator in
+/// its forbidden state are refused and the instance is unchanged; the same
+/// layout with valid numbers is accepted, which shows the layout is right.
+#[test]
+fn a_crafted_model_state_is_refused_by_section() {
+    let linear = |x: &[f64], name: &str, xoshiro: [u64; 4]| {
+        fmi2::snapshot::to_bytes(|w| {
+            w.part("linear", |w| {
+                w.reals(name, x);
+                w.part("noise", |w| {
+                    w.reals("sample", &[0.0; 3]);
+                    w.part("generator", |w| {
+                        w.words("xoshiro", &xoshiro);
+                        w.flag("has_spare", false);
+                        w.real("spare", 0.0);
+                    });
+                });
+            })
+        })
+    };
+    let good = [1, 2, 3, 4];
+    let fmu = in_state(S::StepComplete);
+    let t = fmu.last_time().expect("a running instance");
+    let mut nan = [0.0; 8];
+    nan[3] = f64::NAN;
+    for bad in [
+        linear(&nan, "x", good),
+        linear(&[0.0; 7], "x", good),
+        linear(&[0.0; 8], "state", good),
+        linear(&[0.0; 8], "x", [0; 4]),
+    ] {
+        let bytes = hand_made_model_state(4, |_| (), Some(&bad));
+        assert_eq!(restore(&fmu, &bytes), ERROR);
+    }
+    assert_eq!(fmu.last_time(), Ok(t), "unchanged");
+    assert_eq!(fmu.step(t, 1e-3), OK, "still running");
+    let ok = hand_made_model_state(4, |_| (), Some(&linear(&[0.0; 8], "x", good)));
+    assert_eq!(restore(&fmu, &ok), OK);
 }
 
 /// Deserialize and set `bytes`; the first status that is not fmi2OK.

@@ -29,6 +29,7 @@
 //! controller's one-step delay.
 
 use crane_model::{Mpa, Physical};
+use fmi2::{StateReader, StateWriter};
 use nalgebra::DVector;
 
 use super::{Design, FORCE_SCALE, LENGTH_SCALE};
@@ -176,23 +177,27 @@ impl Lqg {
         s
     }
 
-    pub fn save(&self) -> Vec<f64> {
-        let mut v = self.x_hat.as_slice().to_vec();
-        v.push(self.integral);
-        v.push(self.ple0);
-        v.push(self.started as u8 as f64);
-        v
+    /// The dynamic state (FMU state).
+    pub fn save(&self, w: &mut StateWriter) {
+        w.reals("x_hat", self.x_hat.as_slice());
+        w.real("integral", self.integral);
+        w.real("pLe0", self.ple0);
+        w.flag("started", self.started);
     }
 
-    pub fn load(&mut self, s: &[f64]) -> Result<(), String> {
-        let n = self.x_hat.len();
-        if s.len() != n + 3 {
-            return Err("LQG state has the wrong length".into());
+    pub fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
+        let x_hat = r.reals_any("x_hat")?;
+        if x_hat.len() != self.x_hat.len() {
+            return Err(format!(
+                "FMU state section lqg.x_hat: {} numbers where the observer has {}",
+                x_hat.len(),
+                self.x_hat.len()
+            ));
         }
-        self.x_hat.copy_from_slice(&s[..n]);
-        self.integral = s[n];
-        self.ple0 = s[n + 1];
-        self.started = s[n + 2] != 0.0;
+        self.x_hat.copy_from_slice(&x_hat);
+        self.integral = r.real("integral")?;
+        self.ple0 = r.real("pLe0")?;
+        self.started = r.flag("started")?;
         Ok(())
     }
 }
@@ -302,7 +307,8 @@ mod tests {
             a.command(&d, 0.5, dx, 0.4, 0.9, 1e-3);
         }
         let mut b = Lqg::new(9);
-        b.load(&a.save()).unwrap();
-        assert_eq!(a.save(), b.save());
+        let saved = |l: &Lqg| fmi2::snapshot::to_bytes(|w| l.save(w));
+        fmi2::snapshot::from_bytes(&saved(&a), |r| b.load(r)).unwrap();
+        assert_eq!(saved(&a), saved(&b));
     }
 }

@@ -11,6 +11,7 @@ pub mod valve;
 use crate::integrator::{DormandPrince, IntegrationError, System};
 use crate::noise::SensorNoise;
 use crane_model::Physical;
+use fmi2::{StateReader, StateWriter};
 
 use contact::{Contact, end_stop_force};
 use parameters::NonlinearParameters;
@@ -254,33 +255,29 @@ impl NonlinearPlant {
         (self.noise.apply(y), fc)
     }
 
-    /// Everything dynamic, as plain numbers (FMU state).
-    pub fn save(&self) -> Vec<f64> {
-        let m = self.integrator.memory();
-        let mut v = Vec::with_capacity(N + 12);
-        v.extend_from_slice(&self.s);
-        v.extend_from_slice(&[m[0], m[1], self.n_steps as f64]);
-        v.extend_from_slice(&self.noise.save());
-        v
+    /// Everything dynamic (FMU state): the state, the integrator's step
+    /// memory, the step count and the noise.
+    pub fn save(&self, w: &mut StateWriter) {
+        w.reals("s", &self.s);
+        w.reals("integrator", &self.integrator.memory());
+        w.count("n_steps", self.n_steps as u64);
+        w.part("noise", |w| self.noise.save(w));
     }
 
-    pub fn load(&mut self, v: &[f64]) -> Result<(), String> {
-        if v.len() != N + 12 {
+    pub fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
+        let s: [f64; N] = r.reals("s")?;
+        let memory: [f64; 2] = r.reals("integrator")?;
+        if !(memory[0] > 0.0 && memory[1] >= 0.0) {
             return Err(format!(
-                "nonlinear CranePlant state has {} entries, expected {}",
-                v.len(),
-                N + 12
+                "FMU state section integrator: next step {} must be > 0, error {} >= 0",
+                memory[0], memory[1]
             ));
         }
+        let n_steps = r.count("n_steps")?;
         let mut noise = self.noise.clone();
-        noise.load(&v[N + 3..])?;
-        let n_steps = v[N + 2];
-        if !(n_steps >= 0.0 && n_steps.fract() == 0.0) || v[..N + 3].iter().any(|x| !x.is_finite())
-        {
-            return Err("FMU state holds invalid numbers".into());
-        }
-        self.s.copy_from_slice(&v[..N]);
-        self.integrator.set_memory([v[N], v[N + 1]]);
+        r.part("noise", |r| noise.load(r))?;
+        self.s.copy_from_slice(&s);
+        self.integrator.set_memory(memory);
         self.n_steps = n_steps as usize;
         self.noise = noise;
         Ok(())
@@ -355,12 +352,13 @@ mod tests {
         let mut a = NonlinearPlant::new(&p, 0.0, None);
         a.step(0.5, 0.0, 0.0, 1e-3).unwrap();
         let mut b = NonlinearPlant::new(&p, 0.0, None);
-        b.load(&a.save()).unwrap();
+        let saved = |p: &NonlinearPlant| fmi2::snapshot::to_bytes(|w| p.save(w));
+        fmi2::snapshot::from_bytes(&saved(&a), |r| b.load(r)).unwrap();
         for i in 0..10 {
             let t = 1e-3 * (i + 1) as f64;
             a.step(0.5, 0.0, t, 1e-3).unwrap();
             b.step(0.5, 0.0, t, 1e-3).unwrap();
         }
-        assert_eq!(a.save(), b.save());
+        assert_eq!(saved(&a), saved(&b));
     }
 }
