@@ -75,6 +75,11 @@
 #define CranePlant_vr_f_stop 20
 
 /**
+ * Arm deflection xP - xL under the load's force (1)(2): what the controller's deformation_hat estimates
+ */
+#define CranePlant_vr_deflection 22
+
+/**
  * Nonlinear: accepted integrator steps in the last doStep (0 in the linear model)
  */
 #define CranePlant_vr_n_steps 21

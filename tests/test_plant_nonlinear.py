@@ -521,3 +521,18 @@ def test_runs_in_libcosim(plant):
     assert np.max(np.abs(np.array(xp) - ref[1:, 0])) < 1e-8
     assert np.max(np.abs(np.array(p1) - ref[1:, 1])) < 1e-8 * 25e6
     assert min(p1) > 1e6  # absolute pressures
+
+
+@pytest.mark.parametrize("model", [1, NONLINEAR], ids=["linear", "nonlinear"])
+def test_deflection_is_the_piston_less_the_load_position(plant, model):
+    """The output deflection is xP - xL (the arm's spring, (1)(2)), what
+    the controller's deformation_hat estimates: against the plant's own xp
+    and xL (noise off) through a valve step and an external force step,
+    to the rounding of the subtraction (a few ulp of the stroke)."""
+    n, h = 1500, 1e-3
+    u = np.where(np.arange(n) < 500, 0.3, 0.0)
+    f = np.where(np.arange(n) < 1000, 0.0, 2e4)
+    ys, _ = run(plant, u, f, h, params=SCENARIO, outputs=("xp", "xL", "deflection"), model=model)
+    xp, xl, d = ys.T
+    assert np.abs(d).max() > 1e-4, "the load did deflect the arm"
+    assert np.abs(d - (xp - xl)).max() <= 8 * np.finfo(float).eps * 1.0

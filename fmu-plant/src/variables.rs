@@ -66,6 +66,11 @@ modeldesc::variables! {
         "Nonlinear: end-stop force on the piston, +x positive (0 in the linear model)",
     )
     .display("kN");
+    deflection = 22 => V::output(
+        "m",
+        "Arm deflection xP - xL under the load's force (1)(2): what the controller's deformation_hat estimates",
+    )
+    .display("mm");
     n_steps = 21 => V::integer(
         Causality::Output,
         None,
