@@ -53,6 +53,24 @@ impl Table {
     }
 }
 
+/// The outputs of `md` that `write` leaves unwritten in `values` (each is
+/// preset to NaN first): a model's `outputs` must write all of them.
+pub fn unwritten_outputs(
+    md: &ModelDescription,
+    values: &mut Values,
+    write: impl FnOnce(&mut Values),
+) -> Vec<String> {
+    let outputs: Vec<&Variable> = md.outputs().iter().map(|&i| &md.variables[i - 1]).collect();
+    for v in &outputs {
+        values.set(v.value_reference, f64::NAN);
+    }
+    write(values);
+    (outputs.iter())
+        .filter(|v| values.real(v.value_reference).is_nan())
+        .map(|v| v.name.to_string())
+        .collect()
+}
+
 /// The scalar type as the get/set functions name it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ScalarType {

@@ -406,18 +406,8 @@ mod tests {
             let mut v = values();
             v.set(vr::mode, mode as f64);
             let mut c = CraneController::new(&v, &Experiment::default()).unwrap();
-            for &i in &md.outputs() {
-                v.set(md.variables[i - 1].value_reference, f64::NAN);
-            }
-            c.outputs(&mut v);
-            for &i in &md.outputs() {
-                let var = &md.variables[i - 1];
-                assert!(
-                    v.real(var.value_reference).is_finite(),
-                    "{} not written",
-                    var.name
-                );
-            }
+            let missed = fmi2::values::unwritten_outputs(&md, &mut v, |v| c.outputs(v));
+            assert!(missed.is_empty(), "mode {mode}: {missed:?}");
         }
     }
 

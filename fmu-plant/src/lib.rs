@@ -185,18 +185,8 @@ mod tests {
             let mut values = test_support::default_values();
             values.set(vr::model, variant);
             let mut plant = CranePlant::new(&values, &Experiment::default()).unwrap();
-            for &i in &md.outputs() {
-                values.set(md.variables[i - 1].value_reference, f64::NAN);
-            }
-            plant.outputs(&mut values);
-            for &i in &md.outputs() {
-                let v = &md.variables[i - 1];
-                assert!(
-                    values.real(v.value_reference).is_finite(),
-                    "{} not written",
-                    v.name
-                );
-            }
+            let missed = fmi2::values::unwritten_outputs(&md, &mut values, |v| plant.outputs(v));
+            assert!(missed.is_empty(), "variant {variant}: {missed:?}");
         }
     }
 }
