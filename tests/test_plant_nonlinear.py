@@ -534,5 +534,7 @@ def test_deflection_is_the_piston_less_the_load_position(plant, model):
     f = np.where(np.arange(n) < 1000, 0.0, 2e4)
     ys, _ = run(plant, u, f, h, params=SCENARIO, outputs=("xp", "xL", "deflection"), model=model)
     xp, xl, d = ys.T
+    print(f"\nmax |deflection| {np.abs(d).max() * 1e3:.3f} mm, "
+          f"max |deflection - (xp - xL)| {np.abs(d - (xp - xl)).max():.1e} m", end="")
     assert np.abs(d).max() > 1e-4, "the load did deflect the arm"
     assert np.abs(d - (xp - xl)).max() <= 8 * np.finfo(float).eps * 1.0
