@@ -5,9 +5,8 @@ gently that its high-passed aL, 0.3 m/s², stays below normal operation's
 peaks of 0.6-0.8 m/s² (the §7 criterion cannot tell it from a reference
 step); the optional contact-force criterion detects it.
 
-With the valve closed (u = 0) the piston creeps on the leakage's time
-scale: |vP| < 1 mm/s is reached 0.6 s after the detection, not 0.3 s; the
-test asserts the speed the nonlinear oracle predicts for a closed valve."""
+The stop action is the hold (docs/model.md §9); judged against the
+nonlinear oracle's prediction for a closed valve from the same state."""
 import numpy as np
 import pytest
 
@@ -67,62 +66,73 @@ def lower_onto_obstacle(mode, stop=4.0, events=()):
     return master.run_fmpy(s, stop, H)
 
 
-@pytest.mark.parametrize("mode", [3, 4])
-def test_impact_is_detected_the_valve_closed_and_the_force_estimated(mode):
-    r = lower_onto_obstacle(mode)
+def hold_figures(r):
+    """Detection delay, and the hold against a closed valve: the measured
+    max |vP| from +0.3 s and +0.6 s after detection, and what the oracle
+    predicts for a closed valve from the plant's state at the detection."""
     t = r["time"]
     k0 = np.argmax(r["plant.f_contact"] > 0)
     kd = np.argmax(r["controller.impact"] > 0)
+    vp = np.abs(r["plant.vp"])
+    f = {"k0": k0, "kd": kd, "delay": t[kd] - t[k0]}
+    for a in (0.3, 0.6):
+        f[f"v{a}"] = vp[t >= t[kd] + a].max()
+        f[f"closed{a}"] = closed_valve_prediction(r, kd + 1, t[-1], t_from=t[kd] + a)
+    return f
+
+
+_runs = {}
+
+
+def held_run(mode):
+    if mode not in _runs:
+        _runs[mode] = lower_onto_obstacle(mode)
+    return _runs[mode]
+
+
+@pytest.mark.parametrize("mode", [3, 4])
+def test_impact_is_detected_the_piston_held_and_the_force_estimated(mode):
+    r = held_run(mode)
+    t = r["time"]
+    f = hold_figures(r)
+    k0, kd = f["k0"], f["kd"]
     assert r["controller.impact"][kd] == 1 and kd >= k0
-    delay = t[kd] - t[k0]
-    assert delay <= 0.020, delay
-    # Latched and the valve closed from the detection on.
+    assert f["delay"] <= 0.020, f
+    # Latched from the detection on.
     assert (r["controller.impact"][kd:] == 1).all()
-    assert (r["controller.u"][kd + 1:] == 0).all()
     # The identification is frozen while in contact (the crane on an
     # obstacle is not the model being identified).
     for name in ("Kx_hat", "w0_hat", "Kp1_hat"):
         assert np.ptp(r[f"controller.{name}"][kd + 1:]) == 0, name
-    # The piston stops as far as a closed valve can stop it: the spool
-    # closes (~50 ms), the load comes to rest on the obstacle, and what
-    # remains is the creep of the valve's leakage (Kc/2 per land) restoring
-    # the pressure that carries the load, on the time scale of the oracle's
-    # slow poles (~ -1.8 and -4.9 rad/s). The spec's |vP| < 1 mm/s within
-    # 0.3 s is beyond a closed valve on this plant (docs/findings.md,
-    # Known limitations); asserted: the measured speed against the oracle's
-    # prediction from the plant's state at +0.3 s, and below 1 mm/s from
-    # +0.6 s.
-    vp = np.abs(r["plant.vp"])
-    k3 = np.argmax(t >= t[kd] + 0.3)
-    v03 = vp[k3:].max()
-    k6 = np.argmax(t >= t[kd] + 0.6)
-    v06 = vp[k6:].max()
-    v03_pred = closed_valve_prediction(r, k3, t[-1])
-    # The oracle predicts +0.6 s on from the state at +0.3 s (from the state
-    # at +0.6 s itself the maximum would be its first value, the FMU's own).
-    v06_pred = closed_valve_prediction(r, k3, t[-1], t_from=t[k6])
-    poles = creep_poles(r["plant.xp"][k3], r["plant.f_contact"][k3])
-    # Force estimate against the plant's contact force, 1 s after detection
-    # and later (the contact force decays as the leakage lifts the load).
-    late = t >= t[kd] + 1.0
+    # The stop action is the hold (docs/model.md 9), on this plant without
+    # the load-holding valves. Judged against the oracle's closed valve from
+    # the same state at detection (the spool closing, the load coming to
+    # rest on the obstacle, the leakage creep on the oracle's slow poles
+    # ~ -1.8 and -4.9 rad/s, creep_poles): the hold must leave the piston
+    # slower than a closed valve would, from +0.3 s and from +0.6 s, and
+    # below the spec's 1 mm/s from +0.6 s.
+    poles = creep_poles(r["plant.xp"][kd], r["plant.f_contact"][kd])
+    # Force estimate against the plant's contact force, 0.5 s after detection
+    # and later (the spec's instant).
+    late = t >= t[kd] + 0.5
     fc, fh = r["plant.f_contact"][late], r["controller.f_impact_hat"][late]
     err = np.abs(fh - fc) / fc
-    print(f"mode {mode}: detection {1e3 * delay:.0f} ms after contact; max |vp| from +0.3 s "
-          f"{1e3 * v03:.3f} mm/s (oracle from the state at +0.3 s: {1e3 * v03_pred:.3f} mm/s; slow poles "
-          f"{poles[0].real:.2f}, {poles[1].real:.2f} rad/s; {v03 / v03_pred - 1:+.1e}), from +0.6 s {1e3 * v06:.3f} mm/s "
-          f"(oracle {1e3 * v06_pred:.3f} mm/s; {v06 / v06_pred - 1:+.1e}); "
-          f"contact force {fc[0]:.0f} N, estimate {fh[0]:.0f} N, max rel. error {err.max():.3f}")
-    # The speeds against the oracle. v03 starts from the FMU's state at
-    # +0.3 s and |vP| decays, so it is nearly the FMU's own first value; the
-    # judge is v06, the oracle's prediction 0.3 s ahead. 2 % is not
-    # derived: the FMU integrates at the default tolerance (< 3e-5 of each
-    # output's range, README) and the oracle at 1e-9, and they agree to
-    # 2e-8; any model error in leakage or contact shows far above that. The spec's
-    # 1 mm/s is reached at +0.6 s (0.975 mm/s) as the oracle predicts; below
-    # it by 2.5 % only, so the oracle, not 1 mm/s, is the judge.
-    assert v03 == pytest.approx(v03_pred, rel=0.02)
-    assert v06 == pytest.approx(v06_pred, rel=0.02)
-    assert err.max() < 0.2
+    print(f"mode {mode}: detection {1e3 * f['delay']:.0f} ms after contact; max |vp| from +0.3 s "
+          f"{1e3 * f['v0.3']:.3f} mm/s (closed valve, oracle: {1e3 * f['closed0.3']:.3f} mm/s), from +0.6 s "
+          f"{1e3 * f['v0.6']:.3f} mm/s (closed valve {1e3 * f['closed0.6']:.3f} mm/s); closed-valve slow poles "
+          f"{poles[0].real:.2f}, {poles[1].real:.2f} rad/s; contact force {fc[0]:.0f} N, estimate {fh[0]:.0f} N, "
+          f"max rel. error from +0.5 s {err.max():.3f}")
+    assert f["v0.3"] < f["closed0.3"]
+    assert f["v0.6"] < f["closed0.6"]
+    assert f["v0.6"] < 1e-3
+    assert err.max() < 0.15
+
+
+@pytest.mark.xfail(strict=True, reason="without the load-holding valves the hold reaches 1 mm/s at +0.4 s, "
+                                       "not +0.3 s: max |vp| from +0.3 s 1.34 mm/s (docs/findings.md)")
+def test_piston_below_1_mm_s_from_0_3_s_without_load_holding_valves():
+    f = hold_figures(held_run(3))
+    assert f["v0.3"] < 1e-3, f
 
 
 SOFT = {"model": 2, "obstacle": True, "x_obstacle": 0.33}  # the plant's default obstacle: F0 / 1 cm
@@ -160,7 +170,7 @@ def test_force_criterion_detects_the_plants_soft_obstacle(mode):
     print(f"mode {mode}: soft obstacle detected {1e3 * (t[kd] - t[k0]):.0f} ms after contact "
           f"(f_impact_hat {r['controller.f_impact_hat'][kd]:.0f} N, contact force {r['plant.f_contact'][kd]:.0f} N)")
     assert t[kd] - t[k0] <= 0.020
-    assert (r["controller.u"][kd + 1:] == 0).all()
+    assert (r["controller.impact"][kd:] == 1).all()
 
 
 def test_reset_clears_the_latch_and_control_resumes():

@@ -17,7 +17,8 @@ Bounds, all from the problem statement:
   where the force passes F_min at once (within 1 ms of first contact),
   within 30 ms of first contact;
 - the piston's speed below 1 mm/s from 0.3 s after detection on (the run
-  ends 3 s after the contact; impact_reset is never raised);
+  ends 3 s after the contact; impact_reset is never raised), with the
+  controller's stop action, the hold (docs/model.md §9);
 - f_impact_hat within 15 % of f_contact from 0.5 s after detection on.
 The cases where the hold or the force bound is not met are marked xfail
 with the cause (docs/findings.md, Known limitations).
@@ -49,13 +50,22 @@ def lower_onto(k, zeta, v):
     return _runs[(k, zeta, v)]
 
 
-# Measured with the closed valve and the load-holding valves: the lumped
-# load (60 t on the arm's spring) rings on the obstacle and the oil after
-# the piston stops, and on a lightly damped or stiff contact it bounces
-# (f_contact returns to 0); the oscillation decays with the arm's damping
-# (zeta 0.03-0.07) and the contact's (docs/findings.md, Known limitations).
-HOLD_FAILS = {c for c in CASES if c not in {(1e9, 0.5, 0.02), (1e9, 0.5, 0.15)}}
-FORCE_FAILS = {c for c in CASES if c not in {(1e9, 0.5, 0.02), (1e9, 0.5, 0.15), (1e7, 0.3, 0.10)}}
+# Measured with the hold (docs/model.md §9) and the load-holding valves
+# (docs/findings.md, Known limitations, has the figures):
+# - at 150 mm/s the load's kinetic energy rings on the arm, the oil and the
+#   obstacle; F3 damps it (decay ~10/s) but from 50-70 mm/s of piston speed
+#   at the stop that takes ~0.5 s, not 0.3 s;
+# - on a lightly damped steel contact (1e9 N/m, zeta 0.05) the load bounces
+#   and chatters on the obstacle; at 20-100 mm/s the piston's residual
+#   speed at +0.3 s is 1.4-2.4 mm/s (the ring not yet damped).
+HOLD_FAILS = {c for c in CASES if c not in {(3e6, 0.05, 0.02), (3e6, 0.5, 0.02), (1e9, 0.5, 0.02),
+                                             (1e9, 0.5, 0.15)}}
+# - on a lightly damped steel contact the load bounces (f_contact returns
+#   to 0) and comes to rest carrying ~3 kN, below F_min;
+# - at 1e8 N/m, zeta 0.1 the load rings on the obstacle at ~45 rad/s, above
+#   F3's band, and the estimate's filter lags the ring (f_contact dips to
+#   ~4 kN at +0.5 s).
+FORCE_FAILS = {(1e9, 0.05, 0.02), (1e9, 0.05, 0.15), (1e8, 0.1, 0.05)}
 
 
 def case_id(c):
@@ -77,13 +87,13 @@ def _xfail(fails, reason):
             if c in fails else pytest.param(c, id=case_id(c)) for c in CASES]
 
 
-@pytest.mark.parametrize("case", _xfail(HOLD_FAILS, "the lumped load rings or bounces on the obstacle after the stop"))
+@pytest.mark.parametrize("case", _xfail(HOLD_FAILS, "the load's ring after the stop is damped by the hold in ~0.5 s, not 0.3 s"))
 def test_piston_holds_still_after_the_stop(case):
     f = figures(lower_onto(*case))
     assert f["v_hold"] < HOLD_SPEED, f
 
 
-@pytest.mark.parametrize("case", _xfail(FORCE_FAILS, "the contact force oscillates or drops to 0 after the stop"))
+@pytest.mark.parametrize("case", _xfail(FORCE_FAILS, "the load bounces on steel, or rings on the obstacle above F3's band"))
 def test_force_estimate_within_15_percent(case):
     f = figures(lower_onto(*case))
     assert f["force_error"] < FORCE_ERROR, f

@@ -25,6 +25,7 @@ pub mod actuator;
 pub mod care;
 pub mod control_model;
 pub mod deformation;
+pub mod hold;
 pub mod identification;
 pub mod impact;
 pub mod law;
@@ -44,6 +45,7 @@ use modeldesc::{DefaultExperiment, ModelDescription, Num};
 
 use crate::actuator::{Command, deadband_compensation};
 use crate::deformation::Deformation;
+use crate::hold::Hold;
 use crate::identification::Identification;
 use crate::impact::ImpactDetector;
 use crate::law::Inputs;
@@ -73,6 +75,8 @@ pub struct CraneController {
     deformation_hat: f64,
     f_hat: f64,
     impact: ImpactDetector,
+    /// The stop action after a detection.
+    hold: Hold,
 }
 
 impl CraneController {
@@ -257,6 +261,7 @@ impl Model for CraneController {
             deformation_hat: 0.0,
             f_hat: 0.0,
             impact: ImpactDetector::default(),
+            hold: Hold::default(),
         })
     }
 
@@ -290,6 +295,12 @@ impl Model for CraneController {
             applied,
         };
         self.command = self.laws.step(&inputs, t, h, &self.command, impact);
+        // The stop action: the hold replaces the closed valve.
+        self.hold.track(&self.control_model(), xp, ple, h);
+        let held = self.hold.step(impact, xp, self.settings.u_max);
+        if impact {
+            self.command = held;
+        }
         self.observer_deformation();
         self.identify(xp, ple, values.boolean(vr::freeze) || impact, t, h);
         self.apply(h);
@@ -359,6 +370,7 @@ impl Model for CraneController {
         w.f64s(&self.deformation.save());
         w.f64s(&self.impact.save());
         w.f64s(&[self.deformation_hat, self.f_hat]);
+        w.f64s(&self.hold.save());
     }
 
     fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
@@ -408,6 +420,7 @@ impl Model for CraneController {
         }
         self.deformation_hat = e[0];
         self.f_hat = e[1];
+        self.hold.load(&r.f64s()?)?;
         Ok(())
     }
 }
