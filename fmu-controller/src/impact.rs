@@ -7,8 +7,8 @@
 //!    (soil, timber) as well and raises no alarm on inertia it cannot tell
 //!    from a contact (docs/model.md §9).
 //!
-//! A detection is latched until `impact_reset`, and the controller closes
-//! the valve (u = 0).
+//! A detection is latched until `impact_reset`; the controller's stop
+//! action is the hold (`hold`).
 //!
 //! Contact force: the sum of (1) and (2) is
 //! M1 ẍP + M2 ẍL = A1 p1 − A2 p2 − Bp ẋP − (f_static − f_contact), so

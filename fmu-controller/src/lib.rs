@@ -10,7 +10,8 @@
 //! (`actuator`); `mode_switch` picks the active one. The identifiers
 //! (`identification`, with `control_model`, `valve_model`, `rls`,
 //! `state_variable_filter`) estimate the model the PID type is designed
-//! on; `deformation` and `impact` act on the reference and the command.
+//! on; `deformation` and `impact` act on the reference and the command,
+//! and `hold` is the stop action after an impact.
 //!
 //! Sampling: the control law runs once per communication step h, from the
 //! inputs at the step's start t; the command it computes is the output
@@ -280,7 +281,7 @@ impl Model for CraneController {
         self.check_step(h)?;
         let (xr, xp) = (values.real(vr::xr), values.real(vr::xp));
         let (ple, al) = (values.real(vr::pLe), values.real(vr::aL));
-        // Impact detection (§7) in every mode: a latched impact closes the valve.
+        // Impact detection (§7) in every mode: a latched impact hands the command to the hold.
         let (s, reset) = (&self.settings, values.boolean(vr::impact_reset));
         let impact = self.impact.step(&s.impact, &s.plant, xp, ple, al, reset, h);
         self.identification.note_reference(xr, h);

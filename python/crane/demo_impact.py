@@ -2,8 +2,8 @@
 
 1. Impact stop (report §7): the nonlinear plant lowers its load (adaptive
    controller, xr 0.4 -> 0.25 m at t = 1 s) onto a stiff obstacle at
-   xL = 0.33 m; the controller detects the impact, closes the valve,
-   latches `impact` and estimates the contact force. The same descent onto
+   xL = 0.33 m; the controller detects the impact, holds the piston
+   (the stop action, docs/model.md §9), latches `impact` and estimates the contact force. The same descent onto
    the plant's default soft obstacle, with the acceleration criterion alone
    and with the controller's defaults (the contact-force criterion too).
 2. Figures 20-22 of the report's experiment, on a timber-like obstacle
@@ -106,7 +106,7 @@ def timber_figures(out, plt):
              f"max |vp| from +0.3 s {1e3 * f['v_hold']:.2f} mm/s, below 1 mm/s from +{f['t_hold']:.2f} s; "
              f"force error from +0.5 s {impact_grid.force_error(f)} %"]
     f_min, table = impact_grid.table(impact_grid.CASES)
-    lines.append(f"Impact latency table (load-holding valves, closed valve; F_min = {f_min:.0f} N with the "
+    lines.append(f"Impact latency table (load-holding valves, the hold; F_min = {f_min:.0f} N with the "
                  "controller's default sensor noise):")
     lines += table
     return lines
@@ -128,7 +128,7 @@ def run(out_dir) -> str:
     late = t >= t[kd] + 1.0
     lines.append(f"Impact stop: contact at t = {t[k0]:.3f} s, detected {1e3 * (t[kd] - t[k0]):.0f} ms later "
                  f"({['-', 'aL_hp', 'force'][int(r['controller.impact_cause'][-1])]} criterion; max |aL_hp| "
-                 f"{abs(r['controller.aL_hp']).max():.2f} m/s2, threshold 2.0), valve closed; "
+                 f"{abs(r['controller.aL_hp']).max():.2f} m/s2, threshold 2.0), piston held; "
                  f"max |vp| from +0.3 s {1e3 * abs(r['plant.vp'][t >= t[kd] + 0.3]).max():.2f} mm/s; "
                  f"contact force at +1 s {r['plant.f_contact'][late][0]:.0f} N, estimate "
                  f"{r['controller.f_impact_hat'][late][0]:.0f} N")
