@@ -87,13 +87,17 @@ def _xfail(fails, reason):
             if c in fails else pytest.param(c, id=case_id(c)) for c in CASES]
 
 
-@pytest.mark.parametrize("case", _xfail(HOLD_FAILS, "the load's ring after the stop is damped by the hold in ~0.5 s, not 0.3 s"))
+@pytest.mark.parametrize("case", _xfail(HOLD_FAILS, "max |vp| from +0.3 s 1.4-14 mm/s: the hold damps "
+                                                "the load's ring in ~0.5 s, not 0.3 s; on lightly damped steel "
+                                                "the load bounces"))
 def test_piston_holds_still_after_the_stop(case):
     f = figures(lower_onto(*case))
     assert f["v_hold"] < HOLD_SPEED, f
 
 
-@pytest.mark.parametrize("case", _xfail(FORCE_FAILS, "the load bounces on steel, or rings on the obstacle above F3's band"))
+@pytest.mark.parametrize("case", _xfail(FORCE_FAILS, "on lightly damped steel the load bounces (f_contact "
+                                                  "0); at 1e8 N/m, zeta 0.1 it rings at 46 rad/s, above F3's "
+                                                  "band, and the estimate lags the ring: 110 %"))
 def test_force_estimate_within_15_percent(case):
     f = figures(lower_onto(*case))
     assert f["force_error"] < FORCE_ERROR, f
