@@ -4,8 +4,9 @@
    controller, xr 0.4 -> 0.25 m at t = 1 s) onto a stiff obstacle at
    xL = 0.33 m; the controller detects the impact, holds the piston
    (the stop action, docs/model.md §9), latches `impact` and estimates
-   the contact force. The same descent onto the plant's default soft obstacle, with the acceleration criterion alone
-   and with the controller's defaults (the contact-force criterion too).
+   the contact force. The same descent onto the plant's default soft
+   obstacle, with the acceleration criterion alone and with the
+   controller's defaults (the contact-force criterion too).
 2. Figures 20-22 of the report's experiment, on a timber-like obstacle
    (k = 3e7 N/m, damping ratio 0.2) with the load-holding valves, lowered
    at 50 mm/s: positions, the §7 signals (aL and its high-pass), the force
