@@ -495,7 +495,7 @@
 #define CraneController_vr_w_ld 353
 
 /**
- * Impact detection (7): the high-passed aL above impact_threshold, or the contact-force estimate above its floor, closes the valve
+ * Impact detection (7): the high-passed aL above impact_threshold, or the contact-force estimate above its floor, stops the crane: an active hold at the detection point that damps the load's ring (docs/model.md 9)
  */
 #define CraneController_vr_impact_detection 360
 
@@ -550,7 +550,7 @@
 #define CraneController_vr_impact_reset 370
 
 /**
- * True from an impact detection until impact_reset: the valve is closed
+ * True from an impact detection until impact_reset: the crane holds the piston at the detection point
  */
 #define CraneController_vr_impact 380
 

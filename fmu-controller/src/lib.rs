@@ -10,7 +10,8 @@
 //! (`actuator`); `mode_switch` picks the active one. The identifiers
 //! (`identification`, with `control_model`, `valve_model`, `rls`,
 //! `state_variable_filter`) estimate the model the PID type is designed
-//! on; `deformation` and `impact` act on the reference and the command.
+//! on; `deformation` and `impact` act on the reference and the command,
+//! and `hold` is the stop action after an impact.
 //!
 //! Sampling: the control law runs once per communication step h, from the
 //! inputs at the step's start t; the command it computes is the output
@@ -25,6 +26,7 @@ pub mod actuator;
 pub mod care;
 pub mod control_model;
 pub mod deformation;
+pub mod hold;
 pub mod identification;
 pub mod impact;
 pub mod law;
@@ -45,6 +47,7 @@ use modeldesc::{DefaultExperiment, ModelDescription, Num};
 
 use crate::actuator::{Command, deadband_compensation};
 use crate::deformation::Deformation;
+use crate::hold::Hold;
 use crate::identification::Identification;
 use crate::impact::ImpactDetector;
 use crate::law::Inputs;
@@ -74,6 +77,8 @@ pub struct CraneController {
     deformation_hat: f64,
     f_hat: f64,
     impact: ImpactDetector,
+    /// The stop action after a detection.
+    hold: Hold,
 }
 
 impl CraneController {
@@ -240,6 +245,7 @@ impl Model for CraneController {
             deformation_hat: 0.0,
             f_hat: 0.0,
             impact: ImpactDetector::default(),
+            hold: Hold::default(),
         })
     }
 
@@ -255,7 +261,7 @@ impl Model for CraneController {
         self.check_step(h)?;
         let (xr, xp) = (values.real(vr::xr), values.real(vr::xp));
         let (ple, al) = (values.real(vr::pLe), values.real(vr::aL));
-        // Impact detection (§7) in every mode: a latched impact closes the valve.
+        // Impact detection (§7) in every mode: a latched impact hands the command to the hold.
         let (s, reset) = (&self.settings, values.boolean(vr::impact_reset));
         let impact = self.impact.step(&s.impact, &s.plant, xp, ple, al, reset, h);
         self.identification.note_reference(xr, h);
@@ -270,6 +276,12 @@ impl Model for CraneController {
             applied,
         };
         self.command = self.laws.step(&inputs, t, h, &self.command, impact);
+        // The stop action: the hold replaces the closed valve.
+        self.hold.track(&self.control_model(), xp, ple, h);
+        let held = self.hold.step(impact, xp, self.settings.u_max);
+        if impact {
+            self.command = held;
+        }
         self.observer_deformation();
         self.identify(xp, ple, values.boolean(vr::freeze) || impact, t, h);
         self.apply(h);
@@ -336,6 +348,7 @@ impl Model for CraneController {
         w.part("deformation", |w| self.deformation.save(w));
         w.part("impact", |w| self.impact.save(w));
         w.reals("estimates", &[self.deformation_hat, self.f_hat]);
+        w.part("hold", |w| self.hold.save(w));
     }
 
     fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
@@ -377,6 +390,7 @@ impl Model for CraneController {
         let s = &self.settings.impact;
         r.part("impact", |r| self.impact.load(s, r))?;
         [self.deformation_hat, self.f_hat] = r.reals("estimates")?;
+        r.part("hold", |r| self.hold.load(r))?;
         Ok(())
     }
 }

@@ -418,7 +418,7 @@ modeldesc::variables! {
     w_deformation = 351 => V::parameter(3.0, "rad/s", "Low-pass corner of the deformation estimate (98)").range(1e-3, 1e4);
     w_hd = 352 => V::parameter(3.0, "rad/s", "High-pass corner of the G_xp identifier (109)").range(0.0, 1e4);
     w_ld = 353 => V::parameter(20.0, "rad/s", "Low-pass corner (order 3) of the G_xp identifier (109)").range(1e-3, 1e4);
-    impact_detection = 360 => V::boolean(Causality::Parameter, Some(true), "Impact detection (7): the high-passed aL above impact_threshold, or the contact-force estimate above its floor, closes the valve");
+    impact_detection = 360 => V::boolean(Causality::Parameter, Some(true), "Impact detection (7): the high-passed aL above impact_threshold, or the contact-force estimate above its floor, stops the crane: an active hold at the detection point that damps the load's ring (docs/model.md 9)");
     w_impact = 361 => V::parameter(60.0, "rad/s", "High-pass corner on aL for the impact detection (7)").range(1e-3, 1e4);
     impact_threshold = 362 => V::parameter(crate::impact::DEFAULT_THRESHOLD, "m/s2", "Impact detection threshold on the high-passed aL").range(1e-6, 1e6);
     w_force = 363 => V::parameter(150.0, "rad/s", "Low-pass corner (order 3) of the contact-force estimate from (1)+(2); its delay ~3/w_force against its noise").range(1e-3, 1e4);
@@ -429,7 +429,7 @@ modeldesc::variables! {
     impact_sigma_pLe = 552 => V::parameter(crate::impact::DEFAULT_SIGMA[1], "Pa", "Sensor noise (standard deviation per sample) on pLe that the force criterion's floor allows for").range(0.0, 1e8).display("MPa");
     impact_sigma_aL = 553 => V::parameter(crate::impact::DEFAULT_SIGMA[2], "m/s2", "Sensor noise (standard deviation per sample) on aL that the force criterion's floor allows for").range(0.0, 1e4);
     impact_reset = 370 => V::boolean(Causality::Input, Some(false), "True clears the impact latch (and disarms the detection while true)");
-    impact = 380 => V::boolean(Causality::Output, None, "True from an impact detection until impact_reset: the valve is closed");
+    impact = 380 => V::boolean(Causality::Output, None, "True from an impact detection until impact_reset: the crane holds the piston at the detection point");
     f_impact_hat = 381 => V::output("N", "Estimated contact force: the drop of A1 pLe - Bp vp - M1 ap - M2 aL ((1)+(2)) from its value before the contact").display("kN");
     deformation_hat = 382 => V::output("m", "Estimated deformation xp - xL: pLe/Kpx low-passed (98), or f_hat/K in LQG mode with deformation compensation (6.2)").display("mm");
     Kpx_hat = 383 => V::output("Pa/m", "Estimated Kpx = K/A1 (114) from the G_xp identifier (109)");
