@@ -1,109 +1,26 @@
 //! The 34 functions of the FMI 2.0 co-simulation API as plain `extern "C"`
 //! items (so cbindgen sees them). Each one checks its pointers, turns them
-//! into slices and calls the instance through `boundary`, which enforces the
-//! state machine, logs failures and stops panics at the border.
+//! into slices and calls the instance through `boundary` (shared with the
+//! FMI 3.0 functions), which enforces the FMI 2.0 state table, logs
+//! failures and stops panics at the border.
 #![allow(non_snake_case)]
 
-use std::collections::BTreeSet;
-use std::ffi::{CStr, c_char, c_int};
-use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::ffi::{c_char, c_int};
+use std::panic::catch_unwind;
 use std::ptr;
-use std::sync::Mutex;
 
+use crate::boundary::{self, Api, not_supported, out, slice, slice_mut, text};
 use crate::instance::{CallResult, Component, Failure};
 use crate::logger::Logger;
-use crate::state_machine::{Call, State};
+use crate::state_machine::Call;
 use crate::types::*;
 use crate::values::ScalarType;
-use crate::{ModelType, export_hook};
 
-/// The addresses of the live objects of one kind this library handed out.
-/// A pointer is dereferenced only after it was found here, so NULL, foreign
-/// and freed pointers are refused without reading the memory they point to
-/// (after a free the memory may belong to someone else).
-struct Registry(Mutex<BTreeSet<usize>>);
-
-impl Registry {
-    const fn new() -> Self {
-        Registry(Mutex::new(BTreeSet::new()))
-    }
-
-    fn set(&self) -> std::sync::MutexGuard<'_, BTreeSet<usize>> {
-        // A panic while the lock is held cannot leave the set inconsistent.
-        self.0.lock().unwrap_or_else(|e| e.into_inner())
-    }
-
-    fn insert<T>(&self, p: *mut T) {
-        self.set().insert(p as usize);
-    }
-
-    fn contains<T>(&self, p: *const T) -> bool {
-        !p.is_null() && self.set().contains(&(p as usize))
-    }
-
-    /// Whether `p` was live; it is not any more.
-    fn remove<T>(&self, p: *const T) -> bool {
-        let mut set = self.set();
-        let was = !p.is_null() && set.remove(&(p as usize));
-        if set.is_empty() {
-            // Free the set's node too: a static is never dropped, and a
-            // library unloaded with dlclose would leak it.
-            *set = BTreeSet::new();
-        }
-        was
-    }
-}
-
-/// The live instances (from fmi2Instantiate, not yet freed).
-static INSTANCES: Registry = Registry::new();
-/// The live FMU state objects.
-static STATES: Registry = Registry::new();
-
-struct Handle {
-    inner: Box<dyn Component>,
-}
-
-/// What `fmi2GetFMUstate` hands out.
-struct FmuState {
-    bytes: Vec<u8>,
-}
-
-/// A new FMU state object holding `bytes`, registered as live.
-fn new_fmu_state(bytes: Vec<u8>) -> fmi2FMUstate {
-    let p = Box::into_raw(Box::new(FmuState { bytes }));
-    STATES.insert(p);
-    p.cast()
-}
-
-fn model_type() -> &'static ModelType {
-    export_hook()
-}
-
-/// The instance behind `c`, if `c` is a live one.
+/// Run `f` on the instance `c` as `function` under the FMI 2.0 state table.
 ///
 /// # Safety
-/// No other thread may free `c` or use it during the call (FMI 2.0: one
-/// thread at a time per instance). NULL, foreign and freed pointers are
-/// refused without being read.
-unsafe fn handle<'a>(c: fmi2Component) -> Option<&'a mut Handle> {
-    let h = c.cast::<Handle>();
-    // SAFETY: registered pointers come from Box::into_raw in fmi2Instantiate
-    // and are unregistered before they are freed.
-    INSTANCES.contains(h).then(|| unsafe { &mut *h })
-}
-
-fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
-    (payload.downcast_ref::<&str>().map(|s| s.to_string()))
-        .or_else(|| payload.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "unknown panic".into())
-}
-
-/// Run `f` on the instance `c` as the API function `function`: NULL and
-/// foreign pointers are refused, the state machine is enforced, failures are
-/// logged and panics become fmi2Fatal.
-///
-/// # Safety
-/// As for `handle`.
+/// `c` NULL or any pointer (checked against the live instances); no other
+/// thread may use or free it during the call.
 unsafe fn boundary(
     c: fmi2Component,
     function: &str,
@@ -111,123 +28,7 @@ unsafe fn boundary(
     f: impl FnOnce(&mut dyn Component) -> CallResult,
 ) -> fmi2Status {
     // SAFETY: per this function's contract.
-    let Some(h) = (unsafe { handle(c) }) else {
-        return Status::Error.code(); // No instance, so no logger to tell.
-    };
-    let inner = &mut *h.inner;
-    let state = inner.state();
-    if state == State::Fatal {
-        inner.logger().log(
-            Status::Fatal,
-            &format!(
-                "{function}: the instance had a fatal error; only fmi2FreeInstance is possible"
-            ),
-        );
-        return Status::Fatal.code();
-    }
-    if !call.allowed_in(state) {
-        inner.logger().log(
-            Status::Error,
-            &format!("{function}: illegal call sequence: not allowed in state {state:?}"),
-        );
-        return Status::Error.code();
-    }
-    match catch_unwind(AssertUnwindSafe(|| f(&mut *inner))) {
-        Ok(Ok(status)) => {
-            if inner.logger().wants(Status::Ok) {
-                inner
-                    .logger()
-                    .log(Status::Ok, &format!("{function}: {status:?}"));
-            }
-            status.code()
-        }
-        Ok(Err(Failure { status, message })) => {
-            inner
-                .logger()
-                .log(status, &format!("{function}: {message}"));
-            status.code()
-        }
-        Err(payload) => {
-            inner.set_fatal();
-            inner.logger().log(
-                Status::Fatal,
-                &format!("{function}: internal error: {}", panic_text(&*payload)),
-            );
-            Status::Fatal.code()
-        }
-    }
-}
-
-/// `n` elements at `p`; NULL is allowed only for `n == 0`.
-///
-/// # Safety
-/// A non-NULL `p` must point to `n` readable elements.
-unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Failure> {
-    match (n, p.is_null()) {
-        (0, _) => Ok(&[]),
-        (_, true) => Err(Failure::usage(format!(
-            "{what} is NULL but its length is {n}"
-        ))),
-        // SAFETY: per this function's contract.
-        _ => Ok(unsafe { std::slice::from_raw_parts(p, n) }),
-    }
-}
-
-/// # Safety
-/// A non-NULL `p` must point to `n` writable elements.
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Failure> {
-    match (n, p.is_null()) {
-        (0, _) => Ok(&mut []),
-        (_, true) => Err(Failure::usage(format!(
-            "{what} is NULL but its length is {n}"
-        ))),
-        // SAFETY: per this function's contract.
-        _ => Ok(unsafe { std::slice::from_raw_parts_mut(p, n) }),
-    }
-}
-
-/// A writable out-parameter.
-///
-/// # Safety
-/// A non-NULL `p` must be valid for writes.
-unsafe fn out<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T, Failure> {
-    // SAFETY: per this function's contract.
-    unsafe { p.as_mut() }.ok_or_else(|| Failure::usage(format!("{what} is NULL")))
-}
-
-/// # Safety
-/// A non-NULL `s` must be a NUL-terminated string.
-unsafe fn text<'a>(s: fmi2String, what: &str) -> Result<&'a str, String> {
-    if s.is_null() {
-        return Err(format!("{what} is NULL"));
-    }
-    // SAFETY: per this function's contract.
-    unsafe { CStr::from_ptr(s) }
-        .to_str()
-        .map_err(|_| format!("{what} is not UTF-8"))
-}
-
-fn not_supported(what: &str) -> CallResult {
-    Err(Failure::usage(format!("not supported: {what}")))
-}
-
-/// The FMU state object behind `s`, if it is a live one.
-///
-/// # Safety
-/// No other thread may free `s` during the call. NULL, foreign and freed
-/// pointers are refused without being read.
-unsafe fn fmu_state<'a>(s: fmi2FMUstate) -> Result<&'a mut FmuState, Failure> {
-    let p = s.cast::<FmuState>();
-    // SAFETY: registered pointers come from Box::into_raw in `new_fmu_state`
-    // and are unregistered before they are freed.
-    STATES
-        .contains(p)
-        .then(|| unsafe { &mut *p })
-        .ok_or_else(not_a_state)
-}
-
-fn not_a_state() -> Failure {
-    Failure::usage("FMUstate is NULL or not an FMU state of this library (or already freed)")
+    unsafe { boundary::boundary(Api::Fmi2, c, function, call, f) }
 }
 
 // ----- Inquire platform and version ---------------------------------------
@@ -272,31 +73,19 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let guid = unsafe { text(fmuGUID, "fmuGUID") };
         let checked = name.and(guid).and_then(|guid| {
             if fmuType == FMI2_CO_SIMULATION {
-                Ok(guid.to_owned())
+                Ok(guid)
             } else {
                 Err(format!(
                     "fmuType = {fmuType}: this FMU supports co-simulation (fmi2CoSimulation) only"
                 ))
             }
         });
-        let guid = match checked {
-            Ok(guid) => guid,
-            Err(message) => {
-                logger.log(Status::Error, &format!("fmi2Instantiate: {message}"));
-                return None;
-            }
-        };
-        let inner = (model_type().instantiate)(logger);
-        if inner.guid() != guid {
-            let message = format!("wrong GUID {guid}: this binary is {}", inner.guid());
-            inner
-                .logger()
-                .log(Status::Error, &format!("fmi2Instantiate: {message}"));
-            return None;
-        }
-        let h = Box::into_raw(Box::new(Handle { inner }));
-        INSTANCES.insert(h);
-        Some(h.cast())
+        Some(boundary::instantiate(
+            Api::Fmi2,
+            "fmi2Instantiate",
+            logger,
+            checked,
+        ))
     });
     made.ok().flatten().unwrap_or(ptr::null_mut())
 }
@@ -306,13 +95,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
 /// freed pointers are ignored.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    let h = c.cast::<Handle>();
-    if INSTANCES.remove(h) {
-        // SAFETY: the pointer was live: it came from Box::into_raw in
-        // fmi2Instantiate, and it is no longer registered, so never freed twice.
-        let owned = unsafe { Box::from_raw(h) };
-        let _ = catch_unwind(AssertUnwindSafe(move || drop(owned)));
-    }
+    // SAFETY: per this function's contract.
+    unsafe { boundary::free_instance(c) }
 }
 
 /// # Safety
@@ -326,10 +110,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
 ) -> fmi2Status {
     unsafe {
         boundary(c, "fmi2SetDebugLogging", Call::SetDebugLogging, |i| {
-            let names = slice(categories, nCategories, "categories")?;
-            let names = (names.iter().map(|&s| text(s, "a category")))
-                .collect::<Result<Vec<_>, _>>()
-                .map_err(Failure::usage)?;
+            let names = boundary::categories(categories, nCategories)?;
             i.set_debug_logging(loggingOn != 0, &names)
         })
     }
@@ -619,14 +400,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
 ) -> fmi2Status {
     unsafe {
         boundary(c, "fmi2GetFMUstate", Call::FmuState, |i| {
-            let slot = out(FMUstate, "FMUstate")?;
-            let bytes = i.save_state()?;
-            if slot.is_null() {
-                *slot = new_fmu_state(bytes);
-            } else {
-                fmu_state(*slot)?.bytes = bytes;
-            }
-            Ok(Status::Ok)
+            boundary::get_fmu_state(i, FMUstate)
         })
     }
 }
@@ -637,7 +411,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
     unsafe {
         boundary(c, "fmi2SetFMUstate", Call::FmuState, |i| {
-            i.restore_state(&fmu_state(FMUstate)?.bytes)
+            boundary::set_fmu_state(i, FMUstate)
         })
     }
 }
@@ -651,18 +425,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
 ) -> fmi2Status {
     unsafe {
         boundary(c, "fmi2FreeFMUstate", Call::FmuState, |_| {
-            let slot = out(FMUstate, "FMUstate")?;
-            if !slot.is_null() {
-                let p = (*slot).cast::<FmuState>();
-                if !STATES.remove(p) {
-                    return Err(not_a_state());
-                }
-                // SAFETY: `p` was live (from `new_fmu_state`) and is no longer
-                // registered, so it is freed exactly once.
-                drop(Box::from_raw(p));
-                *slot = ptr::null_mut();
-            }
-            Ok(Status::Ok)
+            boundary::free_fmu_state(FMUstate)
         })
     }
 }
@@ -677,8 +440,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
 ) -> fmi2Status {
     unsafe {
         boundary(c, "fmi2SerializedFMUstateSize", Call::FmuState, |_| {
-            *out(size, "size")? = fmu_state(FMUstate)?.bytes.len();
-            Ok(Status::Ok)
+            boundary::fmu_state_size(FMUstate, size)
         })
     }
 }
@@ -694,16 +456,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
 ) -> fmi2Status {
     unsafe {
         boundary(c, "fmi2SerializeFMUstate", Call::FmuState, |_| {
-            let bytes = &fmu_state(FMUstate)?.bytes;
-            if size < bytes.len() {
-                return Err(Failure::usage(format!(
-                    "size = {size} is less than the {} bytes needed",
-                    bytes.len()
-                )));
-            }
-            let buffer = slice_mut(serializedState.cast::<u8>(), bytes.len(), "serializedState")?;
-            buffer.copy_from_slice(bytes);
-            Ok(Status::Ok)
+            boundary::serialize_fmu_state(FMUstate, serializedState.cast(), size)
         })
     }
 }
@@ -719,15 +472,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 ) -> fmi2Status {
     unsafe {
         boundary(c, "fmi2DeSerializeFMUstate", Call::FmuState, |i| {
-            let slot = out(FMUstate, "FMUstate")?;
-            let bytes = slice(serializedState.cast::<u8>(), size, "serializedState")?;
-            i.check_state(bytes)?;
-            if slot.is_null() {
-                *slot = new_fmu_state(bytes.to_vec());
-            } else {
-                fmu_state(*slot)?.bytes = bytes.to_vec();
-            }
-            Ok(Status::Ok)
+            boundary::deserialize_fmu_state(i, serializedState.cast(), size, FMUstate)
         })
     }
 }

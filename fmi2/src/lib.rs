@@ -4,6 +4,7 @@
 //! state machine, logging, the NULL/panic boundary and the FMU state.
 //! It never knows what a crane is.
 
+pub mod boundary;
 pub mod ffi;
 pub mod harness;
 pub mod header;
@@ -40,7 +41,9 @@ unsafe extern "Rust" {
     safe fn crane_fmi2_model_type() -> &'static ModelType;
 }
 
-fn export_hook() -> &'static ModelType {
+/// The model of this library (for the FMI 2.0 and FMI 3.0 functions).
+#[doc(hidden)]
+pub fn export_hook() -> &'static ModelType {
     crane_fmi2_model_type()
 }
 

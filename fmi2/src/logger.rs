@@ -1,8 +1,11 @@
-//! Logging through the importer's callback. Messages go as `"%s"` plus the
-//! text, so a `%` in a message is harmless; categories follow the
-//! model description's `LogCategories`.
+//! Logging through the importer's callback, for both FMI versions: which
+//! messages go out (debug logging, categories) is decided here; how one
+//! reaches the importer is a `Sink` (FMI 2.0: the variadic
+//! `fmi2CallbackLogger` with `"%s"`, so a `%` in a message is harmless;
+//! FMI 3.0: `fmi3LogMessageCallback`). Categories follow the model
+//! description's `LogCategories`.
 
-use std::ffi::CString;
+use std::ffi::{CStr, CString, c_void};
 
 use crate::types::{Status, fmi2CallbackLogger, fmi2ComponentEnvironment};
 
@@ -27,33 +30,67 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
     ),
 ];
 
+/// Hands one message to the importer: (status, instance name, category, text).
+pub type Sink = Box<dyn Fn(Status, &CStr, &CStr, &CStr) + Send>;
+
+/// The importer's environment pointer, only ever handed back to its own
+/// callback; instances are used by one thread at a time (FMI 2.0 §2.1.5,
+/// FMI 3.0 §2.2.1), so it may move with the instance.
+#[derive(Clone, Copy)]
+pub struct Environment(pub *mut c_void);
+
+// SAFETY: see the type's documentation.
+unsafe impl Send for Environment {}
+
 pub struct Logger {
-    callback: Option<fmi2CallbackLogger>,
-    environment: fmi2ComponentEnvironment,
+    sink: Option<Sink>,
     instance_name: CString,
     logging_on: bool,
     /// One flag per entry of `LOG_CATEGORIES`.
     enabled: [bool; LOG_CATEGORIES.len()],
 }
 
-// The environment pointer is the importer's and only handed back to its own
-// callback; instances are used by one thread at a time (FMI 2.0 §2.1.5).
-unsafe impl Send for Logger {}
-
 fn c_text(s: &str) -> CString {
     CString::new(s.replace('\0', "\u{FFFD}")).expect("NUL bytes were replaced")
 }
 
+/// The sink of an FMI 2.0 `fmi2CallbackLogger`.
+pub fn fmi2_sink(callback: fmi2CallbackLogger, environment: fmi2ComponentEnvironment) -> Sink {
+    let env = Environment(environment);
+    Box::new(move |status, name, category, message| {
+        let env = env;
+        // SAFETY: the callback is the importer's fmi2CallbackLogger; every
+        // string is NUL-terminated and outlives the call; "%s" consumes
+        // exactly the one vararg passed.
+        unsafe {
+            callback(
+                env.0,
+                name.as_ptr(),
+                status.code(),
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                message.as_ptr(),
+            )
+        }
+    })
+}
+
 impl Logger {
+    /// A logger of an FMI 2.0 instance (no callback: nothing is logged).
     pub fn new(
         callback: Option<fmi2CallbackLogger>,
         environment: fmi2ComponentEnvironment,
         instance_name: &str,
         logging_on: bool,
     ) -> Self {
+        let sink = callback.map(|cb| fmi2_sink(cb, environment));
+        Logger::with_sink(sink, instance_name, logging_on)
+    }
+
+    /// A logger that hands its messages to `sink`.
+    pub fn with_sink(sink: Option<Sink>, instance_name: &str, logging_on: bool) -> Self {
         Logger {
-            callback,
-            environment,
+            sink,
             instance_name: c_text(instance_name),
             logging_on,
             enabled: [true; LOG_CATEGORIES.len()],
@@ -85,33 +122,20 @@ impl Logger {
             (LOG_CATEGORIES.iter().zip(self.enabled)).any(|((n, _), on)| *n == name && on)
         };
         // Problems are always reported; the rest only when debug logging asks for it.
-        self.callback.is_some()
+        self.sink.is_some()
             && (status >= Status::Warning
                 || (self.logging_on && (enabled(category) || enabled("logAll"))))
     }
 
     pub fn log(&self, status: Status, message: &str) {
-        let Some(callback) = self.callback else {
+        let Some(sink) = &self.sink else {
             return;
         };
         if !self.wants(status) {
             return;
         }
         let category = c_text(status.category());
-        let message = c_text(message);
-        // SAFETY: the callback is the importer's fmi2CallbackLogger; every
-        // string is NUL-terminated and outlives the call; "%s" consumes exactly
-        // the one vararg passed.
-        unsafe {
-            callback(
-                self.environment,
-                self.instance_name.as_ptr(),
-                status.code(),
-                category.as_ptr(),
-                c"%s".as_ptr(),
-                message.as_ptr(),
-            )
-        }
+        sink(status, &self.instance_name, &category, &c_text(message));
     }
 }
 

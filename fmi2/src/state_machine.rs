@@ -1,5 +1,7 @@
-//! The co-simulation state machine of FMI 2.0 (§4.2.4), as one mask of
-//! allowed states per function, in the manner of the Reference FMUs.
+//! The states of an instance (shared by both FMI versions: FMI 3.0 calls
+//! `StepComplete` Step Mode and `StepFailed` Step Discarded) and the
+//! co-simulation state machine of FMI 2.0 (§4.2.4), as one mask of allowed
+//! states per function, in the manner of the Reference FMUs.
 
 /// The states an instance can be in. (Asynchronous stepping is not offered,
 /// so `stepInProgress` and `stepCanceled` never occur.)
@@ -79,5 +81,11 @@ impl Call {
 
     pub fn allowed_in(self, state: State) -> bool {
         self.allowed() & state as u8 != 0
+    }
+}
+
+impl crate::boundary::Rule for Call {
+    fn allowed_in(self, state: State) -> bool {
+        Call::allowed_in(self, state)
     }
 }
