@@ -46,6 +46,12 @@ const TIME_TOLERANCE_ULPS: f64 = 4.0;
 /// control); above 0.1 it controls nothing.
 pub const TOLERANCE_RANGE: (f64, f64) = (1e-14, 0.1);
 
+/// Whether `vr` read as `ty` is FMI 3.0's independent variable `time`
+/// (which the variable table does not hold: FMI 2.0 has no such variable).
+fn is_time(ty: ScalarType, vr: u32) -> bool {
+    ty == ScalarType::Float64 && vr == modeldesc::xml3::TIME_VALUE_REFERENCE
+}
+
 /// The spacing of doubles at `x` (unit in the last place).
 fn ulp(x: f64) -> f64 {
     let a = x.abs();
@@ -181,7 +187,7 @@ impl<M: Model> Instance<M> {
         for v in &self.table.variables {
             if matches!(v.causality, Causality::Input | Causality::Parameter) {
                 v.check(values.real(v.value_reference))
-                    .map_err(|e| format!("FMU state holds a value fmi2SetReal refuses: {e}"))?;
+                    .map_err(|e| format!("FMU state holds a value a set would refuse: {e}"))?;
             }
         }
         Ok(())
@@ -255,14 +261,21 @@ impl<M: Model> Instance<M> {
     }
 
     fn variable_of(&self, ty: ScalarType, vr: u32) -> Result<&modeldesc::Variable, Failure> {
+        if is_time(ty, vr) {
+            return Err(Failure::usage(format!(
+                "value reference {vr} is time, the independent variable: it cannot be set"
+            )));
+        }
         let v = self
             .table
             .get(vr)
             .ok_or_else(|| Failure::usage(format!("unknown value reference {vr}")))?;
         if !ty.matches(&v.kind) {
             return Err(Failure::usage(format!(
-                "value reference {vr} ({}) is not a {ty:?} variable ({:?})",
-                v.name, v.kind
+                "value reference {vr} ({}) is not a {} variable ({:?})",
+                v.name,
+                ty.name(),
+                v.kind
             )));
         }
         Ok(v)
@@ -400,13 +413,17 @@ impl<M: Model> Component for Instance<M> {
     }
 
     fn get(&mut self, ty: ScalarType, vrs: &[u32], sink: &mut dyn FnMut(usize, f64)) -> CallResult {
-        for &vr in vrs {
+        for &vr in vrs.iter().filter(|&&vr| !is_time(ty, vr)) {
             self.variable_of(ty, vr)?;
         }
         self.refresh_outputs()?;
+        let value = |vr| match is_time(ty, vr) {
+            true => self.time,
+            false => self.values.real(vr),
+        };
         // Never hand out a non-finite number (an output the model cannot
         // represent with these parameters and inputs): nothing is written.
-        if let Some(&vr) = vrs.iter().find(|&&vr| !self.values.real(vr).is_finite()) {
+        if let Some(&vr) = vrs.iter().find(|&&vr| !value(vr).is_finite()) {
             let name = self.table.get(vr).map_or("?", |v| v.name);
             return Err(Failure::usage(format!(
                 "{name} = {} is not a finite number: the model cannot represent it with these \
@@ -415,7 +432,7 @@ impl<M: Model> Component for Instance<M> {
             )));
         }
         for (i, &vr) in vrs.iter().enumerate() {
-            sink(i, self.values.real(vr));
+            sink(i, value(vr));
         }
         Ok(Status::Ok)
     }

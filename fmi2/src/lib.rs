@@ -9,6 +9,8 @@ pub mod ffi;
 pub mod harness;
 pub mod header;
 pub mod instance;
+#[doc(hidden)]
+pub mod lag;
 pub mod logger;
 pub mod model;
 pub mod package;

@@ -43,6 +43,14 @@ impl Table {
         Some(&self.variables[i])
     }
 
+    /// How many values the variable `vr` holds (what an FMI 3.0 get or set
+    /// counts in `nValues`). Every variable is a scalar for now; an array
+    /// variable will answer its number of elements.
+    pub fn size(&self, vr: u32) -> usize {
+        let _ = vr;
+        1
+    }
+
     /// The start values, indexed by value reference (outputs start at 0).
     pub fn start_values(&self) -> Values {
         let mut data = vec![0.0; self.index.len()];
@@ -53,13 +61,24 @@ impl Table {
     }
 }
 
-/// The scalar type as the get/set functions name it.
+/// The type of a get/set function (FMI 2.0: Real, Integer, Boolean,
+/// String; FMI 3.0: Float64, Int32, Int64, Boolean, String and the types no
+/// variable of this project has).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ScalarType {
     Real,
+    /// FMI 2.0 Integer: Integer and Enumeration variables.
     Integer,
     Boolean,
     String,
+    /// FMI 3.0 Float64: Real variables and the independent variable `time`.
+    Float64,
+    /// FMI 3.0 Int32: Integer variables.
+    Int32,
+    /// FMI 3.0 Int64: Enumeration variables (FMI 3.0 §2.4.7.6).
+    Int64,
+    /// An FMI 3.0 type that no variable has (Float32, Int8, ..., Binary, Clock).
+    Other(&'static str),
 }
 
 impl ScalarType {
@@ -67,13 +86,29 @@ impl ScalarType {
     pub fn matches(self, kind: &Kind) -> bool {
         matches!(
             (self, kind),
-            (ScalarType::Real, Kind::Real { .. })
+            (ScalarType::Real | ScalarType::Float64, Kind::Real { .. })
                 | (
                     ScalarType::Integer,
                     Kind::Integer | Kind::Enumeration { .. }
                 )
+                | (ScalarType::Int32, Kind::Integer)
+                | (ScalarType::Int64, Kind::Enumeration { .. })
                 | (ScalarType::Boolean, Kind::Boolean)
         )
+    }
+
+    /// The name the API gives the type.
+    pub fn name(self) -> &'static str {
+        match self {
+            ScalarType::Real => "Real",
+            ScalarType::Integer => "Integer",
+            ScalarType::Boolean => "Boolean",
+            ScalarType::String => "String",
+            ScalarType::Float64 => "Float64",
+            ScalarType::Int32 => "Int32",
+            ScalarType::Int64 => "Int64",
+            ScalarType::Other(name) => name,
+        }
     }
 }
 
@@ -99,7 +134,7 @@ pub fn settable(v: &Variable, state: State) -> Result<Effect, String> {
             return Ok(Effect::Store);
         }
         (Causality::Parameter, _) => {
-            "a fixed parameter can only be set before fmi2ExitInitializationMode"
+            "a fixed parameter can only be set before ExitInitializationMode"
         }
         (Causality::Output, _) => "it is an output",
         (Causality::CalculatedParameter, _) => "it is a calculated parameter",
