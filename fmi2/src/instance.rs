@@ -95,6 +95,9 @@ pub trait Component: Send {
     fn do_step(&mut self, t: f64, h: f64) -> CallResult;
     /// The time of the last successful step (fmi2LastSuccessfulTime).
     fn time(&self) -> f64;
+    /// How many values the variables `vrs` hold together (FMI 3.0's
+    /// `nValues`); an unknown value reference counts one (get and set refuse it).
+    fn value_count(&self, vrs: &[u32]) -> usize;
     /// The FMU state as sealed bytes.
     fn save_state(&mut self) -> Result<Vec<u8>, Failure>;
     /// Restore from sealed bytes; on any problem nothing changes.
@@ -556,6 +559,10 @@ impl<M: Model> Component for Instance<M> {
 
     fn time(&self) -> f64 {
         self.time
+    }
+
+    fn value_count(&self, vrs: &[u32]) -> usize {
+        vrs.iter().map(|&vr| self.table.size(vr)).sum()
     }
 
     fn save_state(&mut self) -> Result<Vec<u8>, Failure> {

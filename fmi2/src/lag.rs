@@ -81,6 +81,11 @@ impl Model for Lag {
         if u > 1e6 {
             panic!("input too large for the test model");
         }
+        if h > 1e6 {
+            return Err(StepFailure::Discard(format!(
+                "h = {h} is longer than the test model steps"
+            )));
+        }
         self.y = u + (self.y - u) * (-h / self.t).exp();
         Ok(())
     }

@@ -413,6 +413,8 @@ impl Model for CraneController {
 }
 
 fmi2::export_model!(CraneController);
+// The same library exports the FMI 3.0 functions over the same model.
+use fmi3 as _;
 
 #[cfg(test)]
 mod tests {

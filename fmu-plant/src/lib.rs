@@ -155,6 +155,8 @@ impl Model for CranePlant {
 }
 
 fmi2::export_model!(CranePlant);
+// The same library exports the FMI 3.0 functions over the same model.
+use fmi3 as _;
 
 #[cfg(test)]
 pub(crate) mod test_support {
