@@ -3,16 +3,24 @@
 
 use std::path::PathBuf;
 
-use modeldesc::package::Platform;
+use modeldesc::package::{FmiVersion, Platform, fmu_bytes_of};
 
 use crate::model::Model;
 
 const USAGE: &str = "--lib PLATFORM=LIBRARY [--lib PLATFORM=LIBRARY ...] --out DIRECTORY \
-                     (PLATFORM: linux64 or win64)";
+                     [--fmi3-out DIRECTORY] (PLATFORM: linux64 or win64)";
 
-/// The `--lib` and `--out` arguments.
-fn parse(args: &[String]) -> Result<(Vec<(Platform, PathBuf)>, PathBuf), String> {
-    let (mut libs, mut out) = (Vec::new(), None);
+/// What to package: the libraries, the FMI 2.0 output folder and, if asked,
+/// the FMI 3.0 one (the same libraries export both APIs).
+struct Args {
+    libs: Vec<(Platform, PathBuf)>,
+    out: PathBuf,
+    fmi3_out: Option<PathBuf>,
+}
+
+/// The `--lib`, `--out` and `--fmi3-out` arguments.
+fn parse(args: &[String]) -> Result<Args, String> {
+    let (mut libs, mut out, mut fmi3_out) = (Vec::new(), None, None);
     let mut it = args.iter();
     while let Some(flag) = it.next() {
         let value = it.next().ok_or_else(|| format!("{flag} needs a value"))?;
@@ -28,17 +36,23 @@ fn parse(args: &[String]) -> Result<(Vec<(Platform, PathBuf)>, PathBuf), String>
                 libs.push((platform, PathBuf::from(path)));
             }
             "--out" => out = Some(PathBuf::from(value)),
+            "--fmi3-out" => fmi3_out = Some(PathBuf::from(value)),
             other => return Err(format!("unknown argument {other}")),
         }
     }
     match (libs.is_empty(), out) {
-        (false, Some(out)) => Ok((libs, out)),
+        (false, Some(out)) => Ok(Args {
+            libs,
+            out,
+            fmi3_out,
+        }),
         _ => Err("needs at least one --lib and an --out".into()),
     }
 }
 
-/// `PROGRAM --lib linux64=libfmu_x.so [--lib win64=fmu_x.dll] --out dir`:
-/// writes `dir/<modelIdentifier>.fmu`. `PROGRAM --print-fmi3-description`
+/// `PROGRAM --lib linux64=libfmu_x.so [--lib win64=fmu_x.dll] --out dir
+/// [--fmi3-out dir3]`: writes `dir/<modelIdentifier>.fmu` (FMI 2.0) and, if
+/// asked, `dir3/<modelIdentifier>.fmu` (FMI 3.0) with the same libraries. `PROGRAM --print-fmi3-description`
 /// prints the FMI 3.0 model description of the same model.
 pub fn package_main<M: Model>() {
     let args: Vec<String> = std::env::args().collect();
@@ -46,7 +60,7 @@ pub fn package_main<M: Model>() {
         print!("{}", M::description().to_xml3());
         return;
     }
-    let (libs, out) = parse(&args[1..]).unwrap_or_else(|e| {
+    let args = parse(&args[1..]).unwrap_or_else(|e| {
         eprintln!("{e}\nusage: {} {USAGE}", args[0]);
         std::process::exit(2)
     });
@@ -60,32 +74,48 @@ pub fn package_main<M: Model>() {
         );
         std::process::exit(1);
     }
-    let run = || -> Result<PathBuf, Box<dyn std::error::Error>> {
-        let mut binaries = Vec::new();
-        for (platform, lib) in &libs {
-            let bytes = std::fs::read(lib).map_err(|e| format!("{}: {e}", lib.display()))?;
-            binaries.push((*platform, bytes));
-        }
-        let binaries: Vec<(Platform, &[u8])> =
-            binaries.iter().map(|(p, b)| (*p, b.as_slice())).collect();
-        std::fs::create_dir_all(&out)?;
-        let path = out.join(format!("{}.fmu", md.model_identifier));
-        std::fs::write(&path, modeldesc::package::fmu_bytes(&md, &binaries)?)?;
-        Ok(path)
-    };
-    match run() {
-        Ok(path) => {
-            let platforms: Vec<&str> = libs.iter().map(|(p, _)| p.folder()).collect();
-            println!(
-                "wrote {} ({}; GUID {})",
-                path.display(),
-                platforms.join(", "),
-                md.guid()
-            )
-        }
-        Err(e) => {
-            eprintln!("packaging {} failed: {e}", md.model_identifier);
-            std::process::exit(1);
+    let mut binaries = Vec::new();
+    for (platform, lib) in &args.libs {
+        let bytes = std::fs::read(lib).unwrap_or_else(|e| {
+            eprintln!(
+                "packaging {} failed: {}: {e}",
+                md.model_identifier,
+                lib.display()
+            );
+            std::process::exit(1)
+        });
+        binaries.push((*platform, bytes));
+    }
+    let binaries: Vec<(Platform, &[u8])> =
+        binaries.iter().map(|(p, b)| (*p, b.as_slice())).collect();
+    let mut outputs = vec![(FmiVersion::Fmi2, &args.out)];
+    outputs.extend(args.fmi3_out.iter().map(|dir| (FmiVersion::Fmi3, dir)));
+    for (version, out) in outputs {
+        let write = || -> Result<PathBuf, Box<dyn std::error::Error>> {
+            std::fs::create_dir_all(out)?;
+            let path = out.join(format!("{}.fmu", md.model_identifier));
+            std::fs::write(&path, fmu_bytes_of(version, &md, &binaries)?)?;
+            Ok(path)
+        };
+        match write() {
+            Ok(path) => {
+                let platforms: Vec<&str> = args
+                    .libs
+                    .iter()
+                    .map(|(p, _)| p.folder_of(version))
+                    .collect();
+                println!(
+                    "wrote {} ({}, {}; GUID {})",
+                    path.display(),
+                    version.label(),
+                    platforms.join(", "),
+                    md.guid()
+                )
+            }
+            Err(e) => {
+                eprintln!("packaging {} failed: {e}", md.model_identifier);
+                std::process::exit(1);
+            }
         }
     }
 }

@@ -13,9 +13,15 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// The whole documentation page, for an `.fmu` with binaries for `platforms`.
+/// The whole documentation page, for an FMI 2.0 `.fmu` with binaries for `platforms`.
 pub fn documentation(md: &ModelDescription, platforms: &[Platform]) -> String {
-    let platforms: Vec<&str> = platforms.iter().map(|p| p.folder()).collect();
+    let folders: Vec<&str> = platforms.iter().map(|p| p.folder()).collect();
+    documentation_for(md, "FMI 2.0", &folders)
+}
+
+/// The whole documentation page, for an `.fmu` with binaries in the
+/// folders `platforms` (FMI 2.0 names or FMI 3.0 platform tuples).
+pub fn documentation_for(md: &ModelDescription, version: &str, platforms: &[&str]) -> String {
     let mut rows = String::new();
     for v in &md.variables {
         let kind = match v.kind {
@@ -56,7 +62,7 @@ pub fn documentation(md: &ModelDescription, platforms: &[Platform]) -> String {
          <h1>{id}</h1>\n<p>{desc}</p>\n{doc}\n<h2>Variables</h2>\n\
          <table>\n<tr><th>name</th><th>value reference</th><th>causality</th><th>type</th>\
          <th>unit</th><th>start</th><th>range</th><th>description</th></tr>\n{rows}</table>\n\
-         <p>GUID <code>{guid}</code>. FMI 2.0 co-simulation, binaries for {platforms}.</p>\n</body>\n</html>\n",
+         <p>GUID <code>{guid}</code>. {version} co-simulation, binaries for {platforms}.</p>\n</body>\n</html>\n",
         id = md.model_identifier,
         desc = escape(md.description),
         doc = md.documentation,

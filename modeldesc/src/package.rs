@@ -1,6 +1,8 @@
 //! The `.fmu` packager: a zip with `modelDescription.xml`, one binary per
 //! platform under `binaries/<platform>/<modelIdentifier>.<ext>` and
-//! `documentation/index.html`.
+//! `documentation/index.html`, for FMI 2.0 (`linux64`, `win64`) or FMI 3.0
+//! (the platform tuples `x86_64-linux`, `x86_64-windows`). The same shared
+//! library goes into both: it exports the fmi2* and the fmi3* functions.
 //! Entries have fixed times and permissions, so the same input gives the same bytes.
 
 use std::io::{Cursor, Write};
@@ -32,6 +34,22 @@ impl Platform {
         }
     }
 
+    /// The folder name under `binaries/` in an FMI 3.0 FMU (its platform tuple, FMI 3.0 §2.5.1.1).
+    pub fn tuple(self) -> &'static str {
+        match self {
+            Platform::Linux64 => "x86_64-linux",
+            Platform::Win64 => "x86_64-windows",
+        }
+    }
+
+    /// The folder name under `binaries/` for `version`.
+    pub fn folder_of(self, version: FmiVersion) -> &'static str {
+        match version {
+            FmiVersion::Fmi2 => self.folder(),
+            FmiVersion::Fmi3 => self.tuple(),
+        }
+    }
+
     /// The shared library's file extension.
     pub fn extension(self) -> &'static str {
         match self {
@@ -40,11 +58,16 @@ impl Platform {
         }
     }
 
-    /// The path of `model_identifier`'s binary inside the `.fmu`.
+    /// The path of `model_identifier`'s binary inside the FMI 2.0 `.fmu`.
     pub fn binary_path(self, model_identifier: &str) -> String {
+        self.binary_path_of(FmiVersion::Fmi2, model_identifier)
+    }
+
+    /// The path of `model_identifier`'s binary inside the `.fmu` of `version`.
+    pub fn binary_path_of(self, version: FmiVersion, model_identifier: &str) -> String {
         format!(
             "binaries/{}/{model_identifier}.{}",
-            self.folder(),
+            self.folder_of(version),
             self.extension()
         )
     }
@@ -60,8 +83,33 @@ impl FromStr for Platform {
     }
 }
 
-/// The bytes of the `.fmu` for `md` with one shared library per platform.
+/// The FMI version of an `.fmu`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FmiVersion {
+    Fmi2,
+    Fmi3,
+}
+
+impl FmiVersion {
+    pub fn label(self) -> &'static str {
+        match self {
+            FmiVersion::Fmi2 => "FMI 2.0",
+            FmiVersion::Fmi3 => "FMI 3.0",
+        }
+    }
+}
+
+/// The bytes of the FMI 2.0 `.fmu` for `md` with one shared library per platform.
 pub fn fmu_bytes(
+    md: &ModelDescription,
+    binaries: &[(Platform, &[u8])],
+) -> zip::result::ZipResult<Vec<u8>> {
+    fmu_bytes_of(FmiVersion::Fmi2, md, binaries)
+}
+
+/// The bytes of the `.fmu` of `version` for `md` with one shared library per platform.
+pub fn fmu_bytes_of(
+    version: FmiVersion,
     md: &ModelDescription,
     binaries: &[(Platform, &[u8])],
 ) -> zip::result::ZipResult<Vec<u8>> {
@@ -71,7 +119,12 @@ pub fn fmu_bytes(
         .unix_permissions(0o644);
     let mut platforms: Vec<Platform> = binaries.iter().map(|b| b.0).collect();
     platforms.sort();
-    let (xml, doc) = (md.to_xml(), html::documentation(md, &platforms));
+    let folders: Vec<&str> = platforms.iter().map(|p| p.folder_of(version)).collect();
+    let xml = match version {
+        FmiVersion::Fmi2 => md.to_xml(),
+        FmiVersion::Fmi3 => md.to_xml3(),
+    };
+    let doc = html::documentation_for(md, version.label(), &folders);
     let mut zip = ZipWriter::new(Cursor::new(Vec::new()));
     zip.start_file("modelDescription.xml", options)?;
     zip.write_all(xml.as_bytes())?;
@@ -79,7 +132,7 @@ pub fn fmu_bytes(
     sorted.sort_by_key(|b| b.0);
     for (platform, bytes) in sorted {
         zip.start_file(
-            platform.binary_path(md.model_identifier),
+            platform.binary_path_of(version, md.model_identifier),
             options.unix_permissions(0o755),
         )?;
         zip.write_all(bytes)?;

@@ -17,3 +17,7 @@ FMU_DIR = Path(os.environ.get("CRANE_FMU_DIR", ROOT / "target" / "fmu"))
 OUT_DIR = Path(os.environ.get("CRANE_OUT_DIR", ROOT / "out"))
 PLANT_FMU = FMU_DIR / "CranePlant.fmu"
 CONTROLLER_FMU = FMU_DIR / "CraneController.fmu"
+# The FMI 3.0 FMUs of the same models (the same binaries inside).
+FMI3_DIR = FMU_DIR / "fmi3"
+PLANT_FMU3 = FMI3_DIR / "CranePlant.fmu"
+CONTROLLER_FMU3 = FMI3_DIR / "CraneController.fmu"
