@@ -50,7 +50,7 @@ const CO_SIMULATION_ONLY: &str =
 const NO_CLOCKS: &str = "clocks: this FMU has none";
 
 /// The sink of an FMI 3.0 `fmi3LogMessageCallback`.
-fn fmi3_sink(callback: fmi3LogMessageCallback, environment: fmi3InstanceEnvironment) -> Sink {
+fn fmi3_sink(callback: LogMessage, environment: fmi3InstanceEnvironment) -> Sink {
     let env = Environment(environment);
     Box::new(move |status, _name, category, message| {
         let env = env;
@@ -63,7 +63,7 @@ fn fmi3_sink(callback: fmi3LogMessageCallback, environment: fmi3InstanceEnvironm
 fn logger(
     name: &Result<&str, String>,
     environment: fmi3InstanceEnvironment,
-    logMessage: Option<fmi3LogMessageCallback>,
+    logMessage: fmi3LogMessageCallback,
     loggingOn: bool,
 ) -> Logger {
     let sink = logMessage.map(|cb| fmi3_sink(cb, environment));
@@ -116,8 +116,8 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     requiredIntermediateVariables: *const fmi3ValueReference,
     nRequiredIntermediateVariables: usize,
     instanceEnvironment: fmi3InstanceEnvironment,
-    logMessage: Option<fmi3LogMessageCallback>,
-    intermediateUpdate: Option<fmi3IntermediateUpdateCallback>,
+    logMessage: fmi3LogMessageCallback,
+    intermediateUpdate: fmi3IntermediateUpdateCallback,
 ) -> fmi3Instance {
     // The FMU never returns early (mightReturnEarlyFromDoStep=false) and
     // never calls back during a step (providesIntermediateUpdate=false).
@@ -159,7 +159,7 @@ fn no_instance(
     function: &str,
     instanceName: fmi3String,
     instanceEnvironment: fmi3InstanceEnvironment,
-    logMessage: Option<fmi3LogMessageCallback>,
+    logMessage: fmi3LogMessageCallback,
 ) -> fmi3Instance {
     let _ = catch_unwind(|| {
         // SAFETY: the caller passes a NULL or NUL-terminated name.
@@ -182,7 +182,7 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     visible: fmi3Boolean,
     loggingOn: fmi3Boolean,
     instanceEnvironment: fmi3InstanceEnvironment,
-    logMessage: Option<fmi3LogMessageCallback>,
+    logMessage: fmi3LogMessageCallback,
 ) -> fmi3Instance {
     let _ = (instantiationToken, resourcePath, visible, loggingOn);
     no_instance(
@@ -205,10 +205,10 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     visible: fmi3Boolean,
     loggingOn: fmi3Boolean,
     instanceEnvironment: fmi3InstanceEnvironment,
-    logMessage: Option<fmi3LogMessageCallback>,
-    clockUpdate: Option<fmi3ClockUpdateCallback>,
-    lockPreemption: Option<fmi3LockPreemptionCallback>,
-    unlockPreemption: Option<fmi3UnlockPreemptionCallback>,
+    logMessage: fmi3LogMessageCallback,
+    clockUpdate: fmi3ClockUpdateCallback,
+    lockPreemption: fmi3LockPreemptionCallback,
+    unlockPreemption: fmi3UnlockPreemptionCallback,
 ) -> fmi3Instance {
     let _ = (instantiationToken, resourcePath, visible, loggingOn);
     let _ = (clockUpdate, lockPreemption, unlockPreemption);

@@ -34,18 +34,24 @@ pub type fmi3Status = c_int;
 pub type fmi3DependencyKind = c_int;
 pub type fmi3IntervalQualifier = c_int;
 
-pub type fmi3LogMessageCallback =
+/// The logger an importer passes, as `fmi3LogMessageCallback` but not nullable.
+pub type LogMessage =
     unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String);
-pub type fmi3IntermediateUpdateCallback = unsafe extern "C" fn(
-    fmi3InstanceEnvironment,
-    fmi3Float64,
-    fmi3Boolean,
-    fmi3Boolean,
-    fmi3Boolean,
-    fmi3Boolean,
-    *mut fmi3Boolean,
-    *mut fmi3Float64,
-);
-pub type fmi3ClockUpdateCallback = unsafe extern "C" fn(fmi3InstanceEnvironment);
-pub type fmi3LockPreemptionCallback = unsafe extern "C" fn();
-pub type fmi3UnlockPreemptionCallback = unsafe extern "C" fn();
+
+// The callbacks are nullable function pointers: `Option` of a function.
+pub type fmi3LogMessageCallback = Option<LogMessage>;
+pub type fmi3IntermediateUpdateCallback = Option<
+    unsafe extern "C" fn(
+        fmi3InstanceEnvironment,
+        fmi3Float64,
+        fmi3Boolean,
+        fmi3Boolean,
+        fmi3Boolean,
+        fmi3Boolean,
+        *mut fmi3Boolean,
+        *mut fmi3Float64,
+    ),
+>;
+pub type fmi3ClockUpdateCallback = Option<unsafe extern "C" fn(fmi3InstanceEnvironment)>;
+pub type fmi3LockPreemptionCallback = Option<unsafe extern "C" fn()>;
+pub type fmi3UnlockPreemptionCallback = Option<unsafe extern "C" fn()>;

@@ -1,6 +1,7 @@
-//! The checked-in C header `include/CraneController.h` names every variable of the
-//! model description as `CraneController_vr_<name>` with its value reference, and
-//! names nothing else (the check is `fmi2::header::check`, shared by the
+//! The checked-in C headers `include/CraneController.h` and
+//! `include/fmi3/CraneController.h` name every variable of the model
+//! description as `CraneController_vr_<name>` with its value reference, and
+//! name nothing else (the check is `fmi2::header::check`, shared by the
 //! model crates). It lives here, in the model's own crate, so no crate has
 //! to link two models, whose libraries both define the `fmi2*` hook symbol.
 
@@ -9,12 +10,15 @@ use fmu_controller::CraneController;
 
 #[test]
 fn header_has_a_constant_for_every_variable_and_no_other() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../include/CraneController.h");
-    let header = std::fs::read_to_string(path)
-        .unwrap_or_else(|e| panic!("{path}: {e}; run `cargo run -p xtask -- headers`"));
-    if let Err(e) = fmi2::header::check(&CraneController::description(), &header) {
-        panic!(
-            "include/CraneController.h and the model description disagree: {e}; run `cargo run -p xtask -- headers`"
-        );
+    // The FMI 2.0 header and the FMI 3.0 one (the same value references).
+    for file in ["CraneController.h", "fmi3/CraneController.h"] {
+        let path = format!("{}/../include/{file}", env!("CARGO_MANIFEST_DIR"));
+        let header = std::fs::read_to_string(&path)
+            .unwrap_or_else(|e| panic!("{path}: {e}; run `cargo run -p xtask -- headers`"));
+        if let Err(e) = fmi2::header::check(&CraneController::description(), &header) {
+            panic!(
+                "include/{file} and the model description disagree: {e}; run `cargo run -p xtask -- headers`"
+            );
+        }
     }
 }

@@ -12,8 +12,10 @@ fn main() -> ExitCode {
     {
         ["headers"] => match xtask::write_headers() {
             Ok(changed) => {
-                for model in xtask::MODELS {
-                    let path = xtask::header_path(model);
+                for (model, version) in
+                    (xtask::MODELS.iter()).flat_map(|m| xtask::Version::ALL.map(|v| (m, v)))
+                {
+                    let path = xtask::header_path_of(model, version);
                     let what = if changed.contains(&path) {
                         "written"
                     } else {

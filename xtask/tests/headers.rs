@@ -1,10 +1,16 @@
 //! The checked-in headers are what cbindgen makes from the sources now, and
-//! they say what the C API is: the 34 standard functions under their own
-//! names, the value references of each model, nothing else.
+//! they say what the C API is: the standard's functions under their own
+//! names (FMI 2.0: 34, FMI 3.0: 75), the value references of each model,
+//! nothing else. (tests/c/run compiles them against the official headers.)
 
 use std::collections::BTreeMap;
 
-use xtask::{MODELS, ModelCrate, generate, header_path, workspace_root};
+use xtask::{MODELS, ModelCrate, Version, generate_of, header_path_of, workspace_root};
+
+/// Every (model, version) header.
+fn headers() -> impl Iterator<Item = (&'static ModelCrate, Version)> {
+    MODELS.iter().flat_map(|m| Version::ALL.map(|v| (m, v)))
+}
 
 /// The FMI 2.0 common and co-simulation functions (fmi2Functions.h).
 const FMI2_FUNCTIONS: [&str; 34] = [
@@ -44,8 +50,87 @@ const FMI2_FUNCTIONS: [&str; 34] = [
     "fmi2GetStringStatus",
 ];
 
-fn checked_in(model: &ModelCrate) -> String {
-    let path = header_path(model);
+/// Every function type of the FMI 3.0 fmi3FunctionTypes.h (`fmi3<Name>TYPE`).
+const FMI3_FUNCTIONS: [&str; 75] = [
+    "fmi3ActivateModelPartition",
+    "fmi3CompletedIntegratorStep",
+    "fmi3DeserializeFMUState",
+    "fmi3DoStep",
+    "fmi3EnterConfigurationMode",
+    "fmi3EnterContinuousTimeMode",
+    "fmi3EnterEventMode",
+    "fmi3EnterInitializationMode",
+    "fmi3EnterStepMode",
+    "fmi3EvaluateDiscreteStates",
+    "fmi3ExitConfigurationMode",
+    "fmi3ExitInitializationMode",
+    "fmi3FreeFMUState",
+    "fmi3FreeInstance",
+    "fmi3GetAdjointDerivative",
+    "fmi3GetBinary",
+    "fmi3GetBoolean",
+    "fmi3GetClock",
+    "fmi3GetContinuousStateDerivatives",
+    "fmi3GetContinuousStates",
+    "fmi3GetDirectionalDerivative",
+    "fmi3GetEventIndicators",
+    "fmi3GetFMUState",
+    "fmi3GetFloat32",
+    "fmi3GetFloat64",
+    "fmi3GetInt16",
+    "fmi3GetInt32",
+    "fmi3GetInt64",
+    "fmi3GetInt8",
+    "fmi3GetIntervalDecimal",
+    "fmi3GetIntervalFraction",
+    "fmi3GetNominalsOfContinuousStates",
+    "fmi3GetNumberOfContinuousStates",
+    "fmi3GetNumberOfEventIndicators",
+    "fmi3GetNumberOfVariableDependencies",
+    "fmi3GetOutputDerivatives",
+    "fmi3GetShiftDecimal",
+    "fmi3GetShiftFraction",
+    "fmi3GetString",
+    "fmi3GetUInt16",
+    "fmi3GetUInt32",
+    "fmi3GetUInt64",
+    "fmi3GetUInt8",
+    "fmi3GetVariableDependencies",
+    "fmi3GetVersion",
+    "fmi3InstantiateCoSimulation",
+    "fmi3InstantiateModelExchange",
+    "fmi3InstantiateScheduledExecution",
+    "fmi3Reset",
+    "fmi3SerializeFMUState",
+    "fmi3SerializedFMUStateSize",
+    "fmi3SetBinary",
+    "fmi3SetBoolean",
+    "fmi3SetClock",
+    "fmi3SetContinuousStates",
+    "fmi3SetDebugLogging",
+    "fmi3SetFMUState",
+    "fmi3SetFloat32",
+    "fmi3SetFloat64",
+    "fmi3SetInt16",
+    "fmi3SetInt32",
+    "fmi3SetInt64",
+    "fmi3SetInt8",
+    "fmi3SetIntervalDecimal",
+    "fmi3SetIntervalFraction",
+    "fmi3SetShiftDecimal",
+    "fmi3SetShiftFraction",
+    "fmi3SetString",
+    "fmi3SetTime",
+    "fmi3SetUInt16",
+    "fmi3SetUInt32",
+    "fmi3SetUInt64",
+    "fmi3SetUInt8",
+    "fmi3Terminate",
+    "fmi3UpdateDiscreteStates",
+];
+
+fn checked_in(model: &ModelCrate, version: Version) -> String {
+    let path = header_path_of(model, version);
     std::fs::read_to_string(&path).unwrap_or_else(|e| {
         panic!(
             "{}: {e}; run `cargo run -p xtask -- headers`",
@@ -115,9 +200,9 @@ fn vr_rs(model: &ModelCrate) -> BTreeMap<String, String> {
 #[test]
 fn checked_in_headers_are_what_cbindgen_makes_now() {
     let root = workspace_root();
-    for model in MODELS {
-        let fresh = generate(&root, model).expect("cbindgen");
-        let old = checked_in(model);
+    for (model, version) in headers() {
+        let fresh = generate_of(&root, model, version).expect("cbindgen");
+        let old = checked_in(model, version);
         if fresh != old {
             let (line, (a, b)) = (old.lines().chain(std::iter::repeat("<end of file>")))
                 .zip(fresh.lines().chain(std::iter::repeat("<end of file>")))
@@ -127,7 +212,7 @@ fn checked_in_headers_are_what_cbindgen_makes_now() {
             panic!(
                 "{} is out of date: run `cargo run -p xtask -- headers`\n\
                  first difference at line {}:\n  checked in: {a}\n  generated:  {b}",
-                header_path(model).display(),
+                header_path_of(model, version).display(),
                 line + 1
             );
         }
@@ -135,33 +220,35 @@ fn checked_in_headers_are_what_cbindgen_makes_now() {
 }
 
 #[test]
-fn headers_declare_the_34_functions_under_their_standard_names() {
-    for model in MODELS {
-        let code = code(&checked_in(model));
+fn headers_declare_the_standard_functions_under_their_names() {
+    for (model, version) in headers() {
+        let code = code(&checked_in(model, version));
         let mut got = declared_functions(&code);
         got.sort();
-        let mut want: Vec<String> = FMI2_FUNCTIONS.iter().map(|s| s.to_string()).collect();
+        let names: &[&str] = match version {
+            Version::Fmi2 => &FMI2_FUNCTIONS,
+            Version::Fmi3 => &FMI3_FUNCTIONS,
+        };
+        let mut want: Vec<String> = names.iter().map(|s| s.to_string()).collect();
         want.sort();
-        assert_eq!(got, want, "{}", model.name);
+        assert_eq!(got, want, "{} {version:?}", model.name);
     }
 }
 
 #[test]
 fn headers_use_the_official_types_and_hide_the_rust_hook() {
-    for model in MODELS {
-        let header = checked_in(model);
+    for (model, version) in headers() {
+        let header = checked_in(model, version);
         let code = code(&header);
-        assert!(
-            code.contains("#include \"fmi2Functions.h\""),
-            "{}",
-            model.name
-        );
+        let include = format!("#include \"{}\"", version.official_header());
+        assert!(code.contains(&include), "{} {version:?}", model.name);
         assert!(!header.contains("crane_fmi2_model_type"), "{}", model.name);
         for redefinition in ["typedef", "struct ", "enum ", "union "] {
             assert!(
                 !code.contains(redefinition),
-                "{} redefines something ({redefinition}); the types belong to fmi2Functions.h",
-                model.name
+                "{} {version:?} redefines something ({redefinition}); the types belong to {}",
+                model.name,
+                version.official_header()
             );
         }
     }
@@ -169,15 +256,16 @@ fn headers_use_the_official_types_and_hide_the_rust_hook() {
 
 #[test]
 fn headers_define_every_value_reference_of_vr_rs_by_its_name() {
-    for model in MODELS {
+    for (model, version) in headers() {
         let want: BTreeMap<String, String> = vr_rs(model)
             .into_iter()
             .map(|(name, value)| (format!("{}_vr_{name}", model.name), value))
             .collect();
         assert!(!want.is_empty());
-        let guard = format!("{}_H", model.name.to_uppercase());
-        let mut got = defines(&code(&checked_in(model)));
-        got.remove(&guard);
-        assert_eq!(got, want, "{}", model.name);
+        let mut got = defines(&code(&checked_in(model, version)));
+        // The include guard is the one define that is no value reference.
+        let guard = got.keys().find(|k| k.ends_with("_H")).cloned();
+        got.remove(&guard.expect("an include guard"));
+        assert_eq!(got, want, "{} {version:?}", model.name);
     }
 }
