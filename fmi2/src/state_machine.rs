@@ -17,27 +17,29 @@ pub enum State {
 }
 
 impl State {
+    /// Every state, Fatal last.
+    pub const ALL: [State; 7] = [
+        State::Instantiated,
+        State::InitializationMode,
+        State::StepComplete,
+        State::StepFailed,
+        State::Terminated,
+        State::Error,
+        State::Fatal,
+    ];
+
     pub fn from_code(code: u8) -> Option<State> {
-        [
-            State::Instantiated,
-            State::InitializationMode,
-            State::StepComplete,
-            State::StepFailed,
-            State::Terminated,
-            State::Error,
-            State::Fatal,
-        ]
-        .into_iter()
-        .find(|s| *s as u8 == code)
+        State::ALL.into_iter().find(|s| *s as u8 == code)
     }
 }
 
-const INST: u8 = State::Instantiated as u8;
-const INIT: u8 = State::InitializationMode as u8;
-const DONE: u8 = State::StepComplete as u8;
-const FAIL: u8 = State::StepFailed as u8;
-const TERM: u8 = State::Terminated as u8;
-const ERR: u8 = State::Error as u8;
+// The states as mask bits, for the state tables of both versions.
+pub const INST: u8 = State::Instantiated as u8;
+pub const INIT: u8 = State::InitializationMode as u8;
+pub const DONE: u8 = State::StepComplete as u8;
+pub const FAIL: u8 = State::StepFailed as u8;
+pub const TERM: u8 = State::Terminated as u8;
+pub const ERR: u8 = State::Error as u8;
 
 /// A function of the API, with the states it may be called in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

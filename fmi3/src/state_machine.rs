@@ -5,14 +5,8 @@
 //! Discarded is `StepFailed`, and `Error` is where an instance is after an
 //! fmi3Error (only get, FMU state, reset and free work there).
 
-use fmi2::state_machine::State;
+use fmi2::state_machine::{DONE as STEP, ERR, FAIL as DISC, INIT, INST, State, TERM};
 
-const INST: u8 = State::Instantiated as u8;
-const INIT: u8 = State::InitializationMode as u8;
-const STEP: u8 = State::StepComplete as u8;
-const DISC: u8 = State::StepFailed as u8;
-const TERM: u8 = State::Terminated as u8;
-const ERR: u8 = State::Error as u8;
 const ANY: u8 = INST | INIT | STEP | DISC | TERM | ERR;
 
 /// A function (or group of functions alike in their states) of the API.

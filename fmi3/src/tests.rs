@@ -94,21 +94,15 @@ fn make(fmu: &Fmu3, call: Call) -> fmi3Status {
     })
 }
 
-const STATES: [State; 6] = [
-    State::Instantiated,
-    State::InitializationMode,
-    State::StepComplete,
-    State::StepFailed,
-    State::Terminated,
-    State::Error,
-];
+/// The states of the table (Fatal is tested on its own).
+const STATES: &[State] = State::ALL.split_last().expect("states").1;
 
 /// Every (call, state) cell: a call the table forbids is refused as an
 /// illegal call sequence and changes nothing; an allowed one is not.
 #[test]
 fn every_cell_of_the_state_table() {
     for call in Call::ALL {
-        for state in STATES {
+        for &state in STATES {
             let fmu = in_state(state);
             let n = fmu.messages().len();
             let status = make(&fmu, call);
