@@ -21,38 +21,13 @@
 #include "CraneController.h"
 #include "CranePlant.h"
 #include "fmi2Functions.h"
+#include "closed_loop.h"
 #include "fmi2_test.h"
 
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
-
-/* Stores the function NAME of LIB in *SLOT (a function pointer); 0 if absent.
- * The pointer is copied bytewise: ISO C has no cast between object and
- * function pointers. */
-#ifdef _WIN32
-#include <windows.h>
-typedef HMODULE Library;
-#define OPEN_LIBRARY(path) LoadLibraryA(path)
-#define CLOSE_LIBRARY(lib) FreeLibrary(lib)
-static int symbol(Library lib, const char *name, void *slot) {
-    FARPROC f = GetProcAddress(lib, name);
-    memcpy(slot, &f, sizeof f);
-    return f != NULL;
-}
-#else
-#include <dlfcn.h>
-typedef void *Library;
-#define OPEN_LIBRARY(path) dlopen(path, RTLD_NOW | RTLD_LOCAL)
-#define CLOSE_LIBRARY(lib) dlclose(lib)
-static int symbol(Library lib, const char *name, void *slot) {
-    void *f = dlsym(lib, name);
-    memcpy(slot, &f, sizeof f);
-    return f != NULL;
-}
-#endif
 
 typedef struct {
 #define FIELD(name) name##TYPE *name;
@@ -99,7 +74,6 @@ static fmi2Component start(const Api *api, const char *name, const char *guid,
 
 /* The loop of both FMUs (Jacobi order: all outputs at t, then all inputs,
  * then both steps) for n steps of h from t0, the reference xr(t). */
-typedef double (*Reference)(double t);
 
 static void run_loop(const Api *pa, fmi2Component plant, const Api *ca, fmi2Component ctrl,
                      Reference xr, double h, int n, double *xp_max) {
@@ -128,23 +102,6 @@ static void run_loop(const Api *pa, fmi2Component plant, const Api *ca, fmi2Comp
 static void finish(const Api *api, fmi2Component c) {
     CHECK(api->fmi2Terminate(c) == fmi2OK);
     api->fmi2FreeInstance(c);
-}
-
-/* A figure for the cross-platform comparison: exact (hex float), readable,
- * and the scale of the variable, against which a difference is judged. */
-static void figure(const char *name, double v, double scale) {
-    printf("figure %s %a %.17g %g\n", name, v, v, scale);
-}
-
-static double constant_reference(double t) {
-    (void)t;
-    return 0.5;
-}
-
-/* The report's reference steps between 0.3 and 0.5 m, every 10 s from 0.4 m. */
-static double stepped_reference(double t) {
-    static const double level[] = {0.4, 0.5, 0.3, 0.5, 0.3, 0.5, 0.3};
-    return level[(int)(t / 10.0) % 7];
 }
 
 /* 1: P control of the linear plant. */

@@ -1,10 +1,10 @@
 /* Shared by the C tests: the 34 functions of FMI 2.0 as an X-macro list
  * (each X(name) can be used with the standard's name##TYPE function types)
- * and a CHECK macro that counts checks and failures. */
+ * and (check.h) a CHECK macro that counts checks and failures. */
 #ifndef CRANE_TEST_FMI2_H
 #define CRANE_TEST_FMI2_H
 
-#include <stdio.h>
+#include "check.h"
 
 #define FMI2_FUNCTIONS(X) \
     X(fmi2GetTypesPlatform) \
@@ -41,17 +41,5 @@
     X(fmi2GetIntegerStatus) \
     X(fmi2GetBooleanStatus) \
     X(fmi2GetStringStatus)
-
-static int failures = 0;
-static int checks = 0;
-
-#define CHECK(cond)                                                            \
-    do {                                                                       \
-        checks++;                                                              \
-        if (!(cond)) {                                                         \
-            failures++;                                                        \
-            fprintf(stderr, "FAILED %s:%d: %s\n", __FILE__, __LINE__, #cond); \
-        }                                                                      \
-    } while (0)
 
 #endif

@@ -1,0 +1,56 @@
+/* Shared by the closed-loop tests of both FMI versions (closed_loop_test.c,
+ * closed_loop_test3.c): loading a library as an importer does, the
+ * reference signals of the two experiments, and the figure lines that
+ * tests/c/run and compare_figures.py compare between runs. */
+#ifndef CRANE_TEST_CLOSED_LOOP_H
+#define CRANE_TEST_CLOSED_LOOP_H
+
+#include <stdio.h>
+#include <string.h>
+
+/* Stores the function NAME of LIB in *SLOT (a function pointer); 0 if absent.
+ * The pointer is copied bytewise: ISO C has no cast between object and
+ * function pointers. */
+#ifdef _WIN32
+#include <windows.h>
+typedef HMODULE Library;
+#define OPEN_LIBRARY(path) LoadLibraryA(path)
+#define CLOSE_LIBRARY(lib) FreeLibrary(lib)
+static int symbol(Library lib, const char *name, void *slot) {
+    FARPROC f = GetProcAddress(lib, name);
+    memcpy(slot, &f, sizeof f);
+    return f != NULL;
+}
+#else
+#include <dlfcn.h>
+typedef void *Library;
+#define OPEN_LIBRARY(path) dlopen(path, RTLD_NOW | RTLD_LOCAL)
+#define CLOSE_LIBRARY(lib) dlclose(lib)
+static int symbol(Library lib, const char *name, void *slot) {
+    void *f = dlsym(lib, name);
+    memcpy(slot, &f, sizeof f);
+    return f != NULL;
+}
+#endif
+
+/* A figure for the cross-platform comparison: exact (hex float), readable,
+ * and the scale of the variable, against which a difference is judged. */
+static void figure(const char *name, double v, double scale) {
+    printf("figure %s %a %.17g %g\n", name, v, v, scale);
+}
+
+/* A reference signal xr(t). */
+typedef double (*Reference)(double t);
+
+static double constant_reference(double t) {
+    (void)t;
+    return 0.5;
+}
+
+/* The report's reference steps between 0.3 and 0.5 m, every 10 s from 0.4 m. */
+static double stepped_reference(double t) {
+    static const double level[] = {0.4, 0.5, 0.3, 0.5, 0.3, 0.5, 0.3};
+    return level[(int)(t / 10.0) % 7];
+}
+
+#endif
