@@ -11,6 +11,10 @@ the plant's tunable M2) are set at the communication point where they fall.
 Start values and events take Enumeration values by name (`{"model":
 "nonlinear"}`, `{"mode": "lqg"}`) or by index.
 
+Both FMI versions: `closed_loop(..., fmi_version=3)` takes the FMI 3.0 FMUs
+of the same models (target/fmu/fmi3/, the same binaries), which run_fmpy
+drives through fmpy's FMU3Slave with the same calls in the same order.
+
 Results: a numpy structured array with `time` and one field per recorded
 signal, named "<fmu>.<variable>"; `write_csv` writes it with that header.
 By default the signals of the loop are recorded (the connections and the
@@ -28,7 +32,7 @@ from typing import Callable
 
 import numpy as np
 
-from crane.paths import CONTROLLER_FMU, PLANT_FMU
+from crane.paths import CONTROLLER_FMU, CONTROLLER_FMU3, PLANT_FMU, PLANT_FMU3
 
 # The closed loop of the report (Fig. 12): measurements to the controller,
 # the valve command back to the plant.
@@ -62,12 +66,15 @@ class System:
     record: list | str | None = None  # "fmu.var" names; None: the loop's signals; "all"
 
 
-def closed_loop(plant_start=None, controller_start=None, xr: Callable | None = None, events=(), record=None):
-    """The crane's closed loop: plant and controller with the given start values."""
+def closed_loop(plant_start=None, controller_start=None, xr: Callable | None = None, events=(), record=None,
+                fmi_version=2):
+    """The crane's closed loop: plant and controller with the given start
+    values, as FMI 2.0 or (fmi_version=3) FMI 3.0 FMUs."""
+    plant, controller = {2: (PLANT_FMU, CONTROLLER_FMU), 3: (PLANT_FMU3, CONTROLLER_FMU3)}[fmi_version]
     return System(
         fmus={
-            "plant": (PLANT_FMU, dict(plant_start or {})),
-            "controller": (CONTROLLER_FMU, dict(controller_start or {})),
+            "plant": (plant, dict(plant_start or {})),
+            "controller": (controller, dict(controller_start or {})),
         },
         inputs={"controller.xr": xr or reference_steps()},
         events=list(events),
@@ -106,7 +113,8 @@ def _record_list(system, variables):
     names = []
     for fmu, vs in variables.items():
         for v in vs.values():
-            if v.causality in ("output", "input") and v.type in ("Real", "Integer", "Boolean", "Enumeration"):
+            if v.causality in ("output", "input") and v.type in (
+                    "Real", "Integer", "Boolean", "Enumeration", "Float64", "Int32"):
                 names.append(f"{fmu}.{v.name}")
     return names
 
@@ -125,83 +133,139 @@ def write_csv(result: np.ndarray, path: Path):
 
 
 class _Fmpy:
-    """One FMU through fmpy's FMU2Slave, with batched get/set by type."""
+    """One FMU through fmpy (FMU2Slave, or FMU3Slave for an FMI 3.0 FMU),
+    with batched get/set by type."""
 
     def __init__(self, name, path, start, t0, stop, workdir):
         from fmpy import extract
-        from fmpy.fmi2 import FMU2Slave
 
         self.md, self.vars = _variables(path)
+        self.v3 = self.md.fmiVersion.startswith("3")
         unzip = extract(str(path), unzipdir=str(Path(workdir) / name))
-        self.fmu = FMU2Slave(
-            guid=self.md.guid,
+        if self.v3:
+            from fmpy.fmi3 import FMU3Slave as Slave
+        else:
+            from fmpy.fmi2 import FMU2Slave as Slave
+        self.fmu = Slave(
+            guid=self.md.instantiationToken if self.v3 else self.md.guid,
             unzipDirectory=unzip,
             modelIdentifier=self.md.coSimulation.modelIdentifier,
             instanceName=name,
         )
         self.fmu.instantiate()
-        self.fmu.setupExperiment(startTime=t0)
-        self.fmu.enterInitializationMode()
+        if self.v3:
+            self.fmu.enterInitializationMode(startTime=t0)
+        else:
+            self.fmu.setupExperiment(startTime=t0)
+            self.fmu.enterInitializationMode()
+        self.functions = self._functions()
         for k, v in start.items():
             self.set(k, v)
         self.fmu.exitInitializationMode()
+        self.step = self._stepper()
+
+    def _functions(self):
+        """Per type of the get/set functions: (value type, conversion, get, set)."""
+        f = self.fmu
+        if self.v3:
+            from fmpy.fmi3 import fmi3Boolean, fmi3Float64, fmi3Int32, fmi3Int64
+
+            return {
+                "Float64": (fmi3Float64, float, f.fmi3GetFloat64, f.fmi3SetFloat64),
+                "Int32": (fmi3Int32, int, f.fmi3GetInt32, f.fmi3SetInt32),
+                "Int64": (fmi3Int64, int, f.fmi3GetInt64, f.fmi3SetInt64),
+                "Boolean": (fmi3Boolean, bool, f.fmi3GetBoolean, f.fmi3SetBoolean),
+            }
+        from fmpy.fmi2 import fmi2Boolean, fmi2Integer, fmi2Real
+
+        return {
+            "Real": (fmi2Real, float, f.fmi2GetReal, f.fmi2SetReal),
+            "Integer": (fmi2Integer, int, f.fmi2GetInteger, f.fmi2SetInteger),
+            "Boolean": (fmi2Boolean, bool, f.fmi2GetBoolean, f.fmi2SetBoolean),
+        }
 
     def kind(self, var):
+        """The type of the functions that get and set `var`: an Enumeration
+        goes through Integer (FMI 2.0) or Int64 (FMI 3.0)."""
         t = self.vars[var].type
-        return "Integer" if t == "Enumeration" else t
+        return ("Int64" if self.v3 else "Integer") if t == "Enumeration" else t
+
+    def _call(self, fn, vr, buf, n):
+        """fn(instance, vr, n, buf) (FMI 3.0: and nValues = n, every variable a scalar)."""
+        return fn(self.fmu.component, vr, n, buf, n) if self.v3 else fn(self.fmu.component, vr, n, buf)
+
+    def _vrs(self, names):
+        from fmpy.fmi2 import fmi2ValueReference  # unsigned int, as fmi3ValueReference
+
+        return (fmi2ValueReference * len(names))(*[self.vars[n].valueReference for n in names])
 
     def set(self, var, value):
         v = self.vars[var]
-        kind = self.kind(var)
         if v.type == "Enumeration":
             value = enumeration_index(v, value)
-        if kind == "Real":
-            self.fmu.setReal([v.valueReference], [float(value)])
-        elif kind == "Integer":
-            self.fmu.setInteger([v.valueReference], [int(value)])
-        else:
-            self.fmu.setBoolean([v.valueReference], [bool(value)])
+        ctype, convert, _, setter = self.functions[self.kind(var)]
+        self._call(setter, self._vrs([var]), (ctype * 1)(convert(value)), 1)
 
     def reader(self, names):
         """A function returning the values of `names` (batched per type)."""
-        from fmpy.fmi2 import fmi2Boolean, fmi2Integer, fmi2Real, fmi2ValueReference
-
         groups = {}
         for i, n in enumerate(names):
-            groups.setdefault(self.kind(n), []).append((i, self.vars[n].valueReference))
+            groups.setdefault(self.kind(n), []).append((i, n))
         calls = []
-        ctype = {"Real": fmi2Real, "Integer": fmi2Integer, "Boolean": fmi2Boolean}
-        fn = {"Real": self.fmu.fmi2GetReal, "Integer": self.fmu.fmi2GetInteger, "Boolean": self.fmu.fmi2GetBoolean}
         for kind, items in groups.items():
             idx = np.array([i for i, _ in items])
-            vr = (fmi2ValueReference * len(items))(*[r for _, r in items])
-            buf = (ctype[kind] * len(items))()
-            calls.append((fn[kind], idx, vr, buf, len(items)))
+            ctype, _, getter, _ = self.functions[kind]
+            calls.append((getter, idx, self._vrs([n for _, n in items]), (ctype * len(items))(), len(items)))
         out = np.empty(len(names))
-        comp = self.fmu.component
+        call = self._call
 
         def read():
             for f, idx, vr, buf, n in calls:
-                f(comp, vr, n, buf)
+                call(f, vr, buf, n)
                 out[idx] = buf[:]
             return out
 
         return read
 
     def writer(self, names):
-        """A function setting the Real inputs `names` from a sequence."""
-        from fmpy.fmi2 import fmi2Real, fmi2ValueReference
-
-        assert all(self.kind(n) == "Real" for n in names), names
-        vr = (fmi2ValueReference * len(names))(*[self.vars[n].valueReference for n in names])
-        buf = (fmi2Real * len(names))()
-        comp, f, n = self.fmu.component, self.fmu.fmi2SetReal, len(names)
+        """A function setting the Real (Float64) inputs `names` from a sequence."""
+        real = "Float64" if self.v3 else "Real"
+        assert all(self.kind(n) == real for n in names), names
+        ctype, _, _, setter = self.functions[real]
+        vr, buf, n, call = self._vrs(names), (ctype * len(names))(), len(names), self._call
 
         def write(values):
             buf[:] = list(values)
-            f(comp, vr, n, buf)
+            call(setter, vr, buf, n)
 
         return write
+
+    def _stepper(self):
+        """A function doing one step from t by h (an error status raises)."""
+        comp, name = self.fmu.component, self.fmu.instanceName
+        if self.v3:
+            from ctypes import byref
+
+            from fmpy.fmi3 import fmi3Boolean, fmi3Float64
+
+            flags = [fmi3Boolean() for _ in range(3)]
+            last = fmi3Float64()
+            refs = [byref(b) for b in flags] + [byref(last)]
+            do_step = self.fmu.fmi3DoStep
+
+            def step(t, h):
+                status = do_step(comp, t, h, fmi3Boolean(True), *refs)
+                if status > 1 or any(b.value for b in flags):
+                    raise RuntimeError(f"{name}: fmi3DoStep at t = {t} returned {status}, flags {flags}")
+        else:
+            do_step = self.fmu.fmi2DoStep
+
+            def step(t, h):
+                status = do_step(comp, t, h, 1)
+                if status > 1:
+                    raise RuntimeError(f"{name}: fmi2DoStep at t = {t} returned {status}")
+
+        return step
 
     def close(self):
         self.fmu.terminate()
@@ -264,9 +328,7 @@ def run_fmpy(system: System, stop_time: float, step: float = 1e-3, start_time: f
             if k == n_steps:
                 break
             for n in order:
-                status = fmus[n].fmu.fmi2DoStep(fmus[n].fmu.component, t, step, 1)
-                if status > 1:
-                    raise RuntimeError(f"{n}: fmi2DoStep at t = {t} returned {status}")
+                fmus[n].step(t, step)
         return out
     finally:
         for f in fmus.values():
