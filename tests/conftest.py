@@ -5,7 +5,7 @@ Run from the repository root:  .venv/bin/python -m pytest tests
 """
 import sys
 from ctypes import byref, c_void_p
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +14,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
-from crane.paths import CONTROLLER_FMU, PLANT_FMU  # noqa: E402
+from crane.paths import CONTROLLER_FMU, CONTROLLER_FMU3, PLANT_FMU, PLANT_FMU3  # noqa: E402
 
 from fmpy import extract, read_model_description  # noqa: E402
 from fmpy.fmi1 import FMICallException  # noqa: E402
@@ -24,6 +24,7 @@ from fmpy.fmi2 import (  # noqa: E402
     fmi2CallbackFunctions,
     fmi2CallbackLoggerTYPE,
 )
+from fmpy.fmi3 import FMU3Slave  # noqa: E402
 from fmpy.logging import addLoggerProxy  # noqa: E402
 
 FMI2_ERROR = 3
@@ -47,6 +48,13 @@ class FmuCase:
     # A parameter value refused at fmi2SetReal: (name, value).
     bad_parameter: tuple
     extra: dict = field(default_factory=dict)
+    # The FMI version of the FMU at `path` (2, or 3 for target/fmu/fmi3/).
+    version: int = 2
+
+    @property
+    def label(self):
+        """The test id: the model, and the FMI version for FMI 3.0."""
+        return self.id if self.version == 2 else f"{self.id}-fmi3"
 
 
 # The FMUs every FMI-generic test runs on. The controller FMU is appended
@@ -72,7 +80,15 @@ FMI_FMUS = [
     ),
 ]
 
-for _case in FMI_FMUS:
+# The same models as FMI 3.0 FMUs (the same binaries inside): the tests that
+# are version-independent run on FMI_FMUS + FMI3_FMUS, through `Fmi3Slave`.
+FMI3_FMUS = [
+    replace(c, path={PLANT_FMU: PLANT_FMU3, CONTROLLER_FMU: CONTROLLER_FMU3}[c.path], version=3)
+    for c in FMI_FMUS
+]
+BOTH_VERSIONS = FMI_FMUS + FMI3_FMUS
+
+for _case in BOTH_VERSIONS:
     if not _case.path.is_file():
         pytest.exit(
             f"{_case.path} is missing: run scripts/build-fmus first "
@@ -132,7 +148,65 @@ def callbacks_for(log: Log):
     return cb
 
 
+def log_message_for(log: Log):
+    """An fmi3LogMessageCallback (a Python function for fmpy) appending to
+    `log`; each instance has its own, as fmpy passes no instance environment."""
+
+    def log_message(env, status, category, message):
+        text = message.decode("utf-8", "replace") if message else ""
+        log.messages.append((status, (category or b"").decode(), text))
+
+    return log_message
+
+
 # ----- FMUs and instances ----------------------------------------------------
+
+
+class Fmi3Slave(FMU3Slave):
+    """fmpy's FMU3Slave answering to the FMI 2.0 names that the
+    version-independent tests call, each one the FMI 3.0 function that does
+    the same: setupExperiment's arguments go to fmi3EnterInitializationMode,
+    getReal/setReal are fmi3Get/SetFloat64, doStep checks that the FMU asks
+    for no event, termination or early return."""
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self._experiment = {}
+
+    def instantiate(self, callbacks=None, **kwargs):
+        super().instantiate(logMessage=callbacks, **kwargs)
+
+    def setupExperiment(self, tolerance=None, startTime=0.0, stopTime=None):
+        self._experiment = dict(tolerance=tolerance, startTime=startTime, stopTime=stopTime)
+
+    def enterInitializationMode(self):
+        super().enterInitializationMode(**self._experiment)
+
+    def getReal(self, vr):
+        return self.getFloat64(vr)
+
+    def setReal(self, vr, values):
+        return self.setFloat64(vr, values)
+
+    def doStep(self, currentCommunicationPoint, communicationStepSize, noSetFMUStatePriorToCurrentPoint=True):
+        event, terminate, early, _ = super().doStep(
+            currentCommunicationPoint, communicationStepSize, noSetFMUStatePriorToCurrentPoint)
+        assert not (event or terminate or early)
+
+    def getFMUstate(self):
+        return self.getFMUState()
+
+    def setFMUstate(self, state):
+        return self.setFMUState(state)
+
+    def freeFMUstate(self, state):
+        return self.freeFMUState(state)
+
+    def serializeFMUstate(self, state):
+        return self.serializeFMUState(state)
+
+    def deSerializeFMUstate(self, data):
+        return self.deserializeFMUState(data)
 
 
 class Unpacked:
@@ -146,15 +220,17 @@ class Unpacked:
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
 
     def slave(self, name="instance", guid=None, log=None, instantiate=True):
-        """An FMU2Slave (instantiated unless told otherwise) logging into `log`."""
-        fmu = FMU2Slave(
-            guid=self.md.guid if guid is None else guid,
+        """An FMU2Slave, or an Fmi3Slave for an FMI 3.0 FMU (instantiated
+        unless told otherwise) logging into `log`."""
+        v3 = self.case.version == 3
+        fmu = (Fmi3Slave if v3 else FMU2Slave)(
+            guid=(self.md.instantiationToken if v3 else self.md.guid) if guid is None else guid,
             unzipDirectory=self.dir,
             modelIdentifier=self.md.coSimulation.modelIdentifier,
             instanceName=name,
         )
         fmu.log = Log() if log is None else log
-        fmu.cb = callbacks_for(fmu.log)
+        fmu.cb = (log_message_for if v3 else callbacks_for)(fmu.log)
         if instantiate:
             fmu.instantiate(callbacks=fmu.cb)
         return fmu
@@ -181,10 +257,10 @@ def unpacked(tmp_path_factory):
     """unpacked(case) -> Unpacked, extracting each FMU once per session."""
 
     def get(case: FmuCase) -> Unpacked:
-        if case.id not in _UNPACKED:
-            d = tmp_path_factory.mktemp(case.id)
-            _UNPACKED[case.id] = Unpacked(case, extract(str(case.path), unzipdir=str(d)))
-        return _UNPACKED[case.id]
+        if case.label not in _UNPACKED:
+            d = tmp_path_factory.mktemp(case.label)
+            _UNPACKED[case.label] = Unpacked(case, extract(str(case.path), unzipdir=str(d)))
+        return _UNPACKED[case.label]
 
     return get
 

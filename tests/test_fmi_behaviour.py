@@ -1,7 +1,9 @@
-"""FMI 2.0 behaviour through fmpy: reset loops, FMU state, threads, and bad
+"""FMI behaviour through fmpy: reset loops, FMU state, threads, and bad
 input (error status, a log message naming the problem, the process
 survives, the instance stays usable or at least freeable). The generic tests
-run on every FMU in conftest.FMI_FMUS; the plant-specific ones follow."""
+run on every FMU in conftest.FMI_FMUS, those that mean the same in FMI 3.0
+(`both`) also on conftest.FMI3_FMUS; the plant-specific ones follow.
+tests/test_fmi3_behaviour.py has the FMI 3.0 probes of the rest."""
 import random
 import re
 import struct
@@ -12,11 +14,12 @@ import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2FMUstate
 
-from conftest import FMI_FMUS, expect_error, generic_run, initialize
+from conftest import BOTH_VERSIONS, FMI_FMUS, expect_error, generic_run, initialize
 
 H = 1e-3
 N = 300
 cases = pytest.mark.parametrize("case", FMI_FMUS, ids=lambda c: c.id)
+both = pytest.mark.parametrize("case", BOTH_VERSIONS, ids=lambda c: c.label)
 
 
 def fresh_run(u, n=N, name="run"):
@@ -31,7 +34,7 @@ def fresh_run(u, n=N, name="run"):
 # ----- reset -----------------------------------------------------------------
 
 
-@cases
+@both
 def test_reset_loop_is_bit_identical(case, unpacked):
     u = unpacked(case)
     tunable, value = case.tunable
@@ -57,7 +60,7 @@ def test_reset_loop_is_bit_identical(case, unpacked):
 # ----- FMU state -------------------------------------------------------------
 
 
-@cases
+@both
 def test_fmu_state_restore_is_bit_identical(case, unpacked):
     u = unpacked(case)
     fmu = u.slave()
@@ -78,7 +81,7 @@ def test_fmu_state_restore_is_bit_identical(case, unpacked):
     assert np.array_equal(first, fresh_run(u, 2 * N)[N:])
 
 
-@cases
+@both
 def test_serialized_state_continues_bit_identically_in_a_fresh_instance(case, unpacked):
     u = unpacked(case)
     fmu = u.slave(name="original")
@@ -124,7 +127,7 @@ def reseal_with_guid(data, guid):
     return body + h.to_bytes(16, "little")
 
 
-@cases
+@both
 def test_corrupted_serialized_state_is_refused(case, unpacked):
     u = unpacked(case)
     fmu = u.slave()
@@ -147,7 +150,8 @@ def test_corrupted_serialized_state_is_refused(case, unpacked):
         **{f"flipped {i}": bytes(b) for i, b in enumerate(flipped)},
     }
     for label, blob in bad.items():
-        text = expect_error(fmu, lambda: fmu.deSerializeFMUstate(blob), "fmi2DeSerializeFMUstate")
+        # (fmi2DeSerializeFMUstate or fmi3DeserializeFMUState: the match ignores case)
+        text = expect_error(fmu, lambda: fmu.deSerializeFMUstate(blob), "DeserializeFMUState")
         assert "state" in text.lower(), (label, text)
     # the resealed one really is well-formed: refused for the GUID, not the checksum
     n = len(fmu.log.messages)
@@ -166,7 +170,7 @@ def test_corrupted_serialized_state_is_refused(case, unpacked):
 # ----- threads -----------------------------------------------------------------
 
 
-@cases
+@both
 def test_two_instances_on_two_threads_match_sequential_runs(case, unpacked):
     u = unpacked(case)
     n = 5000
@@ -289,7 +293,7 @@ def test_bad_values_and_steps_are_refused(case, unpacked):
     fmu.freeInstance()
 
 
-@cases
+@both
 def test_bad_parameter_is_refused_naming_it(case, unpacked):
     u = unpacked(case)
     fmu = u.slave()
@@ -308,7 +312,14 @@ def test_bad_parameter_is_refused_naming_it(case, unpacked):
 # ----- bad input, plant-specific ---------------------------------------------------
 
 
-def test_plant_xp0_beyond_stroke_refused_at_exit_initialization(plant):
+@pytest.fixture(params=[c for c in BOTH_VERSIONS if c.id == "CranePlant"], ids=lambda c: c.label)
+def plant_both(request, unpacked):
+    """The plant as FMI 2.0 and as FMI 3.0 FMU."""
+    return unpacked(request.param)
+
+
+def test_plant_xp0_beyond_stroke_refused_at_exit_initialization(plant_both):
+    plant = plant_both
     fmu = plant.slave()
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
@@ -323,7 +334,8 @@ def test_plant_xp0_beyond_stroke_refused_at_exit_initialization(plant):
     fmu.freeInstance()
 
 
-def test_plant_tunable_m2_refused_out_of_range_keeps_old_value(plant):
+def test_plant_tunable_m2_refused_out_of_range_keeps_old_value(plant_both):
+    plant = plant_both
     fmu = plant.slave()
     initialize(fmu)
     for bad in (0.0, -6e4, float("nan")):
@@ -364,8 +376,9 @@ def no_long_numbers(text):
     ("CraneController", "wa", 1e308, "1e308"),
     ("CraneController", "Kx", 5e-324, "5e-324"),
 ])
-def test_physically_impossible_values_are_refused_naming_the_range(unpacked, fmu_id, name, value, shown):
-    u = unpacked(next(c for c in FMI_FMUS if c.id == fmu_id))
+@pytest.mark.parametrize("version", [2, 3], ids=["fmi2", "fmi3"])
+def test_physically_impossible_values_are_refused_naming_the_range(unpacked, fmu_id, name, value, shown, version):
+    u = unpacked(next(c for c in BOTH_VERSIONS if c.id == fmu_id and c.version == version))
     fmu = u.slave()
     text = expect_error(fmu, lambda: fmu.setReal([u.vr[name]], [value]), f"{name} = {shown}", "out of range", "must be in [")
     no_long_numbers(text)
@@ -375,7 +388,8 @@ def test_physically_impossible_values_are_refused_naming_the_range(unpacked, fmu
     fmu.freeInstance()
 
 
-def test_plant_retune_to_a_denormal_mass_is_refused(plant):
+def test_plant_retune_to_a_denormal_mass_is_refused(plant_both):
+    plant = plant_both
     fmu = plant.slave()
     initialize(fmu)
     text = expect_error(fmu, lambda: fmu.setReal([plant.vr["M2"]], [5e-324]), "M2 = 5e-324", "out of range")
@@ -385,7 +399,8 @@ def test_plant_retune_to_a_denormal_mass_is_refused(plant):
     fmu.freeInstance()
 
 
-def test_plant_annulus_larger_than_the_piston_is_refused_at_exit(plant):
+def test_plant_annulus_larger_than_the_piston_is_refused_at_exit(plant_both):
+    plant = plant_both
     fmu = plant.slave()
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
