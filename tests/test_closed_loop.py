@@ -1,6 +1,6 @@
 """The closed loop CranePlant + CraneController through the one master
 (python/crane/master.py): settling, overshoot, resonance damping, load
-change, saturation, and fmpy vs libcosimpy. Runs on the linear plant and,
+change, saturation, fmpy vs libcosimpy, and FMI 3.0 vs FMI 2.0. Runs on the linear plant and,
 when the plant has the `model` parameter, on the nonlinear one."""
 import control
 import numpy as np
@@ -342,6 +342,35 @@ def test_fmpy_and_libcosim_agree(plant_start, controller_start, active):
         scale = max(1.0, np.abs(a[n]).max())
         d = np.abs(a[n][1:] - b[n][1:]).max()
         assert d <= 1e-9 * scale, (n, d, scale)
+
+
+@pytest.mark.parametrize(
+    "plant_start, controller_start",
+    [
+        ({"model": "nonlinear"}, {"u_db": 0.05}),  # sensor noise (default), adaptive control
+        ({}, {"mode": "lqg"}),
+    ],
+    ids=["nonlinear-adaptive", "linear-lqg"],
+)
+def test_fmi3_closed_loop_equals_fmi2_bit_for_bit(plant_start, controller_start):
+    """The same models through FMI 3.0 (target/fmu/fmi3, the same binaries)
+    and FMI 2.0, driven by the same master with the same steps, reference
+    steps and a parameter event: every recorded signal is equal to the last
+    bit. The oracle is the FMI 2.0 run; a difference would be a boundary
+    that changes a value or the order of calls (there is no tolerance: the
+    same code on the same inputs rounds the same)."""
+    runs = [
+        master.run_fmpy(
+            master.closed_loop(plant_start, controller_start, xr=master.reference_steps((0.5, 0.3, 0.45), period=4.0),
+                               events=[(6.0, "plant.M2", 1.2e5)], record="all", fmi_version=version),
+            12.0, H)
+        for version in (2, 3)
+    ]
+    a, b = runs
+    assert a.dtype.names == b.dtype.names and len(a.dtype.names) > 50
+    for n in a.dtype.names:
+        assert np.array_equal(a[n], b[n], equal_nan=True), n
+    assert np.ptp(a["plant.xp"]) > 0.1  # the loop followed the steps
 
 
 def test_csv_writer(tmp_path):

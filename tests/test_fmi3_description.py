@@ -1,14 +1,14 @@
 """The FMI 3.0 model description generated from the same variable tables as
 the FMI 2.0 one (`package-crane-* --print-fmi3-description`): valid against
 the FMI 3.0 schema (the XSD fmpy ships, and fmpy's own checks), and saying
-the same as the shipped FMI 2.0 description about every variable. It is not
-yet packaged in an FMU: the FMI 3.0 C API is still to come."""
+the same as the shipped FMI 2.0 description about every variable, and it is
+the description inside the FMI 3.0 FMU (target/fmu/fmi3/)."""
 import subprocess
 
 import pytest
 from fmpy import read_model_description
 
-from conftest import FMI_FMUS
+from conftest import FMI3_FMUS, FMI_FMUS
 from crane.paths import ROOT
 
 PACKAGER = {"CranePlant": "package-crane-plant", "CraneController": "package-crane-controller"}
@@ -51,3 +51,16 @@ def test_fmi3_model_structure_names_the_same_dependencies(descriptions):
     deps3 = {u.variable.name: sorted(d.name for d in (u.dependencies or [])) for u in md3.outputs}
     assert deps3 == deps2
     assert {u.variable.name for u in md3.initialUnknowns} == {u.variable.name for u in md2.initialUnknowns}
+
+
+@pytest.mark.parametrize("case", FMI3_FMUS, ids=lambda c: c.label)
+def test_the_fmi3_fmu_holds_this_description_and_the_fmi2_binary(case, unpacked):
+    u = unpacked(case)
+    xml = subprocess.run([str(ROOT / "target" / "release" / PACKAGER[case.id]), "--print-fmi3-description"],
+                         check=True, capture_output=True, text=True).stdout
+    with open(f"{u.dir}/modelDescription.xml") as f:
+        assert f.read() == xml
+    fmi2 = unpacked(next(c for c in FMI_FMUS if c.id == case.id))
+    name = case.id + ".so"
+    with open(f"{u.dir}/binaries/x86_64-linux/{name}", "rb") as a, open(f"{fmi2.dir}/binaries/linux64/{name}", "rb") as b:
+        assert a.read() == b.read()
