@@ -1,6 +1,8 @@
 """The binaries inside each .fmu: one for linux64 that loads on glibc 2.17
 and later, one for win64 that needs nothing but Windows' own DLLs, and an
-fmpy that sees both platforms. (That each binary runs is tested by
+fmpy that sees both platforms. Each library exports the FMI 2.0 and the FMI
+3.0 functions, and the FMI 3.0 FMU carries the same two files under the
+platform tuples x86_64-linux and x86_64-windows. (That each binary runs is tested by
 tests/c/run: the .so under valgrind, the .dll under Wine.)"""
 import re
 import subprocess
@@ -9,7 +11,7 @@ import zipfile
 import pytest
 from fmpy import supported_platforms
 
-from conftest import FMI_FMUS
+from conftest import FMI3_FMUS, FMI_FMUS
 
 OLDEST_GLIBC = (2, 17)
 
@@ -69,3 +71,15 @@ def test_win64_needs_only_windows_system_dlls(case, tmp_path):
     assert imports <= WINDOWS_SYSTEM_DLLS, f"not part of Windows: {imports - WINDOWS_SYSTEM_DLLS}"
     exported = set(re.findall(r"\]\s+(fmi2\w+)", dump))
     assert len(exported) == 34, sorted(exported)
+    exported3 = set(re.findall(r"\]\s+(fmi3\w+)", dump))
+    assert len(exported3) == 75, sorted(exported3)  # every function of fmi3FunctionTypes.h
+
+
+@pytest.mark.parametrize("fmu2, fmu3", list(zip(FMI_FMUS, FMI3_FMUS)), ids=[c.id for c in FMI_FMUS])
+def test_the_fmi3_fmu_carries_the_same_binaries_under_platform_tuples(fmu2, fmu3):
+    assert set(supported_platforms(str(fmu3.path))) >= {"x86_64-linux", "x86_64-windows"}
+    with zipfile.ZipFile(fmu2.path) as a, zipfile.ZipFile(fmu3.path) as b:
+        for old, new, ext in (("linux64", "x86_64-linux", "so"), ("win64", "x86_64-windows", "dll")):
+            name = f"{fmu2.id}.{ext}"
+            assert b.read(f"binaries/{new}/{name}") == a.read(f"binaries/{old}/{name}"), name
+        assert not any(n.startswith(("binaries/linux64", "binaries/win64")) for n in b.namelist())
