@@ -6,6 +6,7 @@
 #define CRANE_TEST_CLOSED_LOOP_H
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* Stores the function NAME of LIB in *SLOT (a function pointer); 0 if absent.
@@ -32,6 +33,25 @@ static int symbol(Library lib, const char *name, void *slot) {
     return f != NULL;
 }
 #endif
+
+/* The library at `path`, opened as an importer opens it; exits on failure. */
+static Library open_library(const char *path) {
+    Library lib = OPEN_LIBRARY(path);
+    if (!lib) {
+        fprintf(stderr, "cannot load %s\n", path);
+        exit(1);
+    }
+    return lib;
+}
+
+/* For an X-macro list of functions inside a loader with the variables
+ * `api` (a struct with one field per function) and `path`: resolves NAME
+ * into api.NAME, or exits naming the missing function. */
+#define RESOLVE(name)                                                   \
+    if (!symbol(api.library, #name, &api.name)) {                       \
+        fprintf(stderr, "%s has no %s\n", path, #name);                \
+        exit(1);                                                        \
+    }
 
 /* A figure for the cross-platform comparison: exact (hex float), readable,
  * and the scale of the variable, against which a difference is judged. */

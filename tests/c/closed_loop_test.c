@@ -49,16 +49,7 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
 /* Open one FMU library and resolve every function; exits on failure. */
 static Api load(const char *path) {
     Api api;
-    api.library = OPEN_LIBRARY(path);
-    if (!api.library) {
-        fprintf(stderr, "cannot load %s\n", path);
-        exit(1);
-    }
-#define RESOLVE(name)                                                   \
-    if (!symbol(api.library, #name, &api.name)) {                       \
-        fprintf(stderr, "%s has no %s\n", path, #name);                \
-        exit(1);                                                        \
-    }
+    api.library = open_library(path);
     FMI2_FUNCTIONS(RESOLVE)
     return api;
 }

@@ -39,16 +39,7 @@ static void log_message(fmi3InstanceEnvironment env, fmi3Status status, fmi3Stri
 /* Open one FMU library and resolve every function; exits on failure. */
 static Api load(const char *path) {
     Api api;
-    api.library = OPEN_LIBRARY(path);
-    if (!api.library) {
-        fprintf(stderr, "cannot load %s\n", path);
-        exit(1);
-    }
-#define RESOLVE(name)                                                   \
-    if (!symbol(api.library, #name, &api.name)) {                       \
-        fprintf(stderr, "%s has no %s\n", path, #name);                \
-        exit(1);                                                        \
-    }
+    api.library = open_library(path);
     FMI3_FUNCTIONS(RESOLVE)
     return api;
 }
