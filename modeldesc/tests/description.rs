@@ -1,7 +1,7 @@
 //! The model description's XML, structure, GUID and package, on a small
 //! description with every kind of variable.
 
-use modeldesc::package::{Platform, fmu_bytes};
+use modeldesc::package::{FmiVersion, Platform, fmu_bytes, fmu_bytes_of};
 use modeldesc::{Causality, DefaultExperiment, ModelDescription, Variable as V};
 
 const MODES: &[(&str, &str)] = &[("slow", "the slow one"), ("fast", "the fast one")];
@@ -138,6 +138,40 @@ fn the_package_is_reproducible_and_complete() {
     assert_ne!(a, fmu_bytes(&md, &other).unwrap());
     let page = modeldesc::html::documentation(&md, &[Platform::Linux64, Platform::Win64]);
     assert!(page.contains("binaries for linux64, win64"), "{page}");
+}
+
+#[test]
+fn the_fmi3_package_has_the_fmi3_description_and_platform_tuples() {
+    let md = description();
+    let binaries: [(Platform, &[u8]); 2] = [
+        (Platform::Linux64, b"\x7fELF binary"),
+        (Platform::Win64, b"MZ binary"),
+    ];
+    let fmu = fmu_bytes_of(FmiVersion::Fmi3, &md, &binaries).unwrap();
+    assert_eq!(fmu, fmu_bytes_of(FmiVersion::Fmi3, &md, &binaries).unwrap());
+    let text = String::from_utf8_lossy(&fmu);
+    for name in [
+        "binaries/x86_64-linux/Probe.so",
+        "binaries/x86_64-windows/Probe.dll",
+    ] {
+        assert!(text.contains(name), "{name} missing");
+    }
+    assert!(!text.contains("binaries/linux64") && !text.contains("binaries/win64"));
+    let mut zip = zip::ZipArchive::new(std::io::Cursor::new(fmu)).unwrap();
+    let mut xml = String::new();
+    std::io::Read::read_to_string(&mut zip.by_name("modelDescription.xml").unwrap(), &mut xml)
+        .unwrap();
+    assert_eq!(xml, md.to_xml3());
+    let mut page = String::new();
+    std::io::Read::read_to_string(
+        &mut zip.by_name("documentation/index.html").unwrap(),
+        &mut page,
+    )
+    .unwrap();
+    assert!(
+        page.contains("FMI 3.0 co-simulation, binaries for x86_64-linux, x86_64-windows"),
+        "{page}"
+    );
 }
 
 #[test]
