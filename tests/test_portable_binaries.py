@@ -77,7 +77,8 @@ def test_win64_needs_only_windows_system_dlls(case, tmp_path):
 
 @pytest.mark.parametrize("fmu2, fmu3", list(zip(FMI_FMUS, FMI3_FMUS)), ids=[c.id for c in FMI_FMUS])
 def test_the_fmi3_fmu_carries_the_same_binaries_under_platform_tuples(fmu2, fmu3):
-    assert set(supported_platforms(str(fmu3.path))) >= {"x86_64-linux", "x86_64-windows"}
+    # fmpy names the FMI 3.0 platform tuples by its FMI 2.0 names
+    assert set(supported_platforms(str(fmu3.path))) >= {"linux64", "win64"}
     with zipfile.ZipFile(fmu2.path) as a, zipfile.ZipFile(fmu3.path) as b:
         for old, new, ext in (("linux64", "x86_64-linux", "so"), ("win64", "x86_64-windows", "dll")):
             name = f"{fmu2.id}.{ext}"

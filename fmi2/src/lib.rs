@@ -1,8 +1,12 @@
 //! The FMI 2.0 co-simulation C ABI, written once for every model of the
-//! project. A model crate implements [`Model`] and names itself with
-//! [`export_model!`]; this crate supplies the 34 `fmi2*` functions, the
-//! state machine, logging, the NULL/panic boundary and the FMU state.
-//! It never knows what a crane is.
+//! project, and the version-independent instance core that the FMI 3.0
+//! functions of the `fmi3` crate use too. A model crate implements
+//! [`Model`] and names itself with [`export_model!`]; this crate supplies
+//! the 34 `fmi2*` functions and their state machine (`ffi`,
+//! `state_machine`) over the shared core: values and range checks
+//! (`values`), stepping rules and FMU state (`instance`, `snapshot`),
+//! logging (`logger`), the live-handle registry and the NULL/panic boundary
+//! (`boundary`). It never knows what a crane is.
 
 pub mod boundary;
 pub mod ffi;
