@@ -5,6 +5,9 @@
 #ifndef CRANE_TEST_CLOSED_LOOP_H
 #define CRANE_TEST_CLOSED_LOOP_H
 
+#include "check.h"
+
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -71,6 +74,22 @@ static double constant_reference(double t) {
 static double stepped_reference(double t) {
     static const double level[] = {0.4, 0.5, 0.3, 0.5, 0.3, 0.5, 0.3};
     return level[(int)(t / 10.0) % 7];
+}
+
+/* The checks and figures of the adaptive experiment at 30 s: the plant's
+ * xp, pLe, aL in `y`, the controller's u, Kx_hat, w0_hat, Kp1_hat in `c`. */
+static void adaptive_result(const double y[3], const double c[4]) {
+    CHECK(fabs(y[0] - stepped_reference(29.0)) < 2e-3); /* settled on the last step (at 20 s) */
+    CHECK(c[2] > 15.0 && c[2] < 25.0);
+    /* Scales: the stroke, the supply pressure, 1 m/s², the valve's range,
+     * and the identified parameters' true values (Kx, w0, Kp1). */
+    figure("adaptive.xp", y[0], 1.0);
+    figure("adaptive.pLe", y[1], 25e6);
+    figure("adaptive.aL", y[2], 1.0);
+    figure("adaptive.u", c[0], 1.0);
+    figure("adaptive.Kx_hat", c[1], 0.16);
+    figure("adaptive.w0_hat", c[2], 20.0);
+    figure("adaptive.Kp1_hat", c[3], 7e5);
 }
 
 #endif

@@ -145,17 +145,7 @@ static void adaptive(const Api *pa, const char *plant_guid, const Api *ca, const
     CHECK(ca->fmi2GetReal(ctrl, ctrl_out, 4, c) == fmi2OK);
     printf("  adaptive, nonlinear plant with noise, 30 s: xp = %.6f m (xr = %.1f m), w0_hat = %.3f rad/s\n",
            y[0], stepped_reference(29.0), c[2]);
-    CHECK(fabs(y[0] - stepped_reference(29.0)) < 2e-3); /* settled on the last step (at 20 s) */
-    CHECK(c[2] > 15.0 && c[2] < 25.0);
-    /* Scales: the stroke, the supply pressure, 1 m/s², the valve's range,
-     * and the identified parameters' true values (Kx, w0, Kp1). */
-    figure("adaptive.xp", y[0], 1.0);
-    figure("adaptive.pLe", y[1], 25e6);
-    figure("adaptive.aL", y[2], 1.0);
-    figure("adaptive.u", c[0], 1.0);
-    figure("adaptive.Kx_hat", c[1], 0.16);
-    figure("adaptive.w0_hat", c[2], 20.0);
-    figure("adaptive.Kp1_hat", c[3], 7e5);
+    adaptive_result(y, c);
     finish(pa, plant);
     finish(ca, ctrl);
 }

@@ -182,15 +182,7 @@ static void adaptive(const Api *pa, const char *plant_token, const Api *ca, cons
     CHECK(ca->fmi3GetFloat64(ctrl2, ctrl_out, 4, c, 4) == fmi3OK);
     printf("  adaptive, nonlinear plant with noise, 30 s (restored at 15 s): xp = %.6f m, w0_hat = %.3f rad/s\n",
            y[0], c[2]);
-    CHECK(fabs(y[0] - stepped_reference(29.0)) < 2e-3);
-    CHECK(c[2] > 15.0 && c[2] < 25.0);
-    figure("adaptive.xp", y[0], 1.0);
-    figure("adaptive.pLe", y[1], 25e6);
-    figure("adaptive.aL", y[2], 1.0);
-    figure("adaptive.u", c[0], 1.0);
-    figure("adaptive.Kx_hat", c[1], 0.16);
-    figure("adaptive.w0_hat", c[2], 20.0);
-    figure("adaptive.Kp1_hat", c[3], 7e5);
+    adaptive_result(y, c);
     finish(pa, plant2);
     finish(ca, ctrl2);
 }
