@@ -2,7 +2,8 @@
 and later, one for win64 that needs nothing but Windows' own DLLs, and an
 fmpy that sees both platforms. Each library exports the FMI 2.0 and the FMI
 3.0 functions, and the FMI 3.0 FMU carries the same two files under the
-platform tuples x86_64-linux and x86_64-windows. (That each binary runs is tested by
+platform tuples x86_64-linux and x86_64-windows, and one more for
+aarch64-linux (which FMI 2.0 has no folder for), also for glibc 2.17. (That each binary runs is tested by
 tests/c/run: the .so under valgrind, the .dll under Wine.)"""
 import re
 import subprocess
@@ -75,6 +76,20 @@ def test_win64_needs_only_windows_system_dlls(case, tmp_path):
     assert len(exported3) == 75, sorted(exported3)  # every function of fmi3FunctionTypes.h
 
 
+@pytest.mark.parametrize("case", FMI3_FMUS, ids=lambda c: c.label)
+def test_aarch64_linux_needs_at_most_glibc_2_17_and_exports_both_apis(case, tmp_path):
+    so = _binary(case, tmp_path, "aarch64-linux", "so")
+    # readelf reads an ELF file of any machine (objdump here knows x86 only)
+    header = subprocess.run(["readelf", "-h", so], check=True, capture_output=True, text=True).stdout
+    assert "AArch64" in header, header
+    symbols = subprocess.run(["readelf", "-W", "--dyn-syms", so], check=True, capture_output=True, text=True).stdout
+    versions = {tuple(int(p) for p in v.split(".")) for v in re.findall(r"GLIBC_([0-9.]+)\b", symbols)}
+    assert versions and max(versions) <= OLDEST_GLIBC, sorted(versions)
+    exported = set(re.findall(r"\bFUNC\s+GLOBAL\s+DEFAULT\s+\d+\s+(fmi[23]\w+)", symbols))
+    assert len([f for f in exported if f.startswith("fmi3")]) == 75
+    assert len([f for f in exported if f.startswith("fmi2")]) == 34
+
+
 @pytest.mark.parametrize("fmu2, fmu3", list(zip(FMI_FMUS, FMI3_FMUS)), ids=[c.id for c in FMI_FMUS])
 def test_the_fmi3_fmu_carries_the_same_binaries_under_platform_tuples(fmu2, fmu3):
     # fmpy names the FMI 3.0 platform tuples by its FMI 2.0 names
@@ -84,3 +99,4 @@ def test_the_fmi3_fmu_carries_the_same_binaries_under_platform_tuples(fmu2, fmu3
             name = f"{fmu2.id}.{ext}"
             assert b.read(f"binaries/{new}/{name}") == a.read(f"binaries/{old}/{name}"), name
         assert not any(n.startswith(("binaries/linux64", "binaries/win64")) for n in b.namelist())
+        assert not any(n.startswith("binaries/aarch64") for n in a.namelist()), "FMI 2.0 names no Arm folder"

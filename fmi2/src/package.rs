@@ -8,7 +8,8 @@ use modeldesc::package::{FmiVersion, Platform, fmu_bytes_of};
 use crate::model::Model;
 
 const USAGE: &str = "--lib PLATFORM=LIBRARY [--lib PLATFORM=LIBRARY ...] --out DIRECTORY \
-                     [--fmi3-out DIRECTORY] (PLATFORM: linux64 or win64)";
+                     [--fmi3-out DIRECTORY] (PLATFORM: linux64, win64 or aarch64-linux; \
+                     FMI 2.0 FMUs leave aarch64-linux out)";
 
 /// What to package: the libraries, the FMI 2.0 output folder and, if asked,
 /// the FMI 3.0 one (the same libraries export both APIs).
@@ -99,9 +100,8 @@ pub fn package_main<M: Model>() {
         };
         match write() {
             Ok(path) => {
-                let platforms: Vec<&str> = args
-                    .libs
-                    .iter()
+                let platforms: Vec<&str> = (args.libs.iter())
+                    .filter(|(p, _)| p.in_version(version))
                     .map(|(p, _)| p.folder_of(version))
                     .collect();
                 println!(

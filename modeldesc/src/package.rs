@@ -14,23 +14,28 @@ use zip::{CompressionMethod, DateTime, ZipWriter};
 use crate::description::ModelDescription;
 use crate::html;
 
-/// The FMI 2.0 platforms a binary can be packaged for (FMI 2.0 §2.1.9).
+/// The platforms a binary can be packaged for (FMI 2.0 §2.1.9, FMI 3.0 §2.5.1.1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Platform {
-    /// x86-64 Linux: `binaries/linux64/<id>.so`.
+    /// x86-64 Linux: `binaries/linux64/<id>.so`, FMI 3.0 `x86_64-linux`.
     Linux64,
-    /// x86-64 Windows: `binaries/win64/<id>.dll`.
+    /// x86-64 Windows: `binaries/win64/<id>.dll`, FMI 3.0 `x86_64-windows`.
     Win64,
+    /// 64-bit Arm Linux: FMI 3.0 `binaries/aarch64-linux/<id>.so`; FMI 2.0
+    /// names no folder for it, so FMI 2.0 FMUs leave it out.
+    Aarch64Linux,
 }
 
 impl Platform {
-    pub const ALL: [Platform; 2] = [Platform::Linux64, Platform::Win64];
+    pub const ALL: [Platform; 3] = [Platform::Linux64, Platform::Win64, Platform::Aarch64Linux];
 
-    /// The folder name under `binaries/`.
+    /// The folder name under `binaries/` in an FMI 2.0 FMU (and the name on
+    /// the packager's command line).
     pub fn folder(self) -> &'static str {
         match self {
             Platform::Linux64 => "linux64",
             Platform::Win64 => "win64",
+            Platform::Aarch64Linux => "aarch64-linux",
         }
     }
 
@@ -39,7 +44,13 @@ impl Platform {
         match self {
             Platform::Linux64 => "x86_64-linux",
             Platform::Win64 => "x86_64-windows",
+            Platform::Aarch64Linux => "aarch64-linux",
         }
+    }
+
+    /// Whether an FMU of `version` has a folder for this platform.
+    pub fn in_version(self, version: FmiVersion) -> bool {
+        !(version == FmiVersion::Fmi2 && self == Platform::Aarch64Linux)
     }
 
     /// The folder name under `binaries/` for `version`.
@@ -53,7 +64,7 @@ impl Platform {
     /// The shared library's file extension.
     pub fn extension(self) -> &'static str {
         match self {
-            Platform::Linux64 => "so",
+            Platform::Linux64 | Platform::Aarch64Linux => "so",
             Platform::Win64 => "dll",
         }
     }
@@ -79,7 +90,7 @@ impl FromStr for Platform {
         Platform::ALL
             .into_iter()
             .find(|p| p.folder() == s)
-            .ok_or_else(|| format!("unknown platform {s:?} (known: linux64, win64)"))
+            .ok_or_else(|| format!("unknown platform {s:?} (known: linux64, win64, aarch64-linux)"))
     }
 }
 
@@ -107,7 +118,8 @@ pub fn fmu_bytes(
     fmu_bytes_of(FmiVersion::Fmi2, md, binaries)
 }
 
-/// The bytes of the `.fmu` of `version` for `md` with one shared library per platform.
+/// The bytes of the `.fmu` of `version` for `md` with one shared library
+/// per platform (those the version has no folder for are left out).
 pub fn fmu_bytes_of(
     version: FmiVersion,
     md: &ModelDescription,
@@ -117,6 +129,9 @@ pub fn fmu_bytes_of(
         .compression_method(CompressionMethod::Deflated)
         .last_modified_time(DateTime::default())
         .unix_permissions(0o644);
+    let binaries: Vec<(Platform, &[u8])> = (binaries.iter().copied())
+        .filter(|(p, _)| p.in_version(version))
+        .collect();
     let mut platforms: Vec<Platform> = binaries.iter().map(|b| b.0).collect();
     platforms.sort();
     let folders: Vec<&str> = platforms.iter().map(|p| p.folder_of(version)).collect();

@@ -143,16 +143,21 @@ fn the_package_is_reproducible_and_complete() {
 #[test]
 fn the_fmi3_package_has_the_fmi3_description_and_platform_tuples() {
     let md = description();
-    let binaries: [(Platform, &[u8]); 2] = [
+    let binaries: [(Platform, &[u8]); 3] = [
         (Platform::Linux64, b"\x7fELF binary"),
         (Platform::Win64, b"MZ binary"),
+        (Platform::Aarch64Linux, b"\x7fELF arm binary"),
     ];
+    // FMI 2.0 has no folder for aarch64-linux: its FMU leaves that binary out.
+    let fmu2 = fmu_bytes_of(FmiVersion::Fmi2, &md, &binaries).unwrap();
+    assert_eq!(fmu2, fmu_bytes(&md, &binaries[..2]).unwrap());
     let fmu = fmu_bytes_of(FmiVersion::Fmi3, &md, &binaries).unwrap();
     assert_eq!(fmu, fmu_bytes_of(FmiVersion::Fmi3, &md, &binaries).unwrap());
     let text = String::from_utf8_lossy(&fmu);
     for name in [
         "binaries/x86_64-linux/Probe.so",
         "binaries/x86_64-windows/Probe.dll",
+        "binaries/aarch64-linux/Probe.so",
     ] {
         assert!(text.contains(name), "{name} missing");
     }
@@ -169,7 +174,9 @@ fn the_fmi3_package_has_the_fmi3_description_and_platform_tuples() {
     )
     .unwrap();
     assert!(
-        page.contains("FMI 3.0 co-simulation, binaries for x86_64-linux, x86_64-windows"),
+        page.contains(
+            "FMI 3.0 co-simulation, binaries for x86_64-linux, x86_64-windows, aarch64-linux"
+        ),
         "{page}"
     );
 }

@@ -1,7 +1,8 @@
 """Compare the closed-loop figures of the linux64 and the win64 runs of
-closed_loop_test.c ("figure NAME HEXFLOAT DECIMAL SCALE" lines).
+closed_loop_test.c ("figure NAME HEXFLOAT DECIMAL SCALE" lines), or of the
+linux64 run and the aarch64-linux run of closed_loop_test3.c under qemu.
 
-  compare_figures.py LINUX_OUTPUT WINDOWS_OUTPUT
+  compare_figures.py LINUX_OUTPUT OTHER_OUTPUT [OTHER_LABEL]
 
 - `proportional.*` (the linear plant under P control) must be equal bit for
   bit: its arithmetic is + - * / and sqrt only (the matrix exponential of the
@@ -33,7 +34,9 @@ def figures(path):
     return out
 
 
-def main(linux_path, windows_path):
+def main(linux_path, windows_path, label="win64"):
+    """`label` names the second run (win64, or aarch64-linux: glibc on Arm,
+    whose libm also rounds some calls differently; the same bounds hold)."""
     linux, windows = figures(linux_path), figures(windows_path)
     if not linux or set(linux) != set(windows):
         print(f"the runs printed different figures: {sorted(linux)} against {sorted(windows)}")
@@ -45,7 +48,7 @@ def main(linux_path, windows_path):
         bound = 0.0 if name.startswith("proportional.") else ADAPTIVE_BOUND
         ok = d <= bound
         failures += not ok
-        print(f"  {name:22s} linux64 {a:.17g}  win64 {b:.17g}  |diff|/scale {d:.1e} "
+        print(f"  {name:22s} linux64 {a:.17g}  {label} {b:.17g}  |diff|/scale {d:.1e} "
               f"(bound {bound:.0e}) {'ok' if ok else 'FAILED'}")
     return 1 if failures else 0
 
