@@ -21,38 +21,13 @@
 #include "CraneController.h"
 #include "CranePlant.h"
 #include "fmi2Functions.h"
+#include "closed_loop.h"
 #include "fmi2_test.h"
 
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
-
-/* Stores the function NAME of LIB in *SLOT (a function pointer); 0 if absent.
- * The pointer is copied bytewise: ISO C has no cast between object and
- * function pointers. */
-#ifdef _WIN32
-#include <windows.h>
-typedef HMODULE Library;
-#define OPEN_LIBRARY(path) LoadLibraryA(path)
-#define CLOSE_LIBRARY(lib) FreeLibrary(lib)
-static int symbol(Library lib, const char *name, void *slot) {
-    FARPROC f = GetProcAddress(lib, name);
-    memcpy(slot, &f, sizeof f);
-    return f != NULL;
-}
-#else
-#include <dlfcn.h>
-typedef void *Library;
-#define OPEN_LIBRARY(path) dlopen(path, RTLD_NOW | RTLD_LOCAL)
-#define CLOSE_LIBRARY(lib) dlclose(lib)
-static int symbol(Library lib, const char *name, void *slot) {
-    void *f = dlsym(lib, name);
-    memcpy(slot, &f, sizeof f);
-    return f != NULL;
-}
-#endif
 
 typedef struct {
 #define FIELD(name) name##TYPE *name;
@@ -74,16 +49,7 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
 /* Open one FMU library and resolve every function; exits on failure. */
 static Api load(const char *path) {
     Api api;
-    api.library = OPEN_LIBRARY(path);
-    if (!api.library) {
-        fprintf(stderr, "cannot load %s\n", path);
-        exit(1);
-    }
-#define RESOLVE(name)                                                   \
-    if (!symbol(api.library, #name, &api.name)) {                       \
-        fprintf(stderr, "%s has no %s\n", path, #name);                \
-        exit(1);                                                        \
-    }
+    api.library = open_library(path);
     FMI2_FUNCTIONS(RESOLVE)
     return api;
 }
@@ -99,7 +65,6 @@ static fmi2Component start(const Api *api, const char *name, const char *guid,
 
 /* The loop of both FMUs (Jacobi order: all outputs at t, then all inputs,
  * then both steps) for n steps of h from t0, the reference xr(t). */
-typedef double (*Reference)(double t);
 
 static void run_loop(const Api *pa, fmi2Component plant, const Api *ca, fmi2Component ctrl,
                      Reference xr, double h, int n, double *xp_max) {
@@ -128,23 +93,6 @@ static void run_loop(const Api *pa, fmi2Component plant, const Api *ca, fmi2Comp
 static void finish(const Api *api, fmi2Component c) {
     CHECK(api->fmi2Terminate(c) == fmi2OK);
     api->fmi2FreeInstance(c);
-}
-
-/* A figure for the cross-platform comparison: exact (hex float), readable,
- * and the scale of the variable, against which a difference is judged. */
-static void figure(const char *name, double v, double scale) {
-    printf("figure %s %a %.17g %g\n", name, v, v, scale);
-}
-
-static double constant_reference(double t) {
-    (void)t;
-    return 0.5;
-}
-
-/* The report's reference steps between 0.3 and 0.5 m, every 10 s from 0.4 m. */
-static double stepped_reference(double t) {
-    static const double level[] = {0.4, 0.5, 0.3, 0.5, 0.3, 0.5, 0.3};
-    return level[(int)(t / 10.0) % 7];
 }
 
 /* 1: P control of the linear plant. */
@@ -197,17 +145,7 @@ static void adaptive(const Api *pa, const char *plant_guid, const Api *ca, const
     CHECK(ca->fmi2GetReal(ctrl, ctrl_out, 4, c) == fmi2OK);
     printf("  adaptive, nonlinear plant with noise, 30 s: xp = %.6f m (xr = %.1f m), w0_hat = %.3f rad/s\n",
            y[0], stepped_reference(29.0), c[2]);
-    CHECK(fabs(y[0] - stepped_reference(29.0)) < 2e-3); /* settled on the last step (at 20 s) */
-    CHECK(c[2] > 15.0 && c[2] < 25.0);
-    /* Scales: the stroke, the supply pressure, 1 m/s², the valve's range,
-     * and the identified parameters' true values (Kx, w0, Kp1). */
-    figure("adaptive.xp", y[0], 1.0);
-    figure("adaptive.pLe", y[1], 25e6);
-    figure("adaptive.aL", y[2], 1.0);
-    figure("adaptive.u", c[0], 1.0);
-    figure("adaptive.Kx_hat", c[1], 0.16);
-    figure("adaptive.w0_hat", c[2], 20.0);
-    figure("adaptive.Kp1_hat", c[3], 7e5);
+    adaptive_result(y, c);
     finish(pa, plant);
     finish(ca, ctrl);
 }
