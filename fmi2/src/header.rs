@@ -2,8 +2,8 @@
 //! table: one `#define <modelIdentifier>_vr_<name> <vr>` per variable, under
 //! the variable's description, the same text the model description and the
 //! HTML documentation carry. `xtask headers` puts it into
-//! `include/<modelIdentifier>.h` (the packager prints it with
-//! `--print-c-value-references`) and each model crate's header test checks
+//! `include/<modelIdentifier>.h` and `include/fmi3/<modelIdentifier>.h` (the
+//! packager prints them with `--print-c-value-references [fmi3]`) and each model crate's header test checks
 //! the checked-in header against it, so no crate has to link two models,
 //! whose libraries both define the `fmi2*` hook symbol. (`xtask`'s tests
 //! check the rest of the header against cbindgen.)
@@ -11,6 +11,7 @@
 use std::collections::BTreeSet;
 
 use modeldesc::ModelDescription;
+use modeldesc::package::FmiVersion;
 
 /// The first line of the block.
 pub fn begin(model_identifier: &str) -> String {
@@ -24,17 +25,27 @@ pub fn end(model_identifier: &str) -> String {
     format!("/* End of the value references of {model_identifier}. */")
 }
 
-/// The block of `#define`s of `md`, from `begin` to `end`, each under its
-/// variable's description as a doc comment.
-pub fn value_references(md: &ModelDescription) -> String {
+/// The block of `#define`s of `md` for `version`, from `begin` to `end`,
+/// each under its variable's description as a doc comment. FMI 3.0 names a
+/// family once, as its array variable (`nValues` its element count).
+pub fn value_references(md: &ModelDescription, version: FmiVersion) -> String {
     let id = md.model_identifier;
     let mut out = begin(id) + "\n";
     for v in &md.variables {
+        let (name, text) = match (&v.array, version) {
+            (Some(a), FmiVersion::Fmi3) if a.index > 0 => continue,
+            (Some(a), FmiVersion::Fmi3) => {
+                let dims: Vec<String> = a.dims.iter().map(usize::to_string).collect();
+                let text = format!("{} [array {}]", a.description, dims.join(" x "));
+                (a.name.to_string(), text)
+            }
+            _ => (v.name.to_string(), v.description.to_string()),
+        };
         // A description cannot end the comment early.
-        let text = v.description.replace("*/", "* /");
+        let text = text.replace("*/", "* /");
         out += &format!(
-            "/**\n * {text}\n */\n#define {id}_vr_{} {}\n\n",
-            v.name, v.value_reference
+            "/**\n * {text}\n */\n#define {id}_vr_{name} {}\n\n",
+            v.value_reference
         );
     }
     out + &end(id)
@@ -48,12 +59,13 @@ pub fn block<'a>(model_identifier: &str, header: &'a str) -> Option<&'a str> {
     Some(&header[start..stop])
 }
 
-/// `Ok` if `header` (the text of `include/<modelIdentifier>.h`) holds
-/// exactly the block `value_references(md)` and names no other
+/// `Ok` if `header` (the text of `include/<modelIdentifier>.h` or
+/// `include/fmi3/<modelIdentifier>.h`) holds exactly the block
+/// `value_references(md, version)` and names no other
 /// `<modelIdentifier>_vr_` constant; otherwise what disagrees.
-pub fn check(md: &ModelDescription, header: &str) -> Result<(), String> {
+pub fn check(md: &ModelDescription, version: FmiVersion, header: &str) -> Result<(), String> {
     let id = md.model_identifier;
-    let want = value_references(md);
+    let want = value_references(md, version);
     let got =
         block(id, header).ok_or_else(|| format!("no value-reference block: {}", begin(id)))?;
     if got != want {
@@ -111,14 +123,22 @@ mod tests {
     #[test]
     fn the_block_is_checked_line_by_line_and_nothing_else_may_define() {
         let md = md();
-        let block = value_references(&md);
+        let block = value_references(&md, FmiVersion::Fmi2);
         assert!(block.contains("/**\n * a position * / closed\n */\n#define M_vr_x 3\n"));
         let header = format!("#include \"fmi2Functions.h\"\n{block}\nvoid f(void);\n");
-        assert_eq!(check(&md, &header), Ok(()));
+        assert_eq!(check(&md, FmiVersion::Fmi2, &header), Ok(()));
         let stale = header.replace("a gain", "a stale gain");
-        assert!(check(&md, &stale).unwrap_err().contains("line"));
+        assert!(
+            check(&md, FmiVersion::Fmi2, &stale)
+                .unwrap_err()
+                .contains("line")
+        );
         let extra = format!("{header}#define M_vr_y 9\n");
-        assert!(check(&md, &extra).unwrap_err().contains("M_vr_y"));
-        assert!(check(&md, "").is_err());
+        assert!(
+            check(&md, FmiVersion::Fmi2, &extra)
+                .unwrap_err()
+                .contains("M_vr_y")
+        );
+        assert!(check(&md, FmiVersion::Fmi2, "").is_err());
     }
 }

@@ -95,9 +95,10 @@ pub trait Component: Send {
     fn do_step(&mut self, t: f64, h: f64) -> CallResult;
     /// The time of the last successful step (fmi2LastSuccessfulTime).
     fn time(&self) -> f64;
-    /// How many values the variables `vrs` hold together (FMI 3.0's
-    /// `nValues`); an unknown value reference counts one (get and set refuse it).
-    fn value_count(&self, vrs: &[u32]) -> usize;
+    /// How many values the variables `vrs` hold together through `ty` (FMI
+    /// 3.0's `nValues`); an unknown value reference counts one (get and set
+    /// refuse it).
+    fn value_count(&self, ty: ScalarType, vrs: &[u32]) -> usize;
     /// The FMU state as sealed bytes.
     fn save_state(&mut self) -> Result<Vec<u8>, Failure>;
     /// Restore from sealed bytes; on any problem nothing changes.
@@ -416,6 +417,8 @@ impl<M: Model> Component for Instance<M> {
     }
 
     fn get(&mut self, ty: ScalarType, vrs: &[u32], sink: &mut dyn FnMut(usize, f64)) -> CallResult {
+        let flat = self.table.flatten(ty, vrs).map_err(Failure::usage)?;
+        let vrs = &flat[..];
         for &vr in vrs.iter().filter(|&&vr| !is_time(ty, vr)) {
             self.variable_of(ty, vr)?;
         }
@@ -441,6 +444,8 @@ impl<M: Model> Component for Instance<M> {
     }
 
     fn set(&mut self, ty: ScalarType, vrs: &[u32], source: &dyn Fn(usize) -> f64) -> CallResult {
+        let flat = self.table.flatten(ty, vrs).map_err(Failure::usage)?;
+        let vrs = &flat[..];
         let mut retune = false;
         for (i, &vr) in vrs.iter().enumerate() {
             let v = self.variable_of(ty, vr)?;
@@ -561,8 +566,8 @@ impl<M: Model> Component for Instance<M> {
         self.time
     }
 
-    fn value_count(&self, vrs: &[u32]) -> usize {
-        vrs.iter().map(|&vr| self.table.size(vr)).sum()
+    fn value_count(&self, ty: ScalarType, vrs: &[u32]) -> usize {
+        vrs.iter().map(|&vr| self.table.size(ty, vr)).sum()
     }
 
     fn save_state(&mut self) -> Result<Vec<u8>, Failure> {

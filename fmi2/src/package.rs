@@ -55,14 +55,21 @@ fn parse(args: &[String]) -> Result<Args, String> {
 /// [--fmi3-out dir3]`: writes `dir/<modelIdentifier>.fmu` (FMI 2.0) and, if
 /// asked, `dir3/<modelIdentifier>.fmu` (FMI 3.0) with the same libraries.
 /// `PROGRAM --print-fmi3-description` prints the FMI 3.0 model description
-/// of the same model, `--print-c-value-references` the value-reference
-/// block of its C headers.
+/// of the same model, `--print-c-value-references [fmi3]` the
+/// value-reference block of its FMI 2.0 (or FMI 3.0) C header.
 pub fn package_main<M: Model>() {
     let args: Vec<String> = std::env::args().collect();
     match args.get(1).map(String::as_str) {
         Some("--print-fmi3-description") => return print!("{}", M::description().to_xml3()),
         Some("--print-c-value-references") => {
-            return println!("{}", crate::header::value_references(&M::description()));
+            let version = match args.get(2).map(String::as_str) {
+                Some("fmi3") => FmiVersion::Fmi3,
+                _ => FmiVersion::Fmi2,
+            };
+            return println!(
+                "{}",
+                crate::header::value_references(&M::description(), version)
+            );
         }
         _ => {}
     }

@@ -419,9 +419,12 @@ fn c_abi_instantiate() -> crate::types::fmi2Component {
 #[test]
 fn header_check_names_every_disagreement() {
     let md = Lag::description();
-    let block = crate::header::value_references(&md);
+    let block = crate::header::value_references(&md, modeldesc::package::FmiVersion::Fmi2);
     let good = format!("#include \"fmi2Functions.h\"\n{block}\n#define OTHER_vr_x 9\n");
-    assert_eq!(crate::header::check(&md, &good), Ok(()));
+    assert_eq!(
+        crate::header::check(&md, modeldesc::package::FmiVersion::Fmi2, &good),
+        Ok(())
+    );
     for (bad, says) in [
         (good.replace("Lag_vr_y 1", "Lag_vr_y 7"), "Lag_vr_y 7"),
         (
@@ -438,7 +441,7 @@ fn header_check_names_every_disagreement() {
             "no value-reference block",
         ),
     ] {
-        let e = crate::header::check(&md, &bad).unwrap_err();
+        let e = crate::header::check(&md, modeldesc::package::FmiVersion::Fmi2, &bad).unwrap_err();
         assert!(e.contains(says), "{e}");
     }
 }

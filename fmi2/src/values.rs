@@ -43,12 +43,55 @@ impl Table {
         Some(&self.variables[i])
     }
 
-    /// How many values the variable `vr` holds (what an FMI 3.0 get or set
-    /// counts in `nValues`). Every variable is a scalar for now; an array
-    /// variable will answer its number of elements.
-    pub fn size(&self, vr: u32) -> usize {
-        let _ = vr;
-        1
+    /// How many values the variable `vr` holds through `ty` (what an FMI
+    /// 3.0 get or set counts in `nValues`): an array's elements, else 1.
+    pub fn size(&self, ty: ScalarType, vr: u32) -> usize {
+        self.elements(ty, vr).map_or(1, |r| r.count())
+    }
+
+    /// The value references a get or set of `vr` through `ty` covers: in
+    /// FMI 3.0 a family is one array variable, named by its first
+    /// element's value reference, covering all its elements; its other
+    /// elements are no FMI 3.0 variables. In FMI 2.0 every element is a
+    /// scalar of its own.
+    pub fn elements(
+        &self,
+        ty: ScalarType,
+        vr: u32,
+    ) -> Result<std::ops::RangeInclusive<u32>, String> {
+        let fmi3 = matches!(
+            ty,
+            ScalarType::Float64 | ScalarType::Int32 | ScalarType::Int64
+        );
+        match self.get(vr).and_then(|v| v.array.as_ref()) {
+            Some(a) if fmi3 && a.index == 0 => {
+                Ok(vr..=vr + a.dims.iter().product::<usize>() as u32 - 1)
+            }
+            Some(a) if fmi3 => Err(format!(
+                "value reference {vr} is element {} of the array {} (value reference {}), \
+                 which FMI 3.0 reads and writes whole",
+                a.index,
+                a.name,
+                vr - a.index as u32
+            )),
+            _ => Ok(vr..=vr),
+        }
+    }
+
+    /// `vrs` with each FMI 3.0 array replaced by its elements' value references.
+    pub fn flatten<'a>(
+        &self,
+        ty: ScalarType,
+        vrs: &'a [u32],
+    ) -> Result<std::borrow::Cow<'a, [u32]>, String> {
+        let mut out = Vec::new();
+        let mut any = false;
+        for &vr in vrs {
+            let r = self.elements(ty, vr)?;
+            any |= r.start() != r.end();
+            out.extend(r);
+        }
+        Ok(if any { out.into() } else { vrs.into() })
     }
 
     /// The start values, indexed by value reference (outputs start at 0).

@@ -318,8 +318,13 @@ pub unsafe extern "C" fn fmi3Reset(instance: fmi3Instance) -> fmi3Status {
 // ----- Getting and setting variable values --------------------------------
 
 /// `nValues` must be what the value references hold together.
-fn check_count(i: &dyn Component, vrs: &[u32], n_values: usize) -> Result<(), Failure> {
-    let held = i.value_count(vrs);
+fn check_count(
+    i: &dyn Component,
+    ty: ScalarType,
+    vrs: &[u32],
+    n_values: usize,
+) -> Result<(), Failure> {
+    let held = i.value_count(ty, vrs);
     if held == n_values {
         Ok(())
     } else {
@@ -346,7 +351,7 @@ unsafe fn get<T>(
         boundary(c, function, Call::Get, |i| {
             let vrs = slice(vr, nvr, "valueReferences")?;
             let out = slice_mut(values, n_values, "values")?;
-            check_count(i, vrs, n_values)?;
+            check_count(i, ty, vrs, n_values)?;
             i.get(ty, vrs, &mut |k, x| out[k] = to(x))
         })
     }
@@ -368,7 +373,7 @@ unsafe fn set<T: Copy>(
         boundary(c, function, Call::Set, |i| {
             let vrs = slice(vr, nvr, "valueReferences")?;
             let values = slice(values, n_values, "values")?;
-            check_count(i, vrs, n_values)?;
+            check_count(i, ty, vrs, n_values)?;
             i.set(ty, vrs, &|k| from(values[k]))
         })
     }

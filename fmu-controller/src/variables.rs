@@ -380,7 +380,10 @@ modeldesc::variables! {
     Kc = 310 => parameter(Parameter::Kc);
     wv = 311 => parameter(Parameter::Wv);
     zv = 312 => parameter(Parameter::Zv);
-    Q1 = 320 => Rows::family(&STATE_LABELS, |i| {
+    Q1 = 320 => Rows::family(
+        "LQG: weights Q1 on X = (xp, vp, xL, vL, p1, p2, xv, vv, x9), design units cm, MPa (35)(48)",
+        &STATE_LABELS,
+        |i| {
         V::parameter(
             Weights::REPORT.q1[i],
             "1",
@@ -389,7 +392,10 @@ modeldesc::variables! {
         .range(0.0, 1e12)
     });
     Q2 = 329 => V::parameter(1.0, "1", "LQG: weight Q2 on u (35)(48)").range(1e-12, 1e12);
-    R1 = 330 => Rows::family(&STATE_LABELS[..8], |i| {
+    R1 = 330 => Rows::family(
+        "LQG: state noise intensities R1 on (xp, vp, xL, vL, p1, p2, xv, vv), design units cm, MPa (40)(49)",
+        &STATE_LABELS[..8],
+        |i| {
         V::parameter(
             Weights::REPORT.r1[i],
             "1",
@@ -400,7 +406,10 @@ modeldesc::variables! {
         )
         .range(0.0, 1e12)
     });
-    R2 = 338 => Rows::family(&MEASUREMENTS, |j| {
+    R2 = 338 => Rows::family(
+        "LQG: measurement noise intensities R2 on (xp, pLe, aL), design units cm, MPa (40)(49)",
+        &MEASUREMENTS,
+        |j| {
         V::parameter(
             Weights::REPORT.r2[j],
             "1",
@@ -438,14 +447,22 @@ modeldesc::variables! {
     f_impact_threshold = 560 => V::output("N", "The force criterion's present threshold on |f_impact_hat|: floor + impact_uncertainty (M2 |aL| + M1 |ap| + Bp |vp|)").display("kN");
     f_impact_min = 561 => V::output("N", "Detectability floor F_min: a contact force the force criterion sees even at the contact's onset, floor / (1 - impact_uncertainty)").display("kN");
     impact_cause = 562 => V::integer(Causality::Output, None, "What set the impact latch: 0 none, 1 the high-passed aL, 2 the contact-force estimate");
-    Lbar = 390 => Rows::family(&STATE_LABELS, |i| {
+    Lbar = 390 => Rows::family(
+        "LQG gain L (36) on X = (xp, vp, xL, vL, p1, p2, xv, vv, x9), SI; u = -L X + l0 xr (34)",
+        &STATE_LABELS,
+        |i| {
         V::output(
             units::per("1", STATE_UNITS[i]),
             format!("LQG gain L (36) on {}, SI; u = -L X + l0 xr (34)", STATE_NAMES[i]),
         )
     });
     l0 = 399 => V::output("1/m", "LQG reference gain l0 of (34) = L_1 + L_3");
-    Kbar = 400 => Rows::matrix(&KBAR_ROWS, &MEASUREMENTS, |i, j| {
+    Kbar = 400 => Rows::matrix(
+        "Kalman gain K (39), SI, rows X = (xp, vp, xL, vL, p1, p2, xv, vv, x9) and f (6.2), \
+         columns (xp, pLe, aL): dX/dt = ... + K (y - C X); row 9 is (-1, 0, 0)",
+        &KBAR_ROWS,
+        &MEASUREMENTS,
+        |i, j| {
         let (state, unit) = match i {
             9 => ("f (6.2; 0 without deformation compensation in LQG mode)", "N"),
             _ => (STATE_NAMES[i], STATE_UNITS[i]),

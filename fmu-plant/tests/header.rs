@@ -9,12 +9,16 @@ use fmu_plant::CranePlant;
 
 #[test]
 fn header_has_a_constant_for_every_variable_and_no_other() {
-    // The FMI 2.0 header and the FMI 3.0 one (the same value references).
-    for file in ["CranePlant.h", "fmi3/CranePlant.h"] {
+    // The FMI 2.0 header and the FMI 3.0 one (whose families are arrays).
+    use modeldesc::package::FmiVersion;
+    for (file, version) in [
+        ("CranePlant.h", FmiVersion::Fmi2),
+        ("fmi3/CranePlant.h", FmiVersion::Fmi3),
+    ] {
         let path = format!("{}/../include/{file}", env!("CARGO_MANIFEST_DIR"));
         let header = std::fs::read_to_string(&path)
             .unwrap_or_else(|e| panic!("{path}: {e}; run `cargo run -p xtask -- headers`"));
-        if let Err(e) = fmi2::header::check(&CranePlant::description(), &header) {
+        if let Err(e) = fmi2::header::check(&CranePlant::description(), version, &header) {
             panic!(
                 "include/{file} and the model description disagree: {e}; run `cargo run -p xtask -- headers`"
             );

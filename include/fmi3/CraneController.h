@@ -361,49 +361,9 @@
 #define CraneController_vr_zv 312
 
 /**
- * LQG: weight Q1 on xp, design units cm, MPa (35)(48)
+ * LQG: weights Q1 on X = (xp, vp, xL, vL, p1, p2, xv, vv, x9), design units cm, MPa (35)(48) [array 9]
  */
-#define CraneController_vr_Q1_1 320
-
-/**
- * LQG: weight Q1 on vp, design units cm, MPa (35)(48)
- */
-#define CraneController_vr_Q1_2 321
-
-/**
- * LQG: weight Q1 on xL, design units cm, MPa (35)(48)
- */
-#define CraneController_vr_Q1_3 322
-
-/**
- * LQG: weight Q1 on vL, design units cm, MPa (35)(48)
- */
-#define CraneController_vr_Q1_4 323
-
-/**
- * LQG: weight Q1 on p1, design units cm, MPa (35)(48)
- */
-#define CraneController_vr_Q1_5 324
-
-/**
- * LQG: weight Q1 on p2, design units cm, MPa (35)(48)
- */
-#define CraneController_vr_Q1_6 325
-
-/**
- * LQG: weight Q1 on xv, design units cm, MPa (35)(48)
- */
-#define CraneController_vr_Q1_7 326
-
-/**
- * LQG: weight Q1 on vv, design units cm, MPa (35)(48)
- */
-#define CraneController_vr_Q1_8 327
-
-/**
- * LQG: weight Q1 on x9, design units cm, MPa (35)(48)
- */
-#define CraneController_vr_Q1_9 328
+#define CraneController_vr_Q1 320
 
 /**
  * LQG: weight Q2 on u (35)(48)
@@ -411,59 +371,14 @@
 #define CraneController_vr_Q2 329
 
 /**
- * LQG: state noise intensity R1 on xp, design units cm, MPa (40)(49)
+ * LQG: state noise intensities R1 on (xp, vp, xL, vL, p1, p2, xv, vv), design units cm, MPa (40)(49) [array 8]
  */
-#define CraneController_vr_R1_1 330
+#define CraneController_vr_R1 330
 
 /**
- * LQG: state noise intensity R1 on vp, design units cm, MPa (40)(49)
+ * LQG: measurement noise intensities R2 on (xp, pLe, aL), design units cm, MPa (40)(49) [array 3]
  */
-#define CraneController_vr_R1_2 331
-
-/**
- * LQG: state noise intensity R1 on xL, design units cm, MPa (40)(49)
- */
-#define CraneController_vr_R1_3 332
-
-/**
- * LQG: state noise intensity R1 on vL, design units cm, MPa (40)(49)
- */
-#define CraneController_vr_R1_4 333
-
-/**
- * LQG: state noise intensity R1 on p1, design units cm, MPa (40)(49)
- */
-#define CraneController_vr_R1_5 334
-
-/**
- * LQG: state noise intensity R1 on p2, design units cm, MPa (40)(49)
- */
-#define CraneController_vr_R1_6 335
-
-/**
- * LQG: state noise intensity R1 on xv, design units cm, MPa (40)(49)
- */
-#define CraneController_vr_R1_7 336
-
-/**
- * LQG: state noise intensity R1 on vv, design units cm, MPa (40)(49)
- */
-#define CraneController_vr_R1_8 337
-
-/**
- * LQG: measurement noise intensity R2 on xp (cm2) (40)(49)
- */
-#define CraneController_vr_R2_xp 338
-
-/**
- * LQG: measurement noise intensity R2 on pLe (MPa2) (40)(49)
- */
-#define CraneController_vr_R2_pLe 339
-
-/**
- * LQG: measurement noise intensity R2 on aL ((cm/s2)2; used with lqg_aL) (40)(49)
- */
-#define CraneController_vr_R2_aL 340
+#define CraneController_vr_R2 338
 
 /**
  * LQG with deformation compensation: noise intensity of the disturbance state f, kN2/s (6.2)
@@ -596,49 +511,9 @@
 #define CraneController_vr_impact_cause 562
 
 /**
- * LQG gain L (36) on xp, SI; u = -L X + l0 xr (34)
+ * LQG gain L (36) on X = (xp, vp, xL, vL, p1, p2, xv, vv, x9), SI; u = -L X + l0 xr (34) [array 9]
  */
-#define CraneController_vr_Lbar_1 390
-
-/**
- * LQG gain L (36) on vp, SI; u = -L X + l0 xr (34)
- */
-#define CraneController_vr_Lbar_2 391
-
-/**
- * LQG gain L (36) on xL, SI; u = -L X + l0 xr (34)
- */
-#define CraneController_vr_Lbar_3 392
-
-/**
- * LQG gain L (36) on vL, SI; u = -L X + l0 xr (34)
- */
-#define CraneController_vr_Lbar_4 393
-
-/**
- * LQG gain L (36) on p1, SI; u = -L X + l0 xr (34)
- */
-#define CraneController_vr_Lbar_5 394
-
-/**
- * LQG gain L (36) on p2, SI; u = -L X + l0 xr (34)
- */
-#define CraneController_vr_Lbar_6 395
-
-/**
- * LQG gain L (36) on xv, SI; u = -L X + l0 xr (34)
- */
-#define CraneController_vr_Lbar_7 396
-
-/**
- * LQG gain L (36) on vv, SI; u = -L X + l0 xr (34)
- */
-#define CraneController_vr_Lbar_8 397
-
-/**
- * LQG gain L (36) on x9, SI; u = -L X + l0 xr (34)
- */
-#define CraneController_vr_Lbar_9 398
+#define CraneController_vr_Lbar 390
 
 /**
  * LQG reference gain l0 of (34) = L_1 + L_3
@@ -646,154 +521,9 @@
 #define CraneController_vr_l0 399
 
 /**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row xp, column xp
+ * Kalman gain K (39), SI, rows X = (xp, vp, xL, vL, p1, p2, xv, vv, x9) and f (6.2), columns (xp, pLe, aL): dX/dt = ... + K (y - C X); row 9 is (-1, 0, 0) [array 10 x 3]
  */
-#define CraneController_vr_Kbar_1_xp 400
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row xp, column pLe
- */
-#define CraneController_vr_Kbar_1_pLe 401
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row xp, column aL
- */
-#define CraneController_vr_Kbar_1_aL 402
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row vp, column xp
- */
-#define CraneController_vr_Kbar_2_xp 403
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row vp, column pLe
- */
-#define CraneController_vr_Kbar_2_pLe 404
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row vp, column aL
- */
-#define CraneController_vr_Kbar_2_aL 405
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row xL, column xp
- */
-#define CraneController_vr_Kbar_3_xp 406
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row xL, column pLe
- */
-#define CraneController_vr_Kbar_3_pLe 407
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row xL, column aL
- */
-#define CraneController_vr_Kbar_3_aL 408
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row vL, column xp
- */
-#define CraneController_vr_Kbar_4_xp 409
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row vL, column pLe
- */
-#define CraneController_vr_Kbar_4_pLe 410
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row vL, column aL
- */
-#define CraneController_vr_Kbar_4_aL 411
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row p1, column xp
- */
-#define CraneController_vr_Kbar_5_xp 412
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row p1, column pLe
- */
-#define CraneController_vr_Kbar_5_pLe 413
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row p1, column aL
- */
-#define CraneController_vr_Kbar_5_aL 414
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row p2, column xp
- */
-#define CraneController_vr_Kbar_6_xp 415
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row p2, column pLe
- */
-#define CraneController_vr_Kbar_6_pLe 416
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row p2, column aL
- */
-#define CraneController_vr_Kbar_6_aL 417
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row xv, column xp
- */
-#define CraneController_vr_Kbar_7_xp 418
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row xv, column pLe
- */
-#define CraneController_vr_Kbar_7_pLe 419
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row xv, column aL
- */
-#define CraneController_vr_Kbar_7_aL 420
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row vv, column xp
- */
-#define CraneController_vr_Kbar_8_xp 421
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row vv, column pLe
- */
-#define CraneController_vr_Kbar_8_pLe 422
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row vv, column aL
- */
-#define CraneController_vr_Kbar_8_aL 423
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row x9, column xp; row 9 is (-1, 0, 0)
- */
-#define CraneController_vr_Kbar_9_xp 424
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row x9, column pLe; row 9 is (-1, 0, 0)
- */
-#define CraneController_vr_Kbar_9_pLe 425
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row x9, column aL; row 9 is (-1, 0, 0)
- */
-#define CraneController_vr_Kbar_9_aL 426
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row f (6.2; 0 without deformation compensation in LQG mode), column xp
- */
-#define CraneController_vr_Kbar_f_xp 427
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row f (6.2; 0 without deformation compensation in LQG mode), column pLe
- */
-#define CraneController_vr_Kbar_f_pLe 428
-
-/**
- * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row f (6.2; 0 without deformation compensation in LQG mode), column aL
- */
-#define CraneController_vr_Kbar_f_aL 429
+#define CraneController_vr_Kbar 400
 
 /* End of the value references of CraneController. */
 

@@ -95,6 +95,21 @@ pub struct Variable {
     /// directly, without a step (direct feedthrough), by name. Empty: the
     /// output depends on no input until the next step.
     pub feedthrough: &'static [(&'static str, DependencyKind)],
+    /// The family this variable is an element of, if any: in FMI 3.0 one
+    /// array variable, in FMI 2.0 one scalar per element.
+    pub array: Option<ArrayOf>,
+}
+
+/// A family of variables as an FMI 3.0 array variable: its name and
+/// description, its dimensions (row-major) and this element's place in it.
+/// The array's value reference is its first element's, and its elements
+/// lie at consecutive value references.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArrayOf {
+    pub name: Text,
+    pub description: Text,
+    pub dims: Vec<usize>,
+    pub index: usize,
 }
 
 impl Variable {
@@ -117,6 +132,7 @@ impl Variable {
             min: None,
             max: None,
             feedthrough: &[],
+            array: None,
         }
     }
 
@@ -355,11 +371,15 @@ impl Variable {
 }
 
 /// What one line of `variables!` declares: one variable, or a family of
-/// them at consecutive value references.
+/// them at consecutive value references (an FMI 3.0 array).
 pub enum Rows {
     One(Variable),
     /// Named `<family>_<label>`, each element's `name` holding its label.
-    Family(Vec<Variable>),
+    Family {
+        description: Text,
+        dims: Vec<usize>,
+        elements: Vec<Variable>,
+    },
 }
 
 impl From<Variable> for Rows {
@@ -371,34 +391,60 @@ impl From<Variable> for Rows {
 impl Rows {
     /// A family of one variable per label, e.g. a gain per state: `row`
     /// makes the element of label number `i`.
-    pub fn family(labels: &[&str], row: impl Fn(usize) -> Variable) -> Rows {
-        Rows::Family(
-            (labels.iter().enumerate())
+    pub fn family(
+        description: impl Into<Text>,
+        labels: &[&str],
+        row: impl Fn(usize) -> Variable,
+    ) -> Rows {
+        Rows::Family {
+            description: description.into(),
+            dims: vec![labels.len()],
+            elements: (labels.iter().enumerate())
                 .map(|(i, l)| row(i).at(u32::MAX, l.to_string()))
                 .collect(),
-        )
+        }
     }
 
     /// A family over two name lists, row-major: element (i, j) is labelled
     /// `<rows[i]>_<cols[j]>`, e.g. a gain matrix.
-    pub fn matrix(rows: &[&str], cols: &[&str], cell: impl Fn(usize, usize) -> Variable) -> Rows {
-        let mut out = Vec::with_capacity(rows.len() * cols.len());
+    pub fn matrix(
+        description: impl Into<Text>,
+        rows: &[&str],
+        cols: &[&str],
+        cell: impl Fn(usize, usize) -> Variable,
+    ) -> Rows {
+        let mut elements = Vec::with_capacity(rows.len() * cols.len());
         for (i, r) in rows.iter().enumerate() {
             for (j, c) in cols.iter().enumerate() {
-                out.push(cell(i, j).at(u32::MAX, format!("{r}_{c}")));
+                elements.push(cell(i, j).at(u32::MAX, format!("{r}_{c}")));
             }
         }
-        Rows::Family(out)
+        Rows::Family {
+            description: description.into(),
+            dims: vec![rows.len(), cols.len()],
+            elements,
+        }
     }
 
     /// The rows under `name` from value reference `first` on.
     pub fn place(self, first: u32, name: &'static str) -> Vec<Variable> {
         match self {
             Rows::One(v) => vec![v.at(first, name)],
-            Rows::Family(vs) => (vs.into_iter().zip(first..))
-                .map(|(v, vr)| {
+            Rows::Family {
+                description,
+                dims,
+                elements,
+            } => (elements.into_iter().zip(first..).enumerate())
+                .map(|(index, (v, vr))| {
                     let label = v.name.clone();
-                    v.at(vr, format!("{name}_{label}"))
+                    let mut v = v.at(vr, format!("{name}_{label}"));
+                    v.array = Some(ArrayOf {
+                        name: name.into(),
+                        description: description.clone(),
+                        dims: dims.clone(),
+                        index,
+                    });
+                    v
                 })
                 .collect(),
         }
@@ -411,7 +457,7 @@ impl Rows {
 /// modeldesc::variables! {
 ///     u = 0 => V::input(0.0, "1", "Valve command").range(-10.0, 10.0);
 ///     xp = 10 => V::output("m", "Piston position (16)").display("mm");
-///     Lbar = 390 => Rows::family(&STATES, |i| V::output(...));
+///     Lbar = 390 => Rows::family("LQG gain L (36)", &STATES, |i| V::output(...));
 /// }
 /// ```
 ///

@@ -147,6 +147,14 @@ struct Attributes {
     max: Option<String>,
     #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
     start: Option<String>,
+    #[serde(rename = "Dimension", skip_serializing_if = "Vec::is_empty")]
+    dimensions: Vec<Dimension>,
+}
+
+#[derive(Serialize)]
+struct Dimension {
+    #[serde(rename = "@start")]
+    start: usize,
 }
 
 #[derive(Serialize)]
@@ -183,6 +191,7 @@ fn variable(v: &Variable) -> VariableXml {
         min: None,
         max: None,
         start: None,
+        dimensions: Vec::new(),
     };
     match &v.kind {
         Kind::Real { unit, display_unit } => {
@@ -226,7 +235,45 @@ fn time() -> VariableXml {
         min: None,
         max: None,
         start: None,
+        dimensions: Vec::new(),
     })
+}
+
+/// The FMI 3.0 variables of `md`: each scalar, and each family once, at
+/// its first element, as an array.
+fn fmi3_variables(md: &ModelDescription) -> impl Iterator<Item = (usize, &Variable)> {
+    (md.variables.iter().enumerate()).filter(|(_, v)| v.array.as_ref().is_none_or(|a| a.index == 0))
+}
+
+/// The array variable of the family whose first element is `first`, with
+/// its elements `all` (consecutive in the table): a unit, display unit or
+/// bound only if every element has the same; the start values as a list.
+fn array(first: &Variable, all: &[Variable]) -> VariableXml {
+    let a = first.array.as_ref().expect("an array's first element");
+    let elements = &all[..a.dims.iter().product::<usize>()];
+    let common = |f: &dyn Fn(&Variable) -> Option<String>| {
+        let x = f(&elements[0]);
+        elements.iter().all(|e| f(e) == x).then_some(x).flatten()
+    };
+    let VariableXml::Float64(mut x) = variable(first) else {
+        unreachable!("families are Real (checked by the description's problems)")
+    };
+    x.name = a.name.to_string();
+    x.description = a.description.to_string();
+    x.unit = common(&|e| e.unit().map(str::to_string));
+    x.display_unit = common(&|e| match &e.kind {
+        Kind::Real { display_unit, .. } => display_unit.map(str::to_string),
+        _ => None,
+    })
+    .and(x.display_unit);
+    x.min = common(&|e| opt_double(e.min.map(|b| b.value)));
+    x.max = common(&|e| opt_double(e.max.map(|b| b.value)));
+    x.start = (elements.iter())
+        .map(|e| opt_double(e.start))
+        .collect::<Option<Vec<_>>>()
+        .map(|s| s.join(" "));
+    x.dimensions = a.dims.iter().map(|&start| Dimension { start }).collect();
+    VariableXml::Float64(x)
 }
 
 fn type_definitions(md: &ModelDescription) -> TypeDefinitions {
@@ -241,7 +288,14 @@ fn type_definitions(md: &ModelDescription) -> TypeDefinitions {
 /// unknowns, which depend on every known (no `dependencies`).
 fn model_structure(md: &ModelDescription) -> ModelStructure {
     let vr = |index: usize| md.variables[index - 1].value_reference;
+    let fmi3 = |index: &usize| {
+        md.variables[index - 1]
+            .array
+            .as_ref()
+            .is_none_or(|a| a.index == 0)
+    };
     let outputs = (md.outputs().into_iter())
+        .filter(fmi3)
         .map(|index| {
             let (dependencies, dependencies_kind) = dependency_lists(md, index, vr);
             Unknown {
@@ -252,6 +306,7 @@ fn model_structure(md: &ModelDescription) -> ModelStructure {
         })
         .collect();
     let initial_unknowns = (md.initial_unknowns().into_iter())
+        .filter(fmi3)
         .map(|index| Unknown {
             value_reference: vr(index),
             dependencies: None,
@@ -267,7 +322,10 @@ fn model_structure(md: &ModelDescription) -> ModelStructure {
 /// Serialize `md` as FMI 3.0 with the instantiation token `token`.
 pub fn to_xml3(md: &ModelDescription, token: &str) -> String {
     let mut variables = vec![time()];
-    variables.extend(md.variables.iter().map(variable));
+    variables.extend(fmi3_variables(md).map(|(i, v)| match v.array {
+        Some(_) => array(v, &md.variables[i..]),
+        None => variable(v),
+    }));
     let root = Root {
         fmi_version: "3.0",
         model_name: md.model_identifier,

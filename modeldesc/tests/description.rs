@@ -20,7 +20,7 @@ mod probe {
         mode = 4 => V::enumeration("Mode", MODES, 2, "mode");
         hit = 5 => V::boolean(Causality::Output, None, "hit");
         n = 6 => V::integer(Causality::Output, None, "count");
-        gain = 10 => Rows::matrix(&["x", "v"], &["p", "u"], |i, j| {
+        gain = 10 => Rows::matrix("a gain matrix", &["x", "v"], &["p", "u"], |i, j| {
             let unit = modeldesc::units::per(["m", "m/s"][i], ["Pa", "1"][j]);
             V::output(unit, format!("gain {i} {j}"))
         });

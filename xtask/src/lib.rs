@@ -113,9 +113,13 @@ fn text(builder: Builder) -> Result<String, String> {
     String::from_utf8(out).map_err(|e| e.to_string())
 }
 
-/// The value-reference block of `model`, from its variable table: what its
-/// packager prints with `--print-c-value-references`.
-pub fn value_references(root: &Path, model: &ModelCrate) -> Result<String, String> {
+/// The value-reference block of `model` for `version`, from its variable
+/// table: what its packager prints with `--print-c-value-references`.
+pub fn value_references(
+    root: &Path,
+    model: &ModelCrate,
+    version: Version,
+) -> Result<String, String> {
     let out = std::process::Command::new(std::env::var("CARGO").unwrap_or("cargo".into()))
         .current_dir(root)
         .args([
@@ -128,6 +132,7 @@ pub fn value_references(root: &Path, model: &ModelCrate) -> Result<String, Strin
             "--",
         ])
         .arg("--print-c-value-references")
+        .args(matches!(version, Version::Fmi3).then_some("fmi3"))
         .output()
         .map_err(|e| format!("cargo run {}: {e}", model.packager))?;
     if !out.status.success() {
@@ -209,8 +214,8 @@ pub fn write_headers() -> Result<Vec<PathBuf>, String> {
     let root = workspace_root();
     let mut changed = Vec::new();
     for model in MODELS {
-        let vrs = value_references(&root, model)?;
         for version in Version::ALL {
+            let vrs = value_references(&root, model, version)?;
             let path = header_path_of(model, version);
             let new = generate_of(&root, model, version, &vrs)?;
             if std::fs::read_to_string(&path).ok().as_deref() != Some(new.as_str()) {
