@@ -10,7 +10,7 @@ import ctypes
 
 import numpy as np
 import pytest
-from fmpy import simulate_fmu
+from fmpy import read_model_description, simulate_fmu
 from fmpy.fmi3 import fmi3Float64, fmi3ValueReference
 from fmpy.validation import validate_fmu
 
@@ -45,11 +45,21 @@ def test_fmpy_simulates_the_fmi3_fmu_as_it_simulates_the_fmi2_one(fmu2, fmu3):
     kw = dict(stop_time=0.5, output_interval=1e-3, step_size=1e-3)
     r2, r3 = simulate_fmu(str(fmu2.path), **kw), simulate_fmu(str(fmu3.path), **kw)
     assert len(r2) == len(r3) == 501
+    # An FMI 3.0 array is the FMI 2.0 family of scalars at consecutive value
+    # references from its own, row-major: read whole, it equals the elements.
+    columns, by_vr = {}, {v.valueReference: v.name for v in read_model_description(str(fmu2.path)).modelVariables}
+    for v in read_model_description(str(fmu3.path)).modelVariables:
+        n = int(np.prod([int(d.start) for d in v.dimensions])) if v.dimensions else 1
+        columns[v.name] = [by_vr[v.valueReference + k] for k in range(n)] if v.dimensions else [v.name]
     names = [n for n in r2.dtype.names if n != "time"]
-    assert names and set(names) <= set(r3.dtype.names)
-    for n in ["time"] + names:
-        assert np.array_equal(r2[n], r3[n]), n
-    assert max(np.ptp(r3[n].astype(float)) for n in names) > 0  # the run does something
+    covered = [e for name in r3.dtype.names if name != "time" for e in columns[name]]
+    assert names and sorted(names) == sorted(covered)
+    assert np.array_equal(r2["time"], r3["time"])
+    for name in r3.dtype.names[1:]:
+        whole = r3[name].reshape(len(r3), -1)
+        by_element = np.column_stack([r2[e] for e in columns[name]])
+        assert np.array_equal(whole, by_element), name
+    assert max(np.ptp(r2[n].astype(float)) for n in names) > 0  # the run does something
 
 
 @fmi3
@@ -195,3 +205,53 @@ def test_null_pointers_are_errors_naming_the_argument(case, unpacked):
     # the refused steps did not run: the run equals a fresh one
     assert np.array_equal(generic_run(u, fmu, N, H), fresh_run(u))
     fmu.freeInstance()
+
+
+def test_arrays_are_written_and_read_whole_and_equal_the_fmi2_elements(unpacked):
+    """The LQG weights Q1 (9) and R2 (3) written whole through FMI 3.0 and
+    by element through FMI 2.0, with the same new values: the designs
+    agree, so the gains Lbar (9) and Kbar (10 x 3) read whole equal the FMI
+    2.0 elements bit for bit (same code, same inputs). An element's own
+    value reference, a wrong nValues and a NaN element are refused with
+    messages naming them, and change nothing."""
+    c3 = next(c for c in FMI3_FMUS if c.id == "CraneController")
+    c2 = next(c for c in FMI_FMUS if c.id == "CraneController")
+    u3, u2 = unpacked(c3), unpacked(c2)
+    q1 = [1.0, 0.0, 0.5, 0.05, 0.0, 0.0, 0.0, 0.0, 2.0]
+    r2 = [2e-4, 5.0, 1.0]
+    mode = next(i + 1 for i, item in enumerate(
+        next(v for v in u3.md.modelVariables if v.name == "mode").declaredType.items) if item.name == "lqg")
+    f3 = u3.slave(name="fmi3")
+    f3.enterInitializationMode()
+    f3.setInt64([u3.vr["mode"]], [mode])
+    f3.setFloat64([u3.vr["Q1"], u3.vr["R2"]], q1 + r2)
+    assert f3.getFloat64([u3.vr["Q1"]], nValues=9) == q1
+    first_of = {name: u3.vr[name] for name in ("Q1", "Kbar")}
+    expect_error(f3, lambda: f3.setFloat64([first_of["Q1"] + 2], [1.0]), "element 2 of the array Q1")
+    expect_error(f3, lambda: f3.getFloat64([first_of["Kbar"] + 1]), "element 1 of the array Kbar")
+    expect_error(f3, lambda: f3.setFloat64([u3.vr["Q1"]], q1[:8]), "nValues = 8")
+    expect_error(f3, lambda: f3.setFloat64([u3.vr["Q1"]], q1[:2] + [float("nan")] + q1[3:]), "Q1_3", "finite")
+    f3.exitInitializationMode()
+    f2 = u2.slave(name="fmi2")
+    f2.setupExperiment()
+    f2.enterInitializationMode()
+    f2.setInteger([u2.vr["mode"]], [mode])
+    f2.setReal([u2.vr[f"Q1_{i + 1}"] for i in range(9)], q1)
+    f2.setReal([u2.vr[f"R2_{y}"] for y in ("xp", "pLe", "aL")], r2)
+    f2.exitInitializationMode()
+    kbar2 = f2.getReal([u2.vr[f"Kbar_{i}_{y}"] for i in [*range(1, 10), "f"] for y in ("xp", "pLe", "aL")])
+    lbar2 = f2.getReal([u2.vr[f"Lbar_{i}"] for i in range(1, 10)])
+    kbar3 = f3.getFloat64([u3.vr["Kbar"]], nValues=30)
+    lbar3 = f3.getFloat64([u3.vr["Lbar"]], nValues=9)
+    assert np.array_equal(kbar3, kbar2) and np.array_equal(lbar3, lbar2)
+    assert f3.getFloat64([u3.vr["Q1"]], nValues=9) == q1, "the refused writes changed nothing"
+    # the weights moved the design: against the defaults' gains
+    d = u2.slave(name="defaults")
+    d.setupExperiment()
+    d.enterInitializationMode()
+    d.setInteger([u2.vr["mode"]], [mode])
+    d.exitInitializationMode()
+    assert not np.array_equal(lbar2, d.getReal([u2.vr[f"Lbar_{i}"] for i in range(1, 10)]))
+    for f in (f3, f2, d):
+        f.terminate()
+        f.freeInstance()
