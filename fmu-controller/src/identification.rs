@@ -270,6 +270,24 @@ impl Identification {
         self
     }
 
+    /// Whether the identifiers learn while the command is limited: `iv`
+    /// does, the report's RLS freezes (§4.5). The identifiers see the limited
+    /// command, what the valve receives, so a limit the plant's valve follows
+    /// leaves the data consistent with (23)(24); and while it is limited the
+    /// command does not depend on the measurements: the loop is open, the
+    /// instruments from the command are uncorrelated with the sensor noise,
+    /// and these are the most informative samples of a step (the transient
+    /// after a load change rings at the new resonance while the controller
+    /// tuned for the old one holds the limit). Closed-loop data through a
+    /// nonlinear (here: saturating) regulator are informative where linear
+    /// feedback's may not be: L. Ljung, *System Identification: Theory for
+    /// the User*, 2nd ed., Prentice Hall 1999, §13.4. A plant whose valve
+    /// does not follow a large command (the nonlinear plant's pump and
+    /// orifices) is frozen by `with_large_command_freeze` instead.
+    pub fn learns_while_limited(&self) -> bool {
+        self.method == Method::Iv
+    }
+
     /// Identify through a model of the valve (see the module notes).
     pub fn with_valve(mut self, valve: Option<ValveModel>) -> Self {
         self.valve = valve;

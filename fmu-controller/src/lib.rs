@@ -133,7 +133,7 @@ impl CraneController {
 
     /// The identification samples due in the step from t (every T from
     /// the start, §4), frozen while the command was limited since the last
-    /// sample, near the end strokes, with `frozen` (the input `freeze`, or
+    /// sample (`report` only), near the end strokes, with `frozen` (the input `freeze`, or
     /// in contact with an object: §7 decides whether to update) or with
     /// `identify = false`.
     fn identify(&mut self, xp: f64, ple: f64, frozen: bool, t: f64, h: f64) {
@@ -144,8 +144,10 @@ impl CraneController {
         let t_sample = s.rls.sampling_interval;
         while self.start_time + self.samples as f64 * t_sample <= t + 0.5 * h {
             let frozen = frozen_outside || self.limited_since_sample;
+            // `iv` learns on through a limited command (`learns_while_limited`).
+            let limited = self.limited_since_sample && !self.identification.learns_while_limited();
             self.identification
-                .update(self.command.limited, xp, ple, frozen);
+                .update(self.command.limited, xp, ple, frozen_outside || limited);
             self.deformation.identify(xp, ple, frozen);
             self.limited_since_sample = false;
             self.samples += 1;
