@@ -159,20 +159,21 @@ def test_nonlinear_plant_estimates_under_noise_over_seeds(level):
 
 LOAD_LEVELS = (0.5, 0.3) * 4  # the report's steps every 10 s, to 80 s
 T_CHANGE = 40.0
-LOAD_CHANGES = [(6e4, 1.2e5), (3e4, 1.2e5), (1.2e5, 3e4)]
+LOAD_CHANGES = [(6e4, 1.2e5), (3e4, 1.2e5), (1.2e5, 3e4), (1.2e5, 6e4), (6e4, 3e4)]
 _load_runs = {}
 
 
-def load_change(m2_before, m2_after):
+def load_change(m2_before, m2_after, seed):
     """The plant's tunable M2 steps at 40 s (a master event, with a
-    reference step), noise on (seed 1), to 80 s; with the errors of the
-    estimates against the new plant and the metrics of the steps after it."""
-    key = (m2_before, m2_after)
+    reference step), full noise, to 80 s; with the errors of the estimates
+    against the new plant from 20 s after the change on and the metrics of
+    the steps after it."""
+    key = (m2_before, m2_after, seed)
     if key not in _load_runs:
         # The load changes unknown to the controller, which is the point: the
         # force criterion of the impact detection would take that for a
         # contact (docs/model.md §9), so it is off here.
-        system = master.closed_loop(dict(noise("full", 1), M2=m2_before),
+        system = master.closed_loop(dict(noise("full", seed), M2=m2_before),
                                     {"M2": m2_before, "impact_force_threshold": 0.0},
                                     xr=master.reference_steps(LOAD_LEVELS),
                                     events=[(T_CHANGE, "plant.M2", m2_after)])
@@ -183,9 +184,6 @@ def load_change(m2_before, m2_after):
         errors = np.array([r[f"controller.{n}_hat"][late] / truth[n] - 1 for n in NAMES]).T
         ks = list(step_times(r)) + [len(r)]
         steps = [step_metrics(r, k0, k1) for k0, k1 in zip(ks[:-1], ks[1:]) if r["time"][k0] >= T_CHANGE - H]
-        print(f"\nM2 {m2_before:.0e} -> {m2_after:.0e} at {T_CHANGE:.0f} s, from +20 s: "
-              + distribution(errors).replace("(worst", "(|max|")
-              + "; overshoot " + ", ".join(f"{100 * m['overshoot']:.1f}" for m in steps) + " %", end="")
         _load_runs[key] = r, errors, steps
     return _load_runs[key]
 
@@ -193,24 +191,31 @@ def load_change(m2_before, m2_after):
 @pytest.mark.parametrize("m2_before, m2_after", LOAD_CHANGES)
 def test_load_change_keeps_the_loop_stable(m2_before, m2_after):
     """After the change every reference step overshoots at most 20 % and
-    settles to 1 mm within 8 s; the run ends within 1 mm."""
-    r, _, steps = load_change(m2_before, m2_after)
-    assert len(steps) == 4
-    for m in steps:
-        assert m["overshoot"] <= 0.20, m
-        assert m["settling_time"] < 8.0, m
-    assert np.abs(r["plant.xp"] - r["controller.xr"])[r["time"] >= 75.0].max() < 1e-3
+    settles to 1 mm within 8 s; each run ends within 1 mm (5 seeds; the
+    largest overshoot printed)."""
+    worst = 0.0
+    for seed in SEEDS:
+        r, _, steps = load_change(m2_before, m2_after, seed)
+        assert len(steps) == 4
+        for m in steps:
+            assert m["overshoot"] <= 0.20, (seed, m)
+            assert m["settling_time"] < 8.0, (seed, m)
+            worst = max(worst, m["overshoot"])
+        assert np.abs(r["plant.xp"] - r["controller.xr"])[r["time"] >= 75.0].max() < 1e-3, seed
+    print(f"\nM2 {m2_before:.0e} -> {m2_after:.0e}: largest overshoot after the change {100 * worst:.1f} %", end="")
 
 
-@pytest.mark.xfail(strict=True, reason="known limitation (docs/findings.md, Load changes): after a load "
-                   "change the first, limited transient is one the second-order model (24) does not fit, "
-                   "and the estimates take several reference steps to recover, after a load decrease more "
-                   "than 40 s; measured w0_hat at +20 s: -40 %, +1.5 %, -48 % (iv)")
 @pytest.mark.parametrize("m2_before, m2_after", LOAD_CHANGES)
 def test_load_change_estimates_reach_the_new_plant_within_20_s(m2_before, m2_after):
-    """From 20 s after the change to the end of the run the estimates stay
-    within the bounds of the module notes of the new plant's values."""
-    _, errors, _ = load_change(m2_before, m2_after)
+    """From 20 s after the change to the end of the run (every sample, the
+    steps' transients included) the estimates stay within the bounds of the
+    module notes of the new plant's values: the worst of 5 seeds, the
+    distribution of each seed's largest error printed."""
+    errors = []
+    for seed in SEEDS:
+        _, e, _ = load_change(m2_before, m2_after, seed)
+        errors.append(e[np.abs(e).argmax(axis=0), range(len(NAMES))])
+    print(f"\nM2 {m2_before:.0e} -> {m2_after:.0e} at {T_CHANGE:.0f} s, from +20 s: {distribution(errors)}", end="")
     assert_worst_seed(errors)
 
 
