@@ -76,6 +76,7 @@ use crane_model::Mpa;
 
 use crate::control_model::ControlModel;
 use crate::rls::{Rls, RlsSettings};
+use crate::sample_mean::SampleMean;
 use crate::state_variable_filter::StateVariableFilter;
 use crate::valve_model::ValveModel;
 
@@ -236,6 +237,9 @@ pub struct Identification {
     hold: f64,
     /// Time left of the current hold (s).
     pub hold_left: f64,
+    /// `Method::Iv`: the mean over T of the readings (position identifier's
+    /// input, pressure identifier's input, xP, pLe) the identifiers sample.
+    readings: SampleMean<4>,
 }
 
 impl Identification {
@@ -261,6 +265,7 @@ impl Identification {
             large: f64::INFINITY,
             hold: 0.0,
             hold_left: 0.0,
+            readings: SampleMean::default(),
         }
     }
 
@@ -338,12 +343,9 @@ impl Identification {
         }
     }
 
-    /// One identification sample at interval T: the limited command `u`,
-    /// the measurements `xp` (m) and `ple` (Pa). `frozen` sets a_t = 0 in
-    /// both identifiers (the filters keep running). With a valve model its
-    /// spool position replaces `u` in the pressure identifier.
-    pub fn update(&mut self, u: f64, xp: f64, ple: f64, frozen: bool) {
-        let frozen = frozen || self.hold_left > 0.0;
+    /// The identifiers' inputs and measurements at one reading: the
+    /// position identifier's input, the pressure identifier's input, xP, pLe.
+    fn readings_of(&self, u: f64, xp: f64, ple: f64) -> [f64; 4] {
         let uv = self.valve.as_ref().map_or(u, |v| v.opening(self.overlap));
         // (23) is a model below ~3 rad/s: without a dead band the position
         // identifier takes the command itself (the valve model's spool puts
@@ -353,6 +355,32 @@ impl Identification {
         // the static opening of the command without the spool's lag gives
         // +3.3 % and -6.5 % in the nonlinear identification test).
         let ux_in = if self.overlap > 0.0 { uv } else { u };
+        [ux_in, uv, xp, ple]
+    }
+
+    /// Once per communication step, before the samples due in it: the
+    /// limited command `u` and the measurements. `Method::Iv` samples their
+    /// mean since its last sample (`sample_mean`); the report's RLS the
+    /// readings of the sample's step.
+    pub fn read(&mut self, u: f64, xp: f64, ple: f64) {
+        if self.method == Method::Iv {
+            let now = self.readings_of(u, xp, ple);
+            self.readings.add(now);
+        }
+    }
+
+    /// One identification sample at interval T: the limited command `u`,
+    /// the measurements `xp` (m) and `ple` (Pa). `frozen` sets a_t = 0 in
+    /// both identifiers (the filters keep running). With a valve model its
+    /// spool position replaces `u` in the pressure identifier.
+    pub fn update(&mut self, u: f64, xp: f64, ple: f64, frozen: bool) {
+        let frozen = frozen || self.hold_left > 0.0;
+        let now = self.readings_of(u, xp, ple);
+        let [ux_in, uv, xp, ple] = if self.method == Method::Iv {
+            self.readings.take(now)
+        } else {
+            now
+        };
         let ux = *self.u_x.update(ux_in);
         let x = *self.xp.update(xp);
         // (23): ẋP,f = Kx u_f.
@@ -426,6 +454,7 @@ impl Identification {
         s.extend(self.auxiliary.save());
         s.extend(self.least_squares.save());
         s.extend([self.scale.s2, self.last_reference, self.since_reference]);
+        s.extend(self.readings.save());
         s
     }
 
@@ -467,11 +496,22 @@ impl Identification {
         let e = take(3);
         self.scale.s2 = e[0];
         (self.last_reference, self.since_reference) = (e[1], e[2]);
+        self.readings.load(take(SampleMean::<4>::SAVED_LEN));
         Ok(())
     }
 
-    const SAVED_LEN: usize =
-        5 + 5 + 6 + 6 + Rls::<1>::SAVED_LEN + 2 * Rls::<4>::SAVED_LEN + 5 + 3 + 2 + 3 + 3;
+    const SAVED_LEN: usize = 5
+        + 5
+        + 6
+        + 6
+        + Rls::<1>::SAVED_LEN
+        + 2 * Rls::<4>::SAVED_LEN
+        + 5
+        + 3
+        + 2
+        + 3
+        + 3
+        + SampleMean::<4>::SAVED_LEN;
 }
 
 #[cfg(test)]

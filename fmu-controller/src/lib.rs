@@ -33,6 +33,7 @@ pub mod mode_switch;
 pub mod pid_type;
 pub mod proportional;
 pub mod rls;
+pub mod sample_mean;
 pub mod settings;
 pub mod state_variable_filter;
 pub mod valve_model;
@@ -142,6 +143,7 @@ impl CraneController {
         let near_end = xp < s.end_margin || xp > s.stroke - s.end_margin;
         let frozen_outside = frozen || !s.identify || near_end;
         let t_sample = s.rls.sampling_interval;
+        self.identification.read(self.command.limited, xp, ple);
         while self.start_time + self.samples as f64 * t_sample <= t + 0.5 * h {
             let frozen = frozen_outside || self.limited_since_sample;
             // `iv` learns on through a limited command (`learns_while_limited`).
