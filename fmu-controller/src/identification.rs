@@ -237,9 +237,9 @@ pub struct Identification {
     hold: f64,
     /// Time left of the current hold (s).
     pub hold_left: f64,
-    /// `Method::Iv`: the mean over T of the readings (position identifier's
-    /// input, pressure identifier's input, xP, pLe) the identifiers sample.
-    readings: SampleMean<4>,
+    /// `Method::Iv`: the mean over T of the pressure identifier's readings
+    /// (its input, pLe), what it samples.
+    readings: SampleMean<2>,
 }
 
 impl Identification {
@@ -359,13 +359,18 @@ impl Identification {
     }
 
     /// Once per communication step, before the samples due in it: the
-    /// limited command `u` and the measurements. `Method::Iv` samples their
-    /// mean since its last sample (`sample_mean`); the report's RLS the
-    /// readings of the sample's step.
+    /// limited command `u` and the measurements. With `Method::Iv` the
+    /// pressure identifier samples the mean of its readings since its last
+    /// sample (`sample_mean`); the report's RLS the readings of the
+    /// sample's step. The position identifier takes the sample's readings in
+    /// both: its regressor is the noise-free command, the sensor noise is in
+    /// its output alone, where least squares averages it out, and the mean
+    /// would put Kx_hat 1.2 % further from the plant (P control at M2 =
+    /// 1.2e5, docs/findings.md).
     pub fn read(&mut self, u: f64, xp: f64, ple: f64) {
         if self.method == Method::Iv {
-            let now = self.readings_of(u, xp, ple);
-            self.readings.add(now);
+            let [_, uv, _, ple] = self.readings_of(u, xp, ple);
+            self.readings.add([uv, ple]);
         }
     }
 
@@ -375,11 +380,11 @@ impl Identification {
     /// spool position replaces `u` in the pressure identifier.
     pub fn update(&mut self, u: f64, xp: f64, ple: f64, frozen: bool) {
         let frozen = frozen || self.hold_left > 0.0;
-        let now = self.readings_of(u, xp, ple);
-        let [ux_in, uv, xp, ple] = if self.method == Method::Iv {
-            self.readings.take(now)
+        let [ux_in, uv, xp, ple] = self.readings_of(u, xp, ple);
+        let [uv, ple] = if self.method == Method::Iv {
+            self.readings.take([uv, ple])
         } else {
-            now
+            [uv, ple]
         };
         let ux = *self.u_x.update(ux_in);
         let x = *self.xp.update(xp);
@@ -496,7 +501,7 @@ impl Identification {
         let e = take(3);
         self.scale.s2 = e[0];
         (self.last_reference, self.since_reference) = (e[1], e[2]);
-        self.readings.load(take(SampleMean::<4>::SAVED_LEN));
+        self.readings.load(take(SampleMean::<2>::SAVED_LEN));
         Ok(())
     }
 
@@ -511,7 +516,7 @@ impl Identification {
         + 2
         + 3
         + 3
-        + SampleMean::<4>::SAVED_LEN;
+        + SampleMean::<2>::SAVED_LEN;
 }
 
 #[cfg(test)]
