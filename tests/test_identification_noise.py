@@ -23,11 +23,17 @@ Where the bounds come from (the design the estimates feed, docs/model.md §5):
   the pressure feedback adds, ζ0e = 0.5 ± 0.05, above the ζ ≳ 0.4 that
   every closed-loop pole keeps for M2 from 3e4 to 1.2e5 kg
   (docs/findings.md, ζ0e).
-- The nonlinear plant within 7 % (Kp1 12 %): the linearization is itself a
-  model of a plant whose resonance moves with the piston (ω0 20.98 rad/s at
-  0.3 m, 20.45 at 0.5 m: ±1.3 % about the mean) and whose valve in motion
-  is another linear system than at rest; 2 % on top of the linear plant's
-  bounds.
+- The nonlinear plant within 7 % (the task's bound, Kp1 included): the
+  linearization is itself a model of a plant whose resonance moves with the
+  piston (ω0 20.98 rad/s at 0.3 m, 20.45 at 0.5 m: ±1.3 % about the mean)
+  and whose valve in motion is another linear system than at rest; 2 % on
+  top of the linear plant's ω0 and Kx bounds. Kp1 needed 12 % while the
+  pressure identifier sampled single 1 ms readings (worst −7.9 % at full
+  noise, −4.8 % at half: the noise's share); with the mean over T it is
+  within the 7 % (docs/testing.md).
+- Load changes: the same bounds against the new plant, at every sample from
+  20 s after the change on (the task's "within 20 s of normal operation"),
+  transients of the steps included.
 - Noise-free, "no worse than today": the bounds today's identification
   tests hold the report's RLS to (tests/test_controller_identification.py:
   5 % on ω0 and Kx) and Kp1 within 10 % as above; the two estimators'
@@ -149,12 +155,12 @@ def test_nonlinear_plant_estimates_under_noise_over_seeds(level):
     """The report's experiment (crane.scenario: nonlinear plant, dead band
     compensated, identification frozen for large commands) with noise, 30 s
     after t_adapt: the worst of 5 seeds within 7 % of the nonlinear plant
-    linearized at the piston's position (crane.truth), Kp1 within 12 %
-    (module notes)."""
+    linearized at the piston's position (crane.truth), Kp1 too (module
+    notes)."""
     plant = {k: v for k, v in scenario.PLANT.items() if k not in scenario.SENSOR_NOISE}
     errors = [final_errors(plant | noise(level, s), scenario.CONTROLLER, truth_plant=plant) for s in SEEDS]
     print(f"\nnonlinear plant, noise {level}, iv: {distribution(errors)}", end="")
-    assert_worst_seed(errors, {"w0": 0.07, "Kx": 0.07, "Kp1": 0.12})
+    assert_worst_seed(errors, {"w0": 0.07, "Kx": 0.07, "Kp1": 0.07})
 
 
 LOAD_LEVELS = (0.5, 0.3) * 4  # the report's steps every 10 s, to 80 s
