@@ -7,6 +7,7 @@
 //! - one identification sample (`Identification::update`: the identifiers
 //!   and four filters), with the IV (the IV, the RLS beside it, the
 //!   auxiliary model) and with the report's RLS;
+//! - one reading of `iv`'s mean over T (`Identification::read`, every step);
 //! - `Rls<4>::update` alone;
 //! - `fmi2DoStep` of 1 ms in LQG mode (observer, integrator, impact detector);
 //! - one LQG design (two Riccati equations (37)(40) and the gains), the
@@ -84,7 +85,8 @@ fn main() {
         disturbance: false,
     };
     let (mut k1, mut k2, mut k3, mut k4, mut k5) = (0, 0, 0, 0, 0);
-    let (mut k6, mut k7) = (0, 0);
+    let (mut k6, mut k7, mut k8) = (0, 0, 0);
+    let mut id_read = Identification::new(settings, corners, model).with_method(Method::Iv);
     let sample = |id: &mut Identification, k: usize| {
         let t = k as f64 * 0.02;
         id.update(
@@ -135,6 +137,16 @@ fn main() {
                 k7 += 1;
                 sample(&mut id_report, k7);
                 black_box(&id_report.model);
+            },
+        ),
+        Bench::new(
+            "Identification::read (one 1 ms reading into the mean over T, iv)",
+            200_000,
+            || {
+                k8 += 1;
+                let t = k8 as f64 * 1e-3;
+                id_read.read(0.1 * (2.0 * t).sin(), 0.4, 1e5 * (20.0 * t).sin());
+                black_box(&id_read);
             },
         ),
         Bench::new("Rls<4>::update", 200_000, || {
