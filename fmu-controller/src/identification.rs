@@ -69,6 +69,13 @@
 //!   against unmeasured forces on the load. The position identifier's only
 //!   regressor is the command itself, which is its own instrument: it is
 //!   the same in both.
+//!
+//! Two choices of data, `iv` only (docs/model.md §4.4): the pressure
+//! identifier samples the mean of the readings over T (`sample_mean`, the
+//! anti-aliasing prefilter on its input and pLe alike), and both
+//! identifiers learn on while the command is limited
+//! (`Identification::learns_while_limited`): then the loop is open, and
+//! after a load change that is when the plant rings at its new resonance.
 
 use nalgebra::SVector;
 

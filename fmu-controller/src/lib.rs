@@ -460,6 +460,31 @@ mod tests {
         }
     }
 
+    /// A reference far from the piston holds the command at its limit:
+    /// the report's RLS freezes (a_t = 0, §4.5), `iv` learns on (a_t > 0).
+    #[test]
+    fn only_iv_learns_while_the_command_is_limited() {
+        for (code, learns) in [(1.0, false), (2.0, true)] {
+            let mut v = values();
+            v.set(vr::identification, code);
+            v.set(vr::xr, 0.9);
+            v.set(vr::xp, 0.4);
+            let mut c = CraneController::new(&v, &Experiment::default()).unwrap();
+            let h = 1e-3;
+            for k in 0..100 {
+                c.do_step(&v, k as f64 * h, h).unwrap();
+            }
+            c.outputs(&mut v);
+            assert!(v.boolean(vr::limited), "{code}");
+            assert_eq!(
+                v.real(vr::a_p) > 0.0,
+                learns,
+                "{code}: a_p {}",
+                v.real(vr::a_p)
+            );
+        }
+    }
+
     #[test]
     fn refuses_inconsistent_parameters() {
         let mut v = values();
