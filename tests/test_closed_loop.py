@@ -10,6 +10,7 @@ from fmpy import read_model_description
 from crane import linear_model as lm
 from crane import master
 from crane.closed_loop_metrics import design_overshoot, resonance_decay_time, step_metrics, step_times
+from crane.demo_closed_loop import true_values
 from crane.paths import CONTROLLER_FMU, PLANT_FMU
 
 H = 1e-3
@@ -296,8 +297,20 @@ def test_load_change_is_followed(z0e):
     assert np.abs(r["plant.xp"][ends] - r["controller.xr"][ends]).max() < 5e-3
 
 
-def test_saturation_no_windup_and_estimates_hold():
-    r = run({}, {"t_adapt": 5.0}, stop=20.0, xr=master.reference_steps((0.45, 0.45, 0.75, 0.75), period=5.0))
+@pytest.mark.parametrize("identification", ["report", "iv"])
+def test_saturation_no_windup_and_estimates_hold(identification):
+    """A 0.3 m step limits the command: no windup, and the estimates hold —
+    the report's RLS frozen while limited (§4.5), `iv` learning on
+    (docs/model.md §4.4): the limit does not drive its estimates away from
+    the linear model's values (the report's warning: a saturated valve makes
+    Kx look small) — an estimate within the bounds of
+    tests/test_identification_noise.py (5 %, 5 %, 10 %) at the limit's start
+    stays within them throughout, and from the limit's end on all are
+    within them (Kx_hat, 33 % low before this first large step, is within
+    them by the limit's end)."""
+    code = {"report": 1, "iv": 2}[identification]
+    r = run({}, {"t_adapt": 5.0, "identification": code}, stop=20.0,
+            xr=master.reference_steps((0.45, 0.45, 0.75, 0.75), period=5.0))
     k0 = int(10.0 / H)
     lim = r["controller.limited"][k0:] > 0.5
     assert lim.sum() * H > 0.5, "the large step must limit the command"
@@ -307,12 +320,23 @@ def test_saturation_no_windup_and_estimates_hold():
     assert m["overshoot"] <= design_overshoot(WA, ZA) + 0.03, m
     assert abs(m["final_error"]) < 1e-3
     assert np.abs(r["controller.u"]).max() <= 0.9 + 1e-12
-    # While limited the identification is frozen: the estimates do not move.
     idx = np.nonzero(lim)[0] + k0
-    for name in ("Kx_hat", "w0_hat", "Kp1_hat"):
-        v = r["controller." + name]
-        jumps = np.abs(np.diff(v))[idx[:-1]]
-        assert jumps.max() <= 1e-12 * np.abs(v).max(), name
+    if identification == "report":
+        # While limited the identification is frozen: the estimates do not move.
+        for name in ("Kx_hat", "w0_hat", "Kp1_hat"):
+            v = r["controller." + name]
+            jumps = np.abs(np.diff(v))[idx[:-1]]
+            assert jumps.max() <= 1e-12 * np.abs(v).max(), name
+        return
+    truth = true_values({})
+    for name, bound in (("Kx", 0.05), ("w0", 0.05), ("Kp1", 0.10)):
+        e = np.abs(r[f"controller.{name}_hat"] / truth[name] - 1)
+        late = e[idx[-1]:].max()
+        print(f"; {name}_hat {100 * e[idx[0]]:.2f} % at the limit's start, {100 * e[idx[-1]]:.2f} % at its end, "
+              f"within {100 * late:.2f} % after (< {100 * bound:.0f} %)", end="")
+        if e[idx[0]] < bound:
+            assert e[idx[0]:].max() < bound, name
+        assert late < bound, (name, late)
 
 
 @pytest.mark.parametrize(
