@@ -150,6 +150,12 @@ def test_noise_free_accuracy_is_no_worse_than_the_reports():
             assert_worst_seed([e[name]])
 
 
+def nonlinear_errors(m2, controller, level="full"):
+    """final_errors on the demo's nonlinear plant at load M2, 5 seeds."""
+    plant = {k: v for k, v in scenario.PLANT.items() if k not in scenario.SENSOR_NOISE} | {"M2": m2}
+    return [final_errors(plant | noise(level, s), controller, truth_plant=plant) for s in SEEDS]
+
+
 @pytest.mark.parametrize("level", LEVELS)
 def test_nonlinear_plant_estimates_under_noise_over_seeds(level):
     """The report's experiment (crane.scenario: nonlinear plant, dead band
@@ -157,9 +163,31 @@ def test_nonlinear_plant_estimates_under_noise_over_seeds(level):
     after t_adapt: the worst of 5 seeds within 7 % of the nonlinear plant
     linearized at the piston's position (crane.truth), Kp1 too (module
     notes)."""
-    plant = {k: v for k, v in scenario.PLANT.items() if k not in scenario.SENSOR_NOISE}
-    errors = [final_errors(plant | noise(level, s), scenario.CONTROLLER, truth_plant=plant) for s in SEEDS]
+    errors = nonlinear_errors(6e4, scenario.CONTROLLER, level)
     print(f"\nnonlinear plant, noise {level}, iv: {distribution(errors)}", end="")
+    assert_worst_seed(errors, {"w0": 0.07, "Kx": 0.07, "Kp1": 0.07})
+
+
+@pytest.mark.xfail(strict=True, reason="known limitation (docs/findings.md, Light loads on the nonlinear "
+                   "plant): the demo's large-command freeze (u_id 0.3, t_id_hold 1 s) discards most of a step's "
+                   "excitation away from the nominal load; measured worst w0 -36.8 % at 3e4, +13.9 % at 1.2e5 "
+                   "(without the freeze -5.2 %, -5.2 %)")
+@pytest.mark.parametrize("m2", [3e4, 1.2e5])
+def test_nonlinear_plant_off_nominal_loads_with_the_demos_freeze(m2):
+    """The demo's settings (crane.scenario) at a light and a heavy load, full
+    noise: the nonlinear plant's 7 % (module notes), worst of 5 seeds."""
+    errors = nonlinear_errors(m2, scenario.CONTROLLER)
+    print(f"\nnonlinear plant, M2 = {m2:.0e}, the demo's freeze: {distribution(errors)}", end="")
+    assert_worst_seed(errors, {"w0": 0.07, "Kx": 0.07, "Kp1": 0.07})
+
+
+@pytest.mark.parametrize("m2", [3e4, 6e4, 1.2e5])
+def test_nonlinear_plant_any_load_without_the_large_command_freeze(m2):
+    """The demo's settings without the large-command freeze (u_id = 0), full
+    noise, M2 from 3e4 to 1.2e5 kg: within the nonlinear plant's 7 %
+    (module notes), worst of 5 seeds."""
+    errors = nonlinear_errors(m2, scenario.CONTROLLER | {"u_id": 0.0})
+    print(f"\nnonlinear plant, M2 = {m2:.0e}, no large-command freeze: {distribution(errors)}", end="")
     assert_worst_seed(errors, {"w0": 0.07, "Kx": 0.07, "Kp1": 0.07})
 
 
