@@ -69,6 +69,13 @@
 //!   against unmeasured forces on the load. The position identifier's only
 //!   regressor is the command itself, which is its own instrument: it is
 //!   the same in both.
+//!
+//! Two choices of data, `iv` only (docs/model.md §4.4): the pressure
+//! identifier samples the mean of the readings over T (`sample_mean`, the
+//! anti-aliasing prefilter on its input and pLe alike), and both
+//! identifiers learn on while the command is limited
+//! (`Identification::learns_while_limited`): then the loop is open, and
+//! after a load change that is when the plant rings at its new resonance.
 
 use nalgebra::SVector;
 
@@ -77,6 +84,7 @@ use fmi2::{StateReader, StateWriter};
 
 use crate::control_model::ControlModel;
 use crate::rls::{Rls, RlsSettings};
+use crate::sample_mean::SampleMean;
 use crate::state_variable_filter::StateVariableFilter;
 use crate::valve_model::ValveModel;
 
@@ -239,6 +247,9 @@ pub struct Identification {
     hold: f64,
     /// Time left of the current hold (s).
     pub hold_left: f64,
+    /// `Method::Iv`: the mean over T of the pressure identifier's readings
+    /// (its input, pLe), what it samples.
+    readings: SampleMean<2>,
 }
 
 impl Identification {
@@ -264,6 +275,7 @@ impl Identification {
             large: f64::INFINITY,
             hold: 0.0,
             hold_left: 0.0,
+            readings: SampleMean::default(),
         }
     }
 
@@ -271,6 +283,24 @@ impl Identification {
     pub fn with_method(mut self, method: Method) -> Self {
         self.method = method;
         self
+    }
+
+    /// Whether the identifiers learn while the command is limited: `iv`
+    /// does, the report's RLS freezes (§4.5). The identifiers see the limited
+    /// command, what the valve receives, so a limit the plant's valve follows
+    /// leaves the data consistent with (23)(24); and while it is limited the
+    /// command does not depend on the measurements: the loop is open, the
+    /// instruments from the command are uncorrelated with the sensor noise,
+    /// and these are the most informative samples of a step (the transient
+    /// after a load change rings at the new resonance while the controller
+    /// tuned for the old one holds the limit). Closed-loop data through a
+    /// nonlinear (here: saturating) regulator are informative where linear
+    /// feedback's may not be: L. Ljung, *System Identification: Theory for
+    /// the User*, 2nd ed., Prentice Hall 1999, §13.4. A plant whose valve
+    /// does not follow a large command (the nonlinear plant's pump and
+    /// orifices) is frozen by `with_large_command_freeze` instead.
+    pub fn learns_while_limited(&self) -> bool {
+        self.method == Method::Iv
     }
 
     /// Identify through a model of the valve (see the module notes).
@@ -323,12 +353,9 @@ impl Identification {
         }
     }
 
-    /// One identification sample at interval T: the limited command `u`,
-    /// the measurements `xp` (m) and `ple` (Pa). `frozen` sets a_t = 0 in
-    /// both identifiers (the filters keep running). With a valve model its
-    /// spool position replaces `u` in the pressure identifier.
-    pub fn update(&mut self, u: f64, xp: f64, ple: f64, frozen: bool) {
-        let frozen = frozen || self.hold_left > 0.0;
+    /// The identifiers' inputs and measurements at one reading: the
+    /// position identifier's input, the pressure identifier's input, xP, pLe.
+    fn readings_of(&self, u: f64, xp: f64, ple: f64) -> [f64; 4] {
         let uv = self.valve.as_ref().map_or(u, |v| v.opening(self.overlap));
         // (23) is a model below ~3 rad/s: without a dead band the position
         // identifier takes the command itself (the valve model's spool puts
@@ -338,6 +365,37 @@ impl Identification {
         // the static opening of the command without the spool's lag gives
         // +3.3 % and -6.5 % in the nonlinear identification test).
         let ux_in = if self.overlap > 0.0 { uv } else { u };
+        [ux_in, uv, xp, ple]
+    }
+
+    /// Once per communication step, before the samples due in it: the
+    /// limited command `u` and the measurements. With `Method::Iv` the
+    /// pressure identifier samples the mean of its readings since its last
+    /// sample (`sample_mean`); the report's RLS the readings of the
+    /// sample's step. The position identifier takes the sample's readings in
+    /// both: its regressor is the noise-free command, the sensor noise is in
+    /// its output alone, where least squares averages it out, and the mean
+    /// would put Kx_hat 1.2 % further from the plant (P control at M2 =
+    /// 1.2e5, docs/findings.md).
+    pub fn read(&mut self, u: f64, xp: f64, ple: f64) {
+        if self.method == Method::Iv {
+            let [_, uv, _, ple] = self.readings_of(u, xp, ple);
+            self.readings.add([uv, ple]);
+        }
+    }
+
+    /// One identification sample at interval T: the limited command `u`,
+    /// the measurements `xp` (m) and `ple` (Pa). `frozen` sets a_t = 0 in
+    /// both identifiers (the filters keep running). With a valve model its
+    /// spool position replaces `u` in the pressure identifier.
+    pub fn update(&mut self, u: f64, xp: f64, ple: f64, frozen: bool) {
+        let frozen = frozen || self.hold_left > 0.0;
+        let [ux_in, uv, xp, ple] = self.readings_of(u, xp, ple);
+        let [uv, ple] = if self.method == Method::Iv {
+            self.readings.take([uv, ple])
+        } else {
+            [uv, ple]
+        };
         let ux = *self.u_x.update(ux_in);
         let x = *self.xp.update(xp);
         // (23): ẋP,f = Kx u_f.
@@ -411,6 +469,7 @@ impl Identification {
         w.part("least_squares", |w| self.least_squares.save(w));
         w.real("error_scale", self.scale.s2);
         w.reals("reference", &[self.last_reference, self.since_reference]);
+        w.part("readings", |w| self.readings.save(w));
     }
 
     /// Restores `save`'s sections into identification built from the same
@@ -444,6 +503,7 @@ impl Identification {
         r.part("least_squares", |r| self.least_squares.load(r))?;
         self.scale.s2 = r.real("error_scale")?;
         [self.last_reference, self.since_reference] = r.reals("reference")?;
+        r.part("readings", |r| self.readings.load(r))?;
         Ok(())
     }
 }

@@ -35,6 +35,7 @@ pub mod mode_switch;
 pub mod pid_type;
 pub mod proportional;
 pub mod rls;
+pub mod sample_mean;
 pub mod settings;
 pub mod state_variable_filter;
 pub mod valve_model;
@@ -139,7 +140,7 @@ impl CraneController {
 
     /// The identification samples due in the step from t (every T from
     /// the start, §4), frozen while the command was limited since the last
-    /// sample, near the end strokes, with `frozen` (the input `freeze`, or
+    /// sample (`report` only), near the end strokes, with `frozen` (the input `freeze`, or
     /// in contact with an object: §7 decides whether to update) or with
     /// `identify = false`.
     fn identify(&mut self, xp: f64, ple: f64, frozen: bool, t: f64, h: f64) {
@@ -148,10 +149,13 @@ impl CraneController {
         let near_end = xp < s.end_margin || xp > s.stroke - s.end_margin;
         let frozen_outside = frozen || !s.identify || near_end;
         let t_sample = s.rls.sampling_interval;
+        self.identification.read(self.command.limited, xp, ple);
         while self.start_time + self.samples as f64 * t_sample <= t + 0.5 * h {
             let frozen = frozen_outside || self.limited_since_sample;
+            // `iv` learns on through a limited command (`learns_while_limited`).
+            let limited = self.limited_since_sample && !self.identification.learns_while_limited();
             self.identification
-                .update(self.command.limited, xp, ple, frozen);
+                .update(self.command.limited, xp, ple, frozen_outside || limited);
             self.deformation.identify(xp, ple, frozen);
             self.limited_since_sample = false;
             self.samples += 1;
@@ -487,6 +491,31 @@ mod tests {
             let want = if k >= 10 { 2.0 } else { 1.0 };
             c.outputs(&mut v);
             assert_eq!(v.real(vr::active_mode), want, "step {k}");
+        }
+    }
+
+    /// A reference far from the piston holds the command at its limit:
+    /// the report's RLS freezes (a_t = 0, §4.5), `iv` learns on (a_t > 0).
+    #[test]
+    fn only_iv_learns_while_the_command_is_limited() {
+        for (code, learns) in [(1.0, false), (2.0, true)] {
+            let mut v = values();
+            v.set(vr::identification, code);
+            v.set(vr::xr, 0.9);
+            v.set(vr::xp, 0.4);
+            let mut c = CraneController::new(&v, &Experiment::default()).unwrap();
+            let h = 1e-3;
+            for k in 0..100 {
+                c.do_step(&v, k as f64 * h, h).unwrap();
+            }
+            c.outputs(&mut v);
+            assert!(v.boolean(vr::limited), "{code}");
+            assert_eq!(
+                v.real(vr::a_p) > 0.0,
+                learns,
+                "{code}: a_p {}",
+                v.real(vr::a_p)
+            );
         }
     }
 
