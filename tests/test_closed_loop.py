@@ -391,9 +391,23 @@ def test_fmi3_closed_loop_equals_fmi2_bit_for_bit(plant_start, controller_start)
         for version in (2, 3)
     ]
     a, b = runs
-    assert a.dtype.names == b.dtype.names and len(a.dtype.names) > 50
-    for n in a.dtype.names:
-        assert np.array_equal(a[n], b[n], equal_nan=True), n
+    # An FMI 3.0 array element "controller.Kbar[k]" is the FMI 2.0 scalar at
+    # the array's value reference + k (row-major).
+    md2 = {v.name: v for v in read_model_description(str(CONTROLLER_FMU)).modelVariables}
+    md3 = {v.name: v for v in read_model_description(str(CONTROLLER_FMU.parent / "fmi3" / CONTROLLER_FMU.name)).modelVariables}
+    by_vr = {v.valueReference: n for n, v in md2.items()}
+
+    def fmi2_name(n):
+        if not n.endswith("]"):
+            return n
+        fmu, var = n.split(".", 1)
+        base, k = var[:-1].split("[")
+        return f"{fmu}.{by_vr[md3[base].valueReference + int(k)]}"
+
+    assert sorted(a.dtype.names) == sorted(map(fmi2_name, b.dtype.names)) and len(a.dtype.names) > 50
+    assert any(n.endswith("]") for n in b.dtype.names), "arrays recorded by element"
+    for n in b.dtype.names:
+        assert np.array_equal(a[fmi2_name(n)], b[n], equal_nan=True), n
     assert np.ptp(a["plant.xp"]) > 0.1  # the loop followed the steps
 
 

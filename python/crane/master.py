@@ -115,8 +115,22 @@ def _record_list(system, variables):
         for v in vs.values():
             if v.causality in ("output", "input") and v.type in (
                     "Real", "Integer", "Boolean", "Enumeration", "Float64", "Int32"):
-                names.append(f"{fmu}.{v.name}")
+                n = _size(v)
+                names.extend([f"{fmu}.{v.name}"] if n == 1 else [f"{fmu}.{v.name}[{i}]" for i in range(n)])
     return names
+
+
+def _size(v):
+    """The number of values of variable `v`: an FMI 3.0 array's elements (row-major), else 1."""
+    return int(np.prod([int(d.start) for d in v.dimensions])) if getattr(v, "dimensions", None) else 1
+
+
+def _element(name):
+    """("Kbar", 4) for the element name "Kbar[4]" of an FMI 3.0 array, (name, None) for a scalar."""
+    if name.endswith("]") and "[" in name:
+        base, i = name[:-1].split("[", 1)
+        return base, int(i)
+    return name, None
 
 
 def _dtype(record):
@@ -187,12 +201,14 @@ class _Fmpy:
     def kind(self, var):
         """The type of the functions that get and set `var`: an Enumeration
         goes through Integer (FMI 2.0) or Int64 (FMI 3.0)."""
-        t = self.vars[var].type
+        t = self.vars[_element(var)[0]].type
         return ("Int64" if self.v3 else "Integer") if t == "Enumeration" else t
 
-    def _call(self, fn, vr, buf, n):
-        """fn(instance, vr, n, buf) (FMI 3.0: and nValues = n, every variable a scalar)."""
-        return fn(self.fmu.component, vr, n, buf, n) if self.v3 else fn(self.fmu.component, vr, n, buf)
+    def _call(self, fn, vr, buf, n, n_values=None):
+        """fn(instance, vr, n, buf) (FMI 3.0: and nValues, n unless arrays are among the vr)."""
+        if self.v3:
+            return fn(self.fmu.component, vr, n, buf, n if n_values is None else n_values)
+        return fn(self.fmu.component, vr, n, buf)
 
     def _vrs(self, names):
         from fmpy.fmi2 import fmi2ValueReference  # unsigned int, as fmi3ValueReference
@@ -207,22 +223,28 @@ class _Fmpy:
         self._call(setter, self._vrs([var]), (ctype * 1)(convert(value)), 1)
 
     def reader(self, names):
-        """A function returning the values of `names` (batched per type)."""
+        """A function returning the values of `names` (batched per type; an
+        FMI 3.0 array element `name[i]` read with its whole array)."""
         groups = {}
         for i, n in enumerate(names):
             groups.setdefault(self.kind(n), []).append((i, n))
         calls = []
         for kind, items in groups.items():
+            variables = list(dict.fromkeys(_element(n)[0] for _, n in items))
+            offset = np.cumsum([0] + [_size(self.vars[v]) for v in variables])
+            at = {v: o for v, o in zip(variables, offset)}
             idx = np.array([i for i, _ in items])
+            pos = np.array([at[b] + (k or 0) for b, k in (_element(n) for _, n in items)])
             ctype, _, getter, _ = self.functions[kind]
-            calls.append((getter, idx, self._vrs([n for _, n in items]), (ctype * len(items))(), len(items)))
+            calls.append((getter, idx, pos, self._vrs(variables), (ctype * int(offset[-1]))(),
+                          len(variables), int(offset[-1])))
         out = np.empty(len(names))
         call = self._call
 
         def read():
-            for f, idx, vr, buf, n in calls:
-                call(f, vr, buf, n)
-                out[idx] = buf[:]
+            for f, idx, pos, vr, buf, n, n_values in calls:
+                call(f, vr, buf, n, n_values)
+                out[idx] = np.asarray(buf[:])[pos]
             return out
 
         return read
