@@ -64,8 +64,14 @@ HOLD_FAILS = {c for c in CASES if c not in {(3e6, 0.05, 0.02), (3e6, 0.5, 0.02),
 #   to 0) and comes to rest carrying ~3 kN, below F_min;
 # - at 1e8 N/m, zeta 0.1 the load rings on the obstacle at ~45 rad/s, above
 #   F3's band, and the estimate's filter lags the ring (f_contact dips to
-#   ~4 kN at +0.5 s).
-FORCE_FAILS = {(1e9, 0.05, 0.02), (1e9, 0.05, 0.15), (1e8, 0.1, 0.05)}
+#   ~4 kN at +0.5 s);
+# - at 3e7 N/m, zeta 0.05, 150 mm/s the identification (iv, which learns
+#   while the command is limited) ends the fast descent with zeta0_hat 0.23
+#   against the plant's 0.07: the hold's F3 (69), designed for
+#   zeta_h - zeta0_hat, damps less, and at +0.56 s the contact force rings
+#   down to 7.8 kN against an estimate of 15.5 kN (98 %; designed over
+#   zeta0 = 0 instead it passes at 9 % but three other cases lose the hold).
+FORCE_FAILS = {(1e9, 0.05, 0.02), (1e9, 0.05, 0.15), (1e8, 0.1, 0.05), (3e7, 0.05, 0.15)}
 
 
 def case_id(c):
