@@ -153,14 +153,16 @@ def outputs(x, f, p: Parameters):
 ATOL = np.array([1e-13, 1e-13, 1e-14, 1e-13, 1e-4, 1e-4, 1e-13, 1e-11])
 
 
-def simulate(u, f, h, p: Parameters = Parameters(), rtol=1e-10):
+def simulate(u, f, h, p: Parameters = Parameters(), rtol=1e-10, x0=None, return_state=False):
     """Outputs at t = k h, k = 0..n (rows, columns OUTPUTS) for inputs u[k],
-    f[k] held over [k h, (k+1) h), in linear_model.simulate's convention.
+    f[k] held over [k h, (k+1) h), in linear_model.simulate's convention,
+    from the state x0 (default: at rest carrying F0 + f[0]); with
+    return_state, (outputs, the state at t = n h).
     Integrates each run of constant input with Radau."""
     u, f = np.asarray(u, float), np.asarray(f, float)
     n = len(u)
     cv = orifice_coefficient(p)
-    x = rest_state(p, f[0])
+    x = rest_state(p, f[0]) if x0 is None else np.array(x0, float)
     ys = np.empty((n + 1, len(OUTPUTS)))
     k = 0
     stats = {"nfev": 0, "segments": 0}
@@ -182,4 +184,4 @@ def simulate(u, f, h, p: Parameters = Parameters(), rtol=1e-10):
         k = j + 1
     ys[n] = outputs(x, f[-1], p)
     simulate.stats = stats
-    return ys
+    return (ys, x) if return_state else ys
