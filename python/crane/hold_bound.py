@@ -11,8 +11,11 @@ obstacle and of the state at detection. Constraints that keep the linear
 model honest: the contact pushes and never pulls (the load stays on the
 obstacle), and both chamber pressures stay between the tank and the supply
 pressure (no cavitation, no flow beyond the supply). So no controller of
-this plant, causal or not, holds better; the bound is as exact as the
-linearization (the valve's flow gain Kq at the rest pressure drop).
+this plant, causal or not, whose command changes only at the blocks'
+edges (`block` steps; 1 for every communication step) holds better; the
+bound is as exact as the linearization (the valve's flow gain Kq at the
+rest pressure drop). Where the program is infeasible (the load leaves
+the obstacle whatever the command) it gives no bound: inf.
 
 The state at detection comes from a closed-loop run of the FMUs (its
 nonlinear plant, converted to the linear model's deviations).
