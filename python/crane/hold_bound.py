@@ -20,10 +20,18 @@ the obstacle whatever the command) it gives no bound: inf.
 The state at detection comes from a closed-loop run of the FMUs (its
 nonlinear plant, converted to the linear model's deviations).
 
-    bound(x0, k, d, ...) -> (v_min, u, vp)
-    state_at_detection(run, k_detect) -> x0
+    bound(linear_state(plant_state(run, k)), k, d, ...) -> (v_min, u, vp)
+
+And the same question on the nonlinear plant itself: `nonlinear_plan`
+improves a command (the hold's own, say) by successive linear programming
+on the nonlinear oracle, linearized along its trajectory; a command it
+finds is checked by the oracle's own run, and the tests replay it on the
+CranePlant FMU.
+
+    nonlinear_plan(plant_state(run, k), u0, q, ...) -> (score, u, states)
 """
 import numpy as np
+from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 from scipy.optimize import linprog
 
@@ -59,14 +67,22 @@ def discretize(A, b, c, h=H):
     return E[:n, :n], E[:n, n], E[:n, n + 1]
 
 
-def state_at_detection(run, kd, q=nm.Parameters()):
-    """The linear model's state from a run's recorded plant signals at
-    sample kd (the valve's speed vV from the recorded spool positions)."""
+def plant_state(run, k):
+    """The nonlinear plant's state (crane.nonlinear_model's order) at sample
+    k of a run that recorded the plant's xp, vp, xL, vL, p1, p2 and xv (the
+    spool's speed vV from the neighbouring samples)."""
     g = lambda name: run["plant." + name]
+    vv = (g("xv")[k + 1] - g("xv")[k - 1]) / (2 * H)
+    return np.array([g(n)[k] for n in ("xp", "vp", "xL", "vL", "p1", "p2", "xv")] + [vv])
+
+
+def linear_state(x, q=nm.Parameters()):
+    """The linear model's deviations from rest for a nonlinear state x."""
     rest = nm.rest_state(q)
-    vv = (g("xv")[kd + 1] - g("xv")[kd - 1]) / (2 * H)
-    return np.array([g("xp")[kd], g("vp")[kd], g("xL")[kd] + q.F0 / lm.Parameters().K, g("vL")[kd],
-                     g("p1")[kd] - rest[4], g("p2")[kd] - rest[5], g("xv")[kd], vv])
+    z = np.array(x, float)
+    z[2] += q.F0 / lm.Parameters().K
+    z[4:6] -= rest[4:6]
+    return z
 
 
 def bound(x0, k, d, x_obstacle, after=0.3, horizon=2.5, block=5, u_max=1.0,
@@ -125,3 +141,113 @@ def bound(x0, k, d, x_obstacle, after=0.3, horizon=2.5, block=5, u_max=1.0,
     u = np.repeat(r.x[:-1], block)
     vp = free[:, 1] + matrix(e[1]) @ r.x[:-1]
     return r.x[-1], u, vp
+
+
+# The nonlinear plant: successive linear programming on the oracle.
+
+# State scales for the Jacobian's differences and the discretization
+# (m, m/s, m, m/s, Pa, Pa, 1, 1/s).
+SCALE = np.array([1e-3, 1e-3, 1e-3, 1e-3, 1e6, 1e6, 1e-1, 10.0])
+
+
+def oracle_run(x0, u, q, cv, h=H):
+    """States of the nonlinear oracle (crane.nonlinear_model, Radau) at
+    every step, shape (len(u) + 1, 8), for the command u[i] held over
+    [i h, (i+1) h)."""
+    xs, x, k, n = [np.array(x0, float)], np.array(x0, float), 0, len(u)
+    while k < n:
+        j = k
+        while j + 1 < n and u[j + 1] == u[k]:
+            j += 1
+        ts = np.arange(k, j + 2) * h
+        s = solve_ivp(nm.rhs, (ts[0], ts[-1]), x, method="Radau", t_eval=ts,
+                      args=(u[k], 0.0, q, cv), rtol=1e-8, atol=nm.ATOL)
+        xs += list(s.y[:, 1:].T)
+        x, k = s.y[:, -1], j + 1
+    return np.array(xs)
+
+
+def _step_matrices(x, u, q, cv, h=H):
+    """(Ad, bd): the oracle's right-hand side linearized at (x, u) by
+    central differences, discretized exactly over h."""
+    J = np.empty((8, 8))
+    for i in range(8):
+        e = np.zeros(8)
+        e[i] = 1e-6 * SCALE[i]
+        J[:, i] = (nm.rhs(0, x + e, u, 0.0, q, cv) - nm.rhs(0, x - e, u, 0.0, q, cv)) / (2 * e[i])
+    b = np.zeros(8)
+    b[7] = q.wv**2 if abs(u) < 1.0 else 0.0  # (10): the spool follows the limited command
+    s = np.r_[SCALE, 1.0]
+    M = np.zeros((9, 9))
+    M[:8, :8], M[:8, 8] = J * h, b * h
+    E = expm(M * s[None, :] / s[:, None]) * s[:, None] / s[None, :]
+    return E[:8, :8], E[:8, 8]
+
+
+def contact_force(q, xs):
+    """The obstacle's spring and damper force, k (x_obstacle - xL) - d vL,
+    as in contact (negative where the load is off it)."""
+    return q.k_obstacle * (q.x_obstacle - xs[:, 2]) - q.d_obstacle * xs[:, 3]
+
+
+def plan_score(q, xs, k0, f_floor):
+    """max |vP| from step k0, plus 1 mm/s per kN by which the contact force
+    falls below f_floor anywhere."""
+    return np.abs(xs[k0:, 1]).max() + 1e-6 * max(0.0, f_floor - contact_force(q, xs[1:]).min())
+
+
+def nonlinear_plan(x0, u0, q, after=0.3, block=5, f_floor=1e3, iterations=40, trust=0.3, log=None):
+    """A command |u| <= 1 under which the nonlinear oracle (parameters q,
+    obstacle on) from x0 keeps max |vP| small from `after` s and the load
+    on the obstacle (contact force >= f_floor), improved from u0 (one value
+    a step) by successive linear programming: linearize the oracle along
+    its trajectory under the current command, solve the program of `bound`
+    for a change within a trust region, keep it if the oracle's own run
+    scores better (`plan_score`), widen or narrow the region. A local method:
+    what it finds holds (the oracle says so), what it misses may exist.
+    Returns (score, u, states)."""
+    cv = nm.orifice_coefficient(q)
+    n = len(u0)
+    n_blocks, k0 = n // block, int(round(after / H))
+    u = np.repeat(np.asarray(u0, float)[: n_blocks * block].reshape(n_blocks, block).mean(axis=1), block)
+    n = len(u)
+    xs = oracle_run(x0, u, q, cv)
+    best = plan_score(q, xs, k0, f_floor)
+    for it in range(iterations):
+        # Sensitivities of every state to each block's command change.
+        Z, rows = np.zeros((8, n_blocks)), [np.zeros((8, n_blocks))]
+        for k in range(n):
+            Ad, bd = _step_matrices(xs[k], u[k], q, cv)
+            Z = Ad @ Z
+            Z[:, k // block] += bd
+            rows.append(Z.copy())
+        S = np.array(rows)
+        Gv, v0 = S[k0:, 1], xs[k0:, 1]
+        Gf = -q.k_obstacle * S[1:, 2] - q.d_obstacle * S[1:, 3]
+        f0 = contact_force(q, xs[1:])
+        # Variables: the change per block, s (max |vP|), w (contact shortfall).
+        nv, nf = len(v0), len(f0)
+        A_ub = np.vstack([np.hstack([Gv, -np.ones((nv, 1)), np.zeros((nv, 1))]),
+                          np.hstack([-Gv, -np.ones((nv, 1)), np.zeros((nv, 1))]),
+                          np.hstack([-Gf, np.zeros((nf, 1)), -np.ones((nf, 1))])])
+        b_ub = np.r_[-v0, v0, f0 - f_floor]
+        ub = u[::block]
+        bounds = [(max(-1 - a, -trust), min(1 - a, trust)) for a in ub] + [(0, None), (0, None)]
+        cost = np.zeros(n_blocks + 2)
+        cost[-2], cost[-1] = 1.0, 1e-6
+        r = linprog(cost, A_ub=A_ub, b_ub=b_ub, bounds=bounds, method="highs")
+        if r.status == 0:
+            trial = u + np.repeat(r.x[:-2], block)
+            xt = oracle_run(x0, trial, q, cv)
+            score = plan_score(q, xt, k0, f_floor)
+        else:
+            score = np.inf
+        if log:
+            log(f"iteration {it}: {1e3 * score:.3f} mm/s (best {1e3 * best:.3f}), trust {trust:.3f}")
+        if score < best:
+            u, xs, best, trust = trial, xt, score, min(1.5 * trust, 2.0)
+        else:
+            trust *= 0.4
+        if trust < 1e-3:
+            break
+    return best, u, xs
