@@ -31,8 +31,6 @@ CranePlant FMU.
     nonlinear_plan(plant_state(run, k), u0, q, ...) -> (score, u, states)
 """
 import numpy as np
-from scipy.integrate import solve_ivp
-from scipy.linalg import expm
 from scipy.optimize import linprog
 
 from crane import linear_model as lm
@@ -56,15 +54,9 @@ def affine_system(k, d, x_obstacle, p=lm.Parameters(), q=nm.Parameters()):
 
 
 def discretize(A, b, c, h=H):
-    """Exact ZOH of (A, [b c]) with the constant as an input held at 1,
-    pressures scaled to MPa for expm's accuracy (as linear_model does)."""
-    n = 8
-    s = np.ones(n + 2)
-    s[4:6] = 1e6
-    M = np.zeros((n + 2, n + 2))
-    M[:n, :n], M[:n, n], M[:n, n + 1] = A * h, b * h, c * h
-    E = expm(M * s[None, :] / s[:, None]) * s[:, None] / s[None, :]
-    return E[:n, :n], E[:n, n], E[:n, n + 1]
+    """Exact ZOH of (A, [b c]), the constant an input held at 1."""
+    Ad, Bd = lm.zoh(A, np.column_stack([b, c]), h, lm.PRESSURE_SCALE)
+    return Ad, Bd[:, 0], Bd[:, 1]
 
 
 def plant_state(run, k):
@@ -145,43 +137,16 @@ def bound(x0, k, d, x_obstacle, after=0.3, horizon=2.5, block=5, u_max=1.0,
 
 # The nonlinear plant: successive linear programming on the oracle.
 
-# State scales for the Jacobian's differences and the discretization
-# (m, m/s, m, m/s, Pa, Pa, 1, 1/s).
+# State scales for the discretization (m, m/s, m, m/s, Pa, Pa, 1, 1/s).
 SCALE = np.array([1e-3, 1e-3, 1e-3, 1e-3, 1e6, 1e6, 1e-1, 10.0])
 
 
-def oracle_run(x0, u, q, cv, h=H):
-    """States of the nonlinear oracle (crane.nonlinear_model, Radau) at
-    every step, shape (len(u) + 1, 8), for the command u[i] held over
-    [i h, (i+1) h)."""
-    xs, x, k, n = [np.array(x0, float)], np.array(x0, float), 0, len(u)
-    while k < n:
-        j = k
-        while j + 1 < n and u[j + 1] == u[k]:
-            j += 1
-        ts = np.arange(k, j + 2) * h
-        s = solve_ivp(nm.rhs, (ts[0], ts[-1]), x, method="Radau", t_eval=ts,
-                      args=(u[k], 0.0, q, cv), rtol=1e-8, atol=nm.ATOL)
-        xs += list(s.y[:, 1:].T)
-        x, k = s.y[:, -1], j + 1
-    return np.array(xs)
-
-
 def _step_matrices(x, u, q, cv, h=H):
-    """(Ad, bd): the oracle's right-hand side linearized at (x, u) by
-    central differences, discretized exactly over h."""
-    J = np.empty((8, 8))
-    for i in range(8):
-        e = np.zeros(8)
-        e[i] = 1e-6 * SCALE[i]
-        J[:, i] = (nm.rhs(0, x + e, u, 0.0, q, cv) - nm.rhs(0, x - e, u, 0.0, q, cv)) / (2 * e[i])
-    b = np.zeros(8)
-    b[7] = q.wv**2 if abs(u) < 1.0 else 0.0  # (10): the spool follows the limited command
-    s = np.r_[SCALE, 1.0]
-    M = np.zeros((9, 9))
-    M[:8, :8], M[:8, 8] = J * h, b * h
-    E = expm(M * s[None, :] / s[:, None]) * s[:, None] / s[None, :]
-    return E[:8, :8], E[:8, 8]
+    """(Ad, bd): the oracle's right-hand side linearized at (x, u)
+    (`nonlinear_model.jacobian`), discretized exactly over h."""
+    J, b = nm.jacobian(x, u, 0.0, q, cv)
+    Ad, Bd = lm.zoh(J, b[:, None], h, SCALE)
+    return Ad, Bd[:, 0]
 
 
 def contact_force(q, xs):
@@ -211,7 +176,7 @@ def nonlinear_plan(x0, u0, q, after=0.3, block=5, f_floor=1e3, iterations=40, tr
     n_blocks, k0 = n // block, int(round(after / H))
     u = np.repeat(np.asarray(u0, float)[: n_blocks * block].reshape(n_blocks, block).mean(axis=1), block)
     n = len(u)
-    xs = oracle_run(x0, u, q, cv)
+    xs = nm.trajectory(u, np.zeros(len(u)), H, q, rtol=1e-8, x0=x0)
     best = plan_score(q, xs, k0, f_floor)
     for it in range(iterations):
         # Sensitivities of every state to each block's command change.
@@ -238,7 +203,7 @@ def nonlinear_plan(x0, u0, q, after=0.3, block=5, f_floor=1e3, iterations=40, tr
         r = linprog(cost, A_ub=A_ub, b_ub=b_ub, bounds=bounds, method="highs")
         if r.status == 0:
             trial = u + np.repeat(r.x[:-2], block)
-            xt = oracle_run(x0, trial, q, cv)
+            xt = nm.trajectory(trial, np.zeros(n), H, q, rtol=1e-8, x0=x0)
             score = plan_score(q, xt, k0, f_floor)
         else:
             score = np.inf

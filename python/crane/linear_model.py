@@ -74,18 +74,27 @@ def simulate(u, f, h, p: Parameters = Parameters()):
     return simulate_from(initial_state(p), u, f, h, p)[0]
 
 
-def discretize(h, p: Parameters = Parameters()):
-    """(Ad, Bd): the exact zero-order-hold discretization for step h,
-    expm([[A, B], [0, 0]] h). Computed with the pressures in MPa (a diagonal
-    similarity): in SI units the matrix spans ~1e-2..1e10, which costs expm
-    digits."""
-    A, B, _, _ = state_space(p)
-    s = np.ones(10)
-    s[4:6] = 1e6
-    M = np.zeros((10, 10))
-    M[:8, :8], M[:8, 8:] = A * h, B * h
+def zoh(A, B, h, scale):
+    """(Ad, Bd) = the exact zero-order hold of dx/dt = A x + B w over h,
+    expm([[A, B], [0, 0]] h), computed in the states' units divided by
+    `scale` (a diagonal similarity: in SI units the matrix spans
+    ~1e-2..1e10, which costs expm digits)."""
+    n, m = B.shape
+    s = np.r_[scale, np.ones(m)]
+    M = np.zeros((n + m, n + m))
+    M[:n, :n], M[:n, n:] = A * h, B * h
     E = expm(M * s[None, :] / s[:, None]) * s[:, None] / s[None, :]
-    return E[:8, :8], E[:8, 8:]
+    return E[:n, :n], E[:n, n:]
+
+
+# The pressures in MPa, every other state in SI units.
+PRESSURE_SCALE = np.array([1, 1, 1, 1, 1e6, 1e6, 1, 1], dtype=float)
+
+
+def discretize(h, p: Parameters = Parameters()):
+    """(Ad, Bd): the exact zero-order-hold discretization for step h."""
+    A, B, _, _ = state_space(p)
+    return zoh(A, B, h, PRESSURE_SCALE)
 
 
 def simulate_from(x0, u, f, h, p: Parameters = Parameters()):

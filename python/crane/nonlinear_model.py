@@ -130,6 +130,23 @@ def rhs(t, x, u, f, p: Parameters, cv):
     return np.array([vp, dvp, vl, dvl, dp1, dp2, vv, dvv])
 
 
+# Central-difference steps per state (m, m/s, m, m/s, Pa, Pa, 1, 1/s) and
+# for the command.
+JACOBIAN_STEPS = np.array([1e-7, 1e-6, 1e-7, 1e-6, 1e1, 1e1, 1e-6, 1e-4])
+JACOBIAN_DU = 1e-6
+
+
+def jacobian(x, u, f, p: Parameters, cv):
+    """(A, b): d(rhs)/dx and d(rhs)/du at (x, u, f), central differences."""
+    A = np.empty((8, 8))
+    for j in range(8):
+        d = np.zeros(8)
+        d[j] = JACOBIAN_STEPS[j]
+        A[:, j] = (rhs(0, x + d, u, f, p, cv) - rhs(0, x - d, u, f, p, cv)) / (2 * d[j])
+    b = (rhs(0, x, u + JACOBIAN_DU, f, p, cv) - rhs(0, x, u - JACOBIAN_DU, f, p, cv)) / (2 * JACOBIAN_DU)
+    return A, b
+
+
 def rest_state(p: Parameters, f=0.0):
     """At rest at xp0 carrying F0 + f, with p1 + p2 = ps + pt."""
     load = p.F0 + f
@@ -153,17 +170,16 @@ def outputs(x, f, p: Parameters):
 ATOL = np.array([1e-13, 1e-13, 1e-14, 1e-13, 1e-4, 1e-4, 1e-13, 1e-11])
 
 
-def simulate(u, f, h, p: Parameters = Parameters(), rtol=1e-10, x0=None, return_state=False):
-    """Outputs at t = k h, k = 0..n (rows, columns OUTPUTS) for inputs u[k],
-    f[k] held over [k h, (k+1) h), in linear_model.simulate's convention,
-    from the state x0 (default: at rest carrying F0 + f[0]); with
-    return_state, (outputs, the state at t = n h).
-    Integrates each run of constant input with Radau."""
+def trajectory(u, f, h, p: Parameters = Parameters(), rtol=1e-10, x0=None):
+    """States at t = k h, k = 0..n, shape (n + 1, 8), for inputs u[k], f[k]
+    held over [k h, (k+1) h), from the state x0 (default: at rest carrying
+    F0 + f[0]). Integrates each run of constant input with Radau;
+    trajectory.stats counts the right-hand sides and the runs."""
     u, f = np.asarray(u, float), np.asarray(f, float)
     n = len(u)
     cv = orifice_coefficient(p)
-    x = rest_state(p, f[0]) if x0 is None else np.array(x0, float)
-    ys = np.empty((n + 1, len(OUTPUTS)))
+    xs = np.empty((n + 1, 8))
+    xs[0] = rest_state(p, f[0]) if x0 is None else x0
     k = 0
     stats = {"nfev": 0, "segments": 0}
     while k < n:
@@ -172,16 +188,24 @@ def simulate(u, f, h, p: Parameters = Parameters(), rtol=1e-10, x0=None, return_
             j += 1
         # Constant input over steps k..j, i.e. t in [k h, (j+1) h].
         ts = np.arange(k, j + 2) * h
-        sol = solve_ivp(rhs, (ts[0], ts[-1]), x, method="Radau", t_eval=ts,
+        sol = solve_ivp(rhs, (ts[0], ts[-1]), xs[k], method="Radau", t_eval=ts,
                         args=(u[k], f[k], p, cv), rtol=rtol, atol=ATOL)
         if not sol.success:
             raise RuntimeError(sol.message)
         stats["nfev"] += sol.nfev
         stats["segments"] += 1
-        for i in range(j - k + 1):
-            ys[k + i] = outputs(sol.y[:, i], f[k + i], p)
-        x = sol.y[:, -1]
+        xs[k + 1:j + 2] = sol.y[:, 1:].T
         k = j + 1
-    ys[n] = outputs(x, f[-1], p)
-    simulate.stats = stats
-    return (ys, x) if return_state else ys
+    trajectory.stats = stats
+    return xs
+
+
+def simulate(u, f, h, p: Parameters = Parameters(), rtol=1e-10):
+    """Outputs at t = k h, k = 0..n (rows, columns OUTPUTS) for inputs u[k],
+    f[k] held over [k h, (k+1) h), in linear_model.simulate's convention,
+    from rest (`trajectory`); simulate.stats as trajectory's."""
+    f = np.asarray(f, float)
+    xs = trajectory(u, f, h, p, rtol)
+    simulate.stats = trajectory.stats
+    fk = np.r_[f, f[-1:]]
+    return np.array([outputs(x, fi, p) for x, fi in zip(xs, fk)])

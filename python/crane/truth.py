@@ -29,15 +29,8 @@ def linearize(xp: float, p: nl.Parameters = nl.Parameters(), f: float = 0.0):
     q = replace(p, xp0=xp, overlap=0.0)
     cv = nl.orifice_coefficient(q)
     x0 = nl.rest_state(q, f)
-    steps = np.array([1e-7, 1e-6, 1e-7, 1e-6, 1e1, 1e1, 1e-6, 1e-4])
+    A, b = nl.jacobian(x0, 0.0, f, q, cv)
     n = len(x0)
-    A = np.empty((n, n))
-    for j in range(n):
-        d = np.zeros(n)
-        d[j] = steps[j]
-        A[:, j] = (nl.rhs(0, x0 + d, 0.0, f, q, cv) - nl.rhs(0, x0 - d, 0.0, f, q, cv)) / (2 * steps[j])
-    du = 1e-6
-    b = (nl.rhs(0, x0, du, f, q, cv) - nl.rhs(0, x0, -du, f, q, cv)) / (2 * du)
     C = np.zeros((2, n))
     C[0, 0] = 1.0
     C[1, 4], C[1, 5] = 1.0, -q.A2 / q.A1
