@@ -109,28 +109,15 @@ def test_the_nonlinear_plant_admits_the_hold_at_the_fastest_approach():
     load-holding valves hold). Bounds: the requirement's 1 mm/s; the
     contact force above 0 (the load stays on the obstacle; the plan asks
     1 kN)."""
-    from fmpy import simulate_fmu
-
+    from crane import hold_plan
     from crane import impact_grid as ig
-    from crane.paths import PLANT_FMU
 
-    k, zeta, v = 3e6, 0.05, 0.15
-    record = ig.RECORD + ["plant." + n for n in ("xp", "xL", "p1", "p2", "xv")] + ["controller.u"]
-    run = ig.lower_onto(k, zeta, v, record=record)
+    t_detect, run, r, _ = hold_plan.compare((3e6, 0.05, 0.15))
     kd = ig.figures(run)["k_detect"]
-    q = nm.Parameters(obstacle=True, x_obstacle=ig.X_OBSTACLE, k_obstacle=k,
-                      d_obstacle=2 * zeta * np.sqrt(k * ig.M2), load_holding=True)
-    score, u, _ = hb.nonlinear_plan(hb.plant_state(run, kd), run["controller.u"][kd:kd + 1500], q)
-    command = np.r_[run["controller.u"][:kd], u, np.zeros(1500)]
-    t = np.arange(len(command)) * hb.H
-    signal = np.array(list(zip(t, command, np.zeros_like(t))), dtype=[("time", float), ("u", float), ("f", float)])
-    r = simulate_fmu(str(PLANT_FMU), start_values=ig.obstacle(k, zeta), input=signal, step_size=hb.H,
-                     output_interval=hb.H, stop_time=t[-1], output=["xp", "vp", "f_contact"])
-    t_detect = run["time"][kd]
     late = r["time"] >= t_detect + ig.HOLD_AFTER - 1e-9
     after = r["time"] >= t_detect - 1e-9
     v_hold = np.abs(r["vp"][late]).max()
-    print(f"planned on the oracle {1e3 * score:.3f} mm/s; replayed on the FMU: max |vP| from +0.3 s "
+    print(f"replayed on the FMU: max |vP| from +0.3 s "
           f"{1e3 * v_hold:.3f} mm/s, min contact force {r['f_contact'][after].min():.0f} N; "
           f"the controller's hold {1e3 * ig.figures(run)['v_hold']:.2f} mm/s")
     assert np.abs(r["xp"][:kd] - run["plant.xp"][:kd]).max() < 1e-9

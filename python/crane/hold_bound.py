@@ -155,6 +155,11 @@ def contact_force(q, xs):
     return q.k_obstacle * (q.x_obstacle - xs[:, 2]) - q.d_obstacle * xs[:, 3]
 
 
+# The weight of the command's total variation in the plan's objective
+# (m/s per unit of u): 1e-6, so a total variation of 10 costs 0.01 mm/s.
+SMOOTHING = 1e-6
+
+
 def plan_score(q, xs, k0, f_floor):
     """max |vP| from step k0, plus 1 mm/s per kN by which the contact force
     falls below f_floor anywhere."""
@@ -190,19 +195,29 @@ def nonlinear_plan(x0, u0, q, after=0.3, block=5, f_floor=1e3, iterations=40, tr
         Gv, v0 = S[k0:, 1], xs[k0:, 1]
         Gf = -q.k_obstacle * S[1:, 2] - q.d_obstacle * S[1:, 3]
         f0 = contact_force(q, xs[1:])
-        # Variables: the change per block, s (max |vP|), w (contact shortfall).
-        nv, nf = len(v0), len(f0)
-        A_ub = np.vstack([np.hstack([Gv, -np.ones((nv, 1)), np.zeros((nv, 1))]),
-                          np.hstack([-Gv, -np.ones((nv, 1)), np.zeros((nv, 1))]),
-                          np.hstack([-Gf, np.zeros((nf, 1)), -np.ones((nf, 1))])])
-        b_ub = np.r_[-v0, v0, f0 - f_floor]
+        # Variables: the change per block, s (max |vP|), w (contact
+        # shortfall), and per block the size of the command's step there
+        # (its total variation, weighted lightly so that of equally good
+        # commands the smoother one is taken, not a chattering one).
+        nv, nf, nb = len(v0), len(f0), n_blocks
+        zv, zf = np.zeros((nv, nb)), np.zeros((nf, nb))
+        D = np.eye(nb) - np.eye(nb, k=-1)  # step j: u_j - u_{j-1}
         ub = u[::block]
-        bounds = [(max(-1 - a, -trust), min(1 - a, trust)) for a in ub] + [(0, None), (0, None)]
-        cost = np.zeros(n_blocks + 2)
-        cost[-2], cost[-1] = 1.0, 1e-6
+        du0 = D @ ub
+        du0[0] = 0.0
+        D[0, 0] = 0.0
+        A_ub = np.vstack([np.hstack([Gv, -np.ones((nv, 1)), np.zeros((nv, 1)), zv]),
+                          np.hstack([-Gv, -np.ones((nv, 1)), np.zeros((nv, 1)), zv]),
+                          np.hstack([-Gf, np.zeros((nf, 1)), -np.ones((nf, 1)), zf]),
+                          np.hstack([D, np.zeros((nb, 2)), -np.eye(nb)]),
+                          np.hstack([-D, np.zeros((nb, 2)), -np.eye(nb)])])
+        b_ub = np.r_[-v0, v0, f0 - f_floor, -du0, du0]
+        bounds = ([(max(-1 - a, -trust), min(1 - a, trust)) for a in ub] + [(0, None), (0, None)]
+                  + [(0, None)] * nb)
+        cost = np.r_[np.zeros(nb), 1.0, 1e-6, np.full(nb, SMOOTHING)]
         r = linprog(cost, A_ub=A_ub, b_ub=b_ub, bounds=bounds, method="highs")
         if r.status == 0:
-            trial = u + np.repeat(r.x[:-2], block)
+            trial = u + np.repeat(r.x[:n_blocks], block)
             xt = nm.trajectory(trial, np.zeros(n), H, q, rtol=1e-8, x0=x0)
             score = plan_score(q, xt, k0, f_floor)
         else:
