@@ -96,11 +96,13 @@ def test_more_valve_never_makes_the_bound_worse():
     assert all(b2 <= b1 + V_TOL for b1, b2 in zip(bounds, bounds[1:]))
 
 
-def test_the_nonlinear_plant_admits_the_hold_at_the_fastest_approach():
-    """The issue's hold (|vP| < 1 mm/s from 0.3 s after detection, the load
-    on the obstacle) is physically possible on the nonlinear plant at the
-    grid's fastest approach onto soil (3e6 N/m, zeta 0.05, 150 mm/s), where
-    the controller's hold gives ~11 mm/s: a command planned on the Python
+@pytest.mark.parametrize("case", [(3e6, 0.05, 0.15), (3e7, 0.05, 0.15)], ids=["soil", "timber"])
+def test_the_nonlinear_plant_admits_the_hold_at_the_fastest_approach(case):
+    """The hold (|vP| < 1 mm/s from 0.3 s after detection, the load on the
+    obstacle) is physically possible on the nonlinear plant at the grid's
+    fastest approach onto lightly damped soil and timber (3e6 and 3e7 N/m,
+    zeta 0.05, 150 mm/s), where the controller's hold gives ~11 and
+    ~14 mm/s: a command planned on the Python
     oracle (`nonlinear_plan`, from the hold's own command at the FMU's
     state at detection) and replayed open loop on the CranePlant FMU, whose
     integrator and code share nothing with the oracle's. The replay first
@@ -112,7 +114,7 @@ def test_the_nonlinear_plant_admits_the_hold_at_the_fastest_approach():
     from crane import hold_plan
     from crane import impact_grid as ig
 
-    t_detect, run, r, _ = hold_plan.compare((3e6, 0.05, 0.15))
+    t_detect, run, r, _ = hold_plan.compare(case)
     kd = ig.figures(run)["k_detect"]
     late = r["time"] >= t_detect + ig.HOLD_AFTER - 1e-9
     after = r["time"] >= t_detect - 1e-9

@@ -160,10 +160,15 @@ def contact_force(q, xs):
 SMOOTHING = 1e-6
 
 
+# The weight of a shortfall of the contact force below its floor (m/s per
+# N): 1 mm/s per kN.
+SHORTFALL = 1e-6
+
+
 def plan_score(q, xs, k0, f_floor):
-    """max |vP| from step k0, plus 1 mm/s per kN by which the contact force
-    falls below f_floor anywhere."""
-    return np.abs(xs[k0:, 1]).max() + 1e-6 * max(0.0, f_floor - contact_force(q, xs[1:]).min())
+    """max |vP| from step k0, plus SHORTFALL times the largest amount by
+    which the contact force falls below f_floor."""
+    return np.abs(xs[k0:, 1]).max() + SHORTFALL * max(0.0, f_floor - contact_force(q, xs[1:]).min())
 
 
 def nonlinear_plan(x0, u0, q, after=0.3, block=5, f_floor=1e3, iterations=40, trust=0.3, log=None):
@@ -177,11 +182,10 @@ def nonlinear_plan(x0, u0, q, after=0.3, block=5, f_floor=1e3, iterations=40, tr
     what it finds holds (the oracle says so), what it misses may exist.
     Returns (score, u, states)."""
     cv = nm.orifice_coefficient(q)
-    n = len(u0)
-    n_blocks, k0 = n // block, int(round(after / H))
+    n_blocks, k0 = len(u0) // block, int(round(after / H))
     u = np.repeat(np.asarray(u0, float)[: n_blocks * block].reshape(n_blocks, block).mean(axis=1), block)
     n = len(u)
-    xs = nm.trajectory(u, np.zeros(len(u)), H, q, rtol=1e-8, x0=x0)
+    xs = nm.trajectory(u, np.zeros(n), H, q, rtol=1e-8, x0=x0)
     best = plan_score(q, xs, k0, f_floor)
     for it in range(iterations):
         # Sensitivities of every state to each block's command change.
@@ -214,7 +218,7 @@ def nonlinear_plan(x0, u0, q, after=0.3, block=5, f_floor=1e3, iterations=40, tr
         b_ub = np.r_[-v0, v0, f0 - f_floor, -du0, du0]
         bounds = ([(max(-1 - a, -trust), min(1 - a, trust)) for a in ub] + [(0, None), (0, None)]
                   + [(0, None)] * nb)
-        cost = np.r_[np.zeros(nb), 1.0, 1e-6, np.full(nb, SMOOTHING)]
+        cost = np.r_[np.zeros(nb), 1.0, SHORTFALL, np.full(nb, SMOOTHING)]
         r = linprog(cost, A_ub=A_ub, b_ub=b_ub, bounds=bounds, method="highs")
         if r.status == 0:
             trial = u + np.repeat(r.x[:n_blocks], block)
