@@ -128,8 +128,6 @@ def test_impact_is_detected_the_piston_held_and_the_force_estimated(mode):
     assert err.max() < 0.15
 
 
-@pytest.mark.xfail(strict=True, reason="without the load-holding valves the hold reaches 1 mm/s at +0.4 s, "
-                                       "not +0.3 s: max |vp| from +0.3 s 1.34 mm/s (docs/findings.md)")
 def test_piston_below_1_mm_s_from_0_3_s_without_load_holding_valves():
     f = hold_figures(held_run(3))
     assert f["v0.3"] < 1e-3, f

@@ -31,47 +31,36 @@ import numpy as np
 import pytest
 
 from crane import master
-from crane.impact_grid import CASES, H, HOLD_SPEED, M2, figures, table
+from crane.impact_grid import CASES, FORCE_AFTER, H, HOLD_SPEED, M2, SENSOR_NOISE, figures, table
 from crane.impact_grid import lower_onto as run_case
 
 LATENCY = 0.030  # s
 F_MIN_BOUND = 5e3  # N
 FORCE_ERROR = 0.15  # relative, from 0.5 s after detection; the hold: below HOLD_SPEED from 0.3 s
-NOISE = {"sigma_xp": 1e-4, "sigma_pLe": 5e4, "sigma_aL": 0.05}
+SEEDS = (1, 2, 3)  # the sensor noise's seeds
+SIGMAS = 6.0  # the detection floor's standard deviations (docs/model.md §9)
 
 
 _runs = {}
 
 
-def lower_onto(k, zeta, v):
+def lower_onto(k, zeta, v, m2_factor=1.0, noise_seed=None):
     """The run of one case (cached: the latency, hold and force tests share it)."""
-    if (k, zeta, v) not in _runs:
-        _runs[(k, zeta, v)] = run_case(k, zeta, v)
-    return _runs[(k, zeta, v)]
+    key = (k, zeta, v, m2_factor, noise_seed)
+    if key not in _runs:
+        _runs[key] = run_case(k, zeta, v, m2_factor=m2_factor, noise_seed=noise_seed)
+    return _runs[key]
 
 
 # Measured with the hold (docs/model.md §9) and the load-holding valves
-# (docs/findings.md, Known limitations, has the figures):
-# - at 150 mm/s the load's kinetic energy rings on the arm, the oil and the
-#   obstacle; F3 damps it (decay ~10/s) but from 50-70 mm/s of piston speed
-#   at the stop that takes ~0.5 s, not 0.3 s;
-# - on a lightly damped steel contact (1e9 N/m, zeta 0.05) the load bounces
-#   and chatters on the obstacle; at 20-100 mm/s the piston's residual
-#   speed at +0.3 s is 1.4-2.4 mm/s (the ring not yet damped).
-HOLD_FAILS = {c for c in CASES if c not in {(3e6, 0.05, 0.02), (3e6, 0.5, 0.02), (1e9, 0.5, 0.02),
-                                             (1e9, 0.5, 0.15)}}
-# - on a lightly damped steel contact the load bounces (f_contact returns
-#   to 0) and comes to rest carrying ~3 kN, below F_min;
-# - at 1e8 N/m, zeta 0.1 the load rings on the obstacle at ~45 rad/s, above
-#   F3's band, and the estimate's filter lags the ring (f_contact dips to
-#   ~4 kN at +0.5 s);
-# - at 3e7 N/m, zeta 0.05, 150 mm/s the identification (iv, which learns
-#   while the command is limited) ends the fast descent with zeta0_hat 0.23
-#   against the plant's 0.07: the hold's F3 (69), designed for
-#   zeta_h - zeta0_hat, damps less, and at +0.56 s the contact force rings
-#   down to 7.8 kN against an estimate of 15.5 kN (98 %; designed over
-#   zeta0 = 0 instead it passes at 9 % but three other cases lose the hold).
-FORCE_FAILS = {(1e9, 0.05, 0.02), (1e9, 0.05, 0.15), (1e8, 0.1, 0.05), (3e7, 0.05, 0.15)}
+# (docs/findings.md, Known limitations, has the figures): on a lightly
+# damped steel contact (1e9 N/m, zeta 0.05) at 20 mm/s the load bounces
+# off the obstacle (f_contact returns to 0, the force error is undefined)
+# and keeps bouncing for 1.3 s after detection: max |vp| from +0.3 s
+# 18 mm/s. Every other case meets both bounds.
+BOUNCES = {(1e9, 0.05, 0.02)}
+HOLD_FAILS = BOUNCES
+FORCE_FAILS = BOUNCES
 
 
 def case_id(c):
@@ -88,25 +77,109 @@ def test_detected_within_30_ms_of_the_floor(case):
         assert f["from_contact"] <= LATENCY + 1e-9, f
 
 
-def _xfail(fails, reason):
-    return [pytest.param(c, id=case_id(c), marks=pytest.mark.xfail(strict=True, reason=reason))
-            if c in fails else pytest.param(c, id=case_id(c)) for c in CASES]
+def _xfail(fails, reason, variants=(None,)):
+    """The grid's cases (times the variants: a load factor or a noise seed),
+    strict xfail where `fails` (a set, or a dict by variant) has them."""
+    def failing(c, x):
+        return c in (fails[x] if isinstance(fails, dict) else fails)
+    return [pytest.param(c, *([] if x is None else [x]), id=case_id(c) + ("" if x is None else f"-{x}"),
+                         marks=[pytest.mark.xfail(strict=True, reason=reason)] if failing(c, x) else [])
+            for x in variants for c in CASES]
 
 
-@pytest.mark.parametrize("case", _xfail(HOLD_FAILS, "max |vp| from +0.3 s 1.4-14 mm/s: the hold damps "
-                                                "the load's ring in ~0.5 s, not 0.3 s; on lightly damped steel "
-                                                "the load bounces"))
+@pytest.mark.parametrize("case", _xfail(HOLD_FAILS, "on lightly damped steel at 20 mm/s the load "
+                                                "bounces for 1.3 s (18 mm/s)"))
 def test_piston_holds_still_after_the_stop(case):
     f = figures(lower_onto(*case))
     assert f["v_hold"] < HOLD_SPEED, f
 
 
 @pytest.mark.parametrize("case", _xfail(FORCE_FAILS, "on lightly damped steel the load bounces (f_contact "
-                                                  "0); at 1e8 N/m, zeta 0.1 it rings at 46 rad/s, above F3's "
-                                                  "band, and the estimate lags the ring: 110 %"))
+                                                  "0): the relative error is undefined"))
 def test_force_estimate_within_15_percent(case):
     f = figures(lower_onto(*case))
     assert f["force_error"] < FORCE_ERROR, f
+
+
+# The same grid with the plant's load 50 % lighter and 50 % heavier than
+# the controller's M2 (the identification adapting from the start, the
+# obstacles the same): measured (docs/findings.md) beyond the bouncing
+# steel at 20 mm/s, the fastest approaches onto lightly damped soil
+# (3.3 and 1.6 mm/s) and steel (5.2, 3.2 mm/s), (1e8, 0.1, 50 mm/s) with
+# the light load (1.26 mm/s), and with the heavy one the damped soil and
+# steel and the lightly damped timber at 150 mm/s (1.2, 2.4, 5.9 mm/s):
+# the hold's damper and force limit, designed on the controller's M2 and
+# omega0, give the other load a decay the 0.3 s does not leave room for
+# at the fastest approaches. With the heavy load the force limit lifts
+# the load off the damped steel (f_contact 0 against an estimate of a
+# few hundred N).
+FASTEST_LIGHT = {(3e6, 0.05, 0.15), (1e9, 0.05, 0.15)}
+OFF_LOAD_HOLD_FAILS = {0.5: BOUNCES | FASTEST_LIGHT | {(1e8, 0.1, 0.05)},
+                       1.5: BOUNCES | FASTEST_LIGHT | {(3e6, 0.5, 0.15), (1e9, 0.5, 0.15), (3e7, 0.05, 0.15)}}
+OFF_LOAD_FORCE_FAILS = {0.5: BOUNCES | {(1e9, 0.05, 0.15)},
+                        1.5: BOUNCES | {(1e9, 0.05, 0.15), (1e9, 0.5, 0.15)}}
+
+
+@pytest.mark.parametrize("case, factor", _xfail(OFF_LOAD_HOLD_FAILS, "the damper designed on the "
+                                                "controller's M2: 1.2-5.9 mm/s at the fastest approaches; "
+                                                "the steel bounces", variants=(0.5, 1.5)))
+def test_piston_holds_still_with_an_unknown_load(case, factor):
+    f = figures(lower_onto(*case, m2_factor=factor))
+    assert f["detected"]
+    assert f["v_hold"] < HOLD_SPEED, f
+
+
+@pytest.mark.parametrize("case, factor", _xfail(OFF_LOAD_FORCE_FAILS, "on steel the load bounces or "
+                                                "leaves the obstacle", variants=(0.5, 1.5)))
+def test_force_estimate_within_15_percent_with_an_unknown_load(case, factor):
+    f = figures(lower_onto(*case, m2_factor=factor))
+    assert f["force_error"] < FORCE_ERROR, f
+
+
+# Under the controller's default sensor noise (SENSOR_NOISE, three seeds,
+# the worst asserted). The hold's position loop passes the xp noise
+# (K1 sigma_xp = 0.016 of the valve per sample) and its damper the aL noise
+# (beta sigma_aL / Kx = 0.015): measured 0.89-2.9 mm/s from +0.3 s, the
+# bound met only at (3e7, 0.05, 150 mm/s) (docs/findings.md).
+NOISY_HOLD_FAILS = set(CASES) - {(3e7, 0.05, 0.15)}
+
+
+@pytest.mark.parametrize("case", _xfail(NOISY_HOLD_FAILS, "the hold carries the sensor noise: "
+                                        "0.9-2.9 mm/s from +0.3 s"))
+def test_piston_holds_still_under_sensor_noise(case):
+    worst = max(figures(lower_onto(*case, noise_seed=s))["v_hold"] for s in SEEDS)
+    print(f"{case_id(case)}: worst max |vp| from +0.3 s over seeds {SEEDS}: {1e3 * worst:.2f} mm/s")
+    assert worst < HOLD_SPEED
+
+
+# On damped steel at 150 mm/s one seed's noise keeps the load touching the
+# obstacle in spikes of ~11 kN that the estimate's filter lags (2.8 times
+# the bound).
+NOISY_FORCE_FAILS = BOUNCES | {(1e9, 0.5, 0.15)}
+
+
+@pytest.mark.parametrize("case", _xfail(NOISY_FORCE_FAILS, "the load bounces or chatters on the steel"))
+def test_force_estimate_under_sensor_noise(case):
+    """With noise the estimate carries the noise of its inputs: its
+    standard deviation sigma_f is measured in the same run before the
+    contact (from the start of the descent to 50 ms before it, where the
+    estimate of a free load is noise alone: (1)+(2) are exact on the
+    plant). The 15 % are reachable only where the contact force exceeds
+    6 sigma_f / 0.15, so the bound is |f_hat - f_c| < 0.15 f_c + 6 sigma_f
+    from +0.5 s: the six standard deviations of the detection floor (the
+    ~120 independent values of the 150 rad/s estimate in 2.5 s pass them
+    with a probability of 2e-7)."""
+    worst = 0.0
+    for seed in SEEDS:
+        r = lower_onto(*case, noise_seed=seed)
+        f, t = figures(r), r["time"]
+        free = (t >= 1.0) & (np.arange(len(t)) < f["k_contact"] - int(0.05 / H))
+        sigma = r["controller.f_impact_hat"][free].std()
+        late = t >= t[f["k_detect"]] + FORCE_AFTER
+        fc, fh = r["plant.f_contact"][late], r["controller.f_impact_hat"][late]
+        worst = max(worst, (np.abs(fh - fc) / (FORCE_ERROR * fc + SIGMAS * sigma)).max())
+    print(f"{case_id(case)}: worst |f_hat - f_c| / (0.15 f_c + 6 sigma_f) over seeds {SEEDS}: {worst:.2f}")
+    assert worst < 1.0
 
 
 def test_print_the_latency_table():
@@ -141,7 +214,7 @@ def steps(low, high):
 
 FALSE_ALARM = {
     "reference steps": ({}, steps(0.3, 0.5), []),
-    "sensor noise": (NOISE, steps(0.3, 0.5), []),
+    "sensor noise": (SENSOR_NOISE, steps(0.3, 0.5), []),
     "saturated commands": ({}, steps(0.1, 0.7), []),
     "M2 +50 %": ({}, steps(0.3, 0.5), [(15.0, "plant.M2", 1.5 * M2)]),
     "M2 -50 %": ({}, steps(0.3, 0.5), [(15.0, "plant.M2", 0.5 * M2)]),

@@ -9,7 +9,7 @@ use modeldesc::guid::fnv1a_128;
 
 const MAGIC: &[u8; 8] = b"CRANEFMU";
 /// Bump when the payload layout changes.
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 
 /// Appends plain little-endian values.
 #[derive(Default)]

@@ -1,98 +1,116 @@
-//! The stop action after an impact (§7): an active hold around the piston
-//! position at detection that damps the load's resonance with the valve
-//! (docs/model.md §9). A closed valve cannot damp it: with the chambers
+//! The stop action after an impact (§7): an active hold that damps the
+//! load's motion with the valve and then keeps the piston where that left
+//! it (docs/model.md §9). A closed valve cannot damp it: with the chambers
 //! sealed, the load rings on the arm's spring, the oil and the obstacle,
 //! and the ringing force moves the piston through the oil's compliance.
 //!
-//! The hold is the PID type's structure without the integrator: a P
-//! position loop at ω_h (F1 = K1, F2 = 1: ζa = 1/2 makes ωI = ωa (61))
-//! plus the pressure feedback F3 (65)–(70), designed on the controller's
-//! model for the damping ζ_h:
+//! The piston follows a reference ξ that yields to the load like a damper
+//! to the ground ("skyhook"): ξ moves against the load's acceleration,
+//! starting at the piston position at detection,
 //!
 //! ```text
-//! u = K1 (x_hold − xP − F3 pLe),   K1 = ω_h/Kx  (63),
-//! K3 = 2 (ζ_h − ζ0)/(ω0 K1 Kp1)   (69)
+//! ξ' = −β aL,   β = 2 σ_h / ω0²,
+//! u  = ξ'/Kx + K1 (ξ − xP),   K1 = ω_h/Kx  (63),
 //! ```
 //!
-//! so K1 K3 = 2 (ζ_h − ζ0)/(ω0 Kp1) does not depend on ω_h. It holds
-//! until `impact_reset`, with or without the plant's load-holding valves.
+//! so ξ − ξ(0) = −β (vL − vL(0)). Through the stiffness M2 ω0² between the
+//! cylinder and the load ((23): the model's resonance) that is a force
+//! −2 σ_h M2 vL on the load: its motion decays at the rate σ_h whatever the
+//! obstacle's stiffness, and ξ comes to rest when the load does. ω_h is the
+//! bandwidth of the position loop around ξ.
+//!
+//! On a stiff obstacle the piston cannot follow ξ's stroke, and the loop
+//! would press the load onto it up to the supply pressure. A force limit
+//! takes ξ back while the contact-force estimate f̂_c is beyond
+//! F_lim = 3 |f_static|:
+//!
+//! ```text
+//! ξ' = −β aL + ω_r (f̂_c − clamp(f̂_c, −F_lim, F_lim)) / (M2 ω0²)
+//! ```
+//!
+//! at a bandwidth of at most ω_r (on a rigid obstacle, where the stiffness
+//! from ξ to the contact is M2 ω0²). It holds until `impact_reset`, with or
+//! without the plant's load-holding valves.
 
 use fmi2::{StateReader, StateWriter};
 
 use crate::actuator::Command;
 use crate::control_model::ControlModel;
-use crate::pid_type::{Design, Feedback, Gains, PidType};
 
-/// ω_h (rad/s): slow, so the position loop hardly pulls the piston back
-/// while F3 damps; it only takes up a drift.
-pub const W_HOLD: f64 = 2.0;
+/// σ_h (1/s): the decay rate the hold gives the load's motion.
+pub const DECAY_HOLD: f64 = 10.0;
 
-/// ζ_h: the damping F3 is designed to give the free plant's resonance.
-pub const Z_HOLD: f64 = 0.4;
+/// ω_h (rad/s): the bandwidth of the position loop around ξ.
+pub const W_HOLD: f64 = 25.0;
 
-/// F3's spread r (corners ω0/r, ω0 r): narrower than the PID type's, so
-/// F3 answers the contact force's step only briefly.
-pub const SPREAD_HOLD: f64 = 2.0;
+/// The contact force the hold allows, in units of the static load
+/// |f_static| the impact detector learnt before the contact.
+pub const FORCE_LIMIT: f64 = 3.0;
 
-const DESIGN: Design = Design {
-    wa: W_HOLD,
-    za: 0.5,
-    z0e: Z_HOLD,
-    spread: SPREAD_HOLD,
-    feedback: Feedback::Pressure,
-};
+/// ω_r (rad/s): the force limit's bandwidth on a rigid obstacle.
+pub const W_RELIEF: f64 = 30.0;
+
+/// What the hold reads in a step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Sample {
+    /// Piston position xP (m).
+    pub xp: f64,
+    /// Load acceleration aL (m/s²).
+    pub al: f64,
+    /// The contact-force estimate f̂_c (N).
+    pub contact: f64,
+    /// The static load f_static (N).
+    pub static_load: f64,
+}
 
 /// The hold's state.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Hold {
-    filters: PidType,
-    gains: Option<Gains>,
-    /// The piston position at detection (m); `None` while not holding.
-    pub x_hold: Option<f64>,
+    /// The reference ξ (m); `None` while not holding.
+    pub xi: Option<f64>,
 }
 
 impl Hold {
-    /// Every step, with the model `m` (identified or given; frozen while
-    /// latched, as the identification is held): the gains, and F3 on pLe
-    /// so that it has settled when a detection comes.
-    pub fn track(&mut self, m: &ControlModel, xp: f64, ple: f64, h: f64) {
-        if let Some(g) = Gains::new(m, &DESIGN) {
-            self.gains = Some(g);
-        }
-        if let Some(g) = &self.gains {
-            self.filters
-                .filter(g, self.x_hold.unwrap_or(xp), xp, ple, h);
-        }
-    }
-
-    /// The command after `track`: the hold while `impact`, from the
-    /// piston position `xp` at its first step; `impact` false ends it.
-    /// Without gains (no valid model yet) the valve is closed.
-    pub fn step(&mut self, impact: bool, xp: f64, u_max: f64) -> Command {
+    /// The command for the sample `x`: the hold while `impact`, from
+    /// ξ = xP at its first step; `impact` false ends it. With the model
+    /// `m` (identified or given; frozen while latched, as the
+    /// identification is held) and the controller's load M2 `m2`. Without
+    /// a valid model (Kx, ω0 > 0) the valve is closed.
+    pub fn step(
+        &mut self,
+        impact: bool,
+        x: &Sample,
+        m: &ControlModel,
+        m2: f64,
+        u_max: f64,
+        h: f64,
+    ) -> Command {
         if !impact {
-            self.x_hold = None;
+            self.xi = None;
             return Command::default();
         }
-        // The first step's w was computed with xr = xP, which is x_hold.
-        self.x_hold.get_or_insert(xp);
-        match &self.gains {
-            Some(g) => Command::limit(g.k1 * self.filters.error, u_max),
-            None => Command::default(),
+        if !(m.kx > 0.0 && m.w0 > 0.0) {
+            return Command::default();
         }
+        let stiffness = m2 * m.w0 * m.w0;
+        let limit = FORCE_LIMIT * x.static_load.abs();
+        let excess = x.contact - x.contact.clamp(-limit, limit);
+        let rate = -2.0 * DECAY_HOLD / (m.w0 * m.w0) * x.al + W_RELIEF * excess / stiffness;
+        let xi = self.xi.get_or_insert(x.xp);
+        *xi += rate * h;
+        Command::limit((rate + W_HOLD * (*xi - x.xp)) / m.kx, u_max)
     }
 
-    /// The dynamic state (FMU state): the filters and the held position, if any.
+    /// The dynamic state (FMU state): ξ, if holding.
     pub fn save(&self, w: &mut StateWriter) {
-        w.part("filters", |w| self.filters.save(w));
-        if let Some(x) = self.x_hold {
-            w.real("x_hold", x);
+        if let Some(x) = self.xi {
+            w.real("xi", x);
         }
     }
 
     pub fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
-        r.part("filters", |r| self.filters.load(r))?;
-        self.x_hold = if r.has_more() {
-            Some(r.real("x_hold")?)
+        self.xi = if r.has_more() {
+            Some(r.real("xi")?)
         } else {
             None
         };
@@ -105,65 +123,104 @@ mod tests {
     use super::*;
 
     const MODEL: ControlModel = ControlModel::NOMINAL;
+    const H: f64 = 1e-3;
+    const M2: f64 = 6e4;
 
-    /// With pLe constant F3 passes nothing (a band-pass): the hold is the
-    /// P loop K1 (x_hold − xP), K1 = ω_h/Kx (63), around the position at
-    /// the detection's first step.
-    #[test]
-    fn at_constant_pressure_the_hold_is_a_p_loop_around_the_detection_point() {
-        let mut hold = Hold::default();
-        let (h, ple) = (1e-3, 4e6);
-        for _ in 0..2000 {
-            hold.track(&MODEL, 0.4, ple, h);
-            assert_eq!(hold.step(false, 0.4, 1.0), Command::default());
+    fn at(xp: f64, al: f64) -> Sample {
+        Sample {
+            xp,
+            al,
+            contact: 0.0,
+            static_load: 5e4,
         }
-        hold.track(&MODEL, 0.35, ple, h);
-        let first = hold.step(true, 0.35, 1.0);
-        assert_eq!(hold.x_hold, Some(0.35));
-        assert!(first.limited.abs() < 1e-12, "{first:?}");
-        hold.track(&MODEL, 0.349, ple, h);
-        let u = hold.step(true, 0.349, 1.0).limited;
-        let expect = W_HOLD / MODEL.kx * 1e-3;
-        assert!((u - expect).abs() < 1e-9 * expect, "{u} {expect}");
-        hold.track(&MODEL, 0.349, ple, h);
-        hold.step(false, 0.349, 1.0);
-        assert_eq!(hold.x_hold, None);
     }
 
-    /// A rise of pLe at the resonance lifts the piston (u > 0 against the
-    /// load): F3 with the K3 of (69) for ζ_h.
+    /// Without acceleration the hold is the P loop K1 (ξ − xP), K1 =
+    /// ω_h/Kx (63), around the piston position at its first step.
     #[test]
-    fn a_pressure_rise_is_answered_by_f3_with_the_gain_of_69() {
+    fn at_rest_the_hold_is_a_p_loop_around_the_detection_point() {
         let mut hold = Hold::default();
-        let h = 1e-4;
-        let g = Gains::new(&MODEL, &DESIGN).unwrap();
-        let mut err: f64 = 0.0;
-        for k in 0..200_000 {
-            let t = k as f64 * h;
-            let v = 1e5 * (MODEL.w0 * t).sin();
-            hold.track(&MODEL, 0.4, v, h);
-            let u = hold.step(true, 0.4, 1e9).limited;
-            if t > 15.0 {
-                // F3 at ω0: gain K3, zero phase; u = −K1 K3 pLe.
-                err = err.max((u + g.k1 * g.k3 * v).abs() / (g.k1 * g.k3 * 1e5));
-            }
+        assert_eq!(
+            hold.step(false, &at(0.4, 0.0), &MODEL, M2, 1.0, H),
+            Command::default()
+        );
+        let first = hold.step(true, &at(0.35, 0.0), &MODEL, M2, 1.0, H);
+        assert_eq!(hold.xi, Some(0.35));
+        assert_eq!(first.limited, 0.0);
+        let u = hold.step(true, &at(0.349, 0.0), &MODEL, M2, 1.0, H).limited;
+        let expect = W_HOLD / MODEL.kx * 1e-3;
+        assert!((u - expect).abs() < 1e-9 * expect, "{u} {expect}");
+        hold.step(false, &at(0.349, 0.0), &MODEL, M2, 1.0, H);
+        assert_eq!(hold.xi, None);
+    }
+
+    /// A constant load acceleration a moves ξ at −β a per second, and the
+    /// command with the piston on last step's ξ is that rate over Kx plus
+    /// the position loop's answer to one step of it: the damper.
+    #[test]
+    fn the_reference_yields_against_the_load_acceleration() {
+        let mut hold = Hold::default();
+        let a = 0.5;
+        let beta = 2.0 * DECAY_HOLD / (MODEL.w0 * MODEL.w0);
+        let mut xp = 0.35;
+        let mut u = 0.0;
+        for _ in 0..100 {
+            u = hold.step(true, &at(xp, a), &MODEL, M2, 10.0, H).limited;
+            xp = hold.xi.unwrap();
         }
-        assert!(err < 2e-3, "{err}");
+        assert!((hold.xi.unwrap() - (0.35 - beta * a * 100.0 * H)).abs() < 1e-12);
+        let expect = -beta * a * (1.0 + W_HOLD * H) / MODEL.kx;
+        assert!((u - expect).abs() < 1e-12, "{u} {expect}");
+    }
+
+    /// A contact force beyond F_lim moves ξ back at ω_r times the excess
+    /// over the rigid path's stiffness M2 ω0²; within F_lim it does not.
+    #[test]
+    fn beyond_the_force_limit_the_reference_gives_back() {
+        let mut hold = Hold::default();
+        let inside = Sample {
+            contact: 9e4,
+            ..at(0.3, 0.0)
+        };
+        hold.step(true, &inside, &MODEL, M2, 1.0, H);
+        hold.step(true, &inside, &MODEL, M2, 1.0, H);
+        assert_eq!(hold.xi, Some(0.3));
+        let beyond = Sample {
+            contact: 1.7e5,
+            ..inside
+        };
+        hold.step(true, &beyond, &MODEL, M2, 1.0, H);
+        let expect = 0.3 + W_RELIEF * 2e4 / (M2 * MODEL.w0 * MODEL.w0) * H;
+        assert!((hold.xi.unwrap() - expect).abs() < 1e-15);
+        let below = Sample {
+            contact: -1.7e5,
+            ..inside
+        };
+        hold.step(true, &below, &MODEL, M2, 1.0, H);
+        assert!((hold.xi.unwrap() - 0.3).abs() < 1e-15);
+    }
+
+    #[test]
+    fn without_a_model_the_valve_is_closed() {
+        let mut hold = Hold::default();
+        let none = ControlModel { kx: 0.0, ..MODEL };
+        assert_eq!(
+            hold.step(true, &at(0.3, 1.0), &none, M2, 1.0, H),
+            Command::default()
+        );
     }
 
     #[test]
     fn save_load_round_trip() {
         let mut hold = Hold::default();
         for k in 0..10 {
-            hold.track(&MODEL, 0.4, 4e6 + k as f64, 1e-3);
-            hold.step(k > 5, 0.4, 1.0);
+            hold.step(k > 5, &at(0.4, 0.1), &MODEL, M2, 1.0, H);
         }
         let mut other = Hold::default();
         let bytes = fmi2::snapshot::to_bytes(|w| hold.save(w));
         fmi2::snapshot::from_bytes(&bytes, |r| other.load(r)).unwrap();
-        other.gains = hold.gains;
         assert_eq!(hold, other);
-        let short = fmi2::snapshot::to_bytes(|w| w.reals("filters", &[0.0; 3]));
+        let short = fmi2::snapshot::to_bytes(|w| w.reals("xi", &[0.0; 3]));
         assert!(fmi2::snapshot::from_bytes(&short, |r| other.load(r)).is_err());
     }
 }

@@ -281,8 +281,16 @@ impl Model for CraneController {
         };
         self.command = self.laws.step(&inputs, t, h, &self.command, impact);
         // The stop action: the hold replaces the closed valve.
-        self.hold.track(&self.control_model(), xp, ple, h);
-        let held = self.hold.step(impact, xp, self.settings.u_max);
+        let sample = hold::Sample {
+            xp,
+            al,
+            contact: self.impact.contact_force(),
+            static_load: self.impact.f_static,
+        };
+        let (model, m2) = (self.control_model(), self.settings.plant.m2);
+        let held = self
+            .hold
+            .step(impact, &sample, &model, m2, self.settings.u_max, h);
         if impact {
             self.command = held;
         }

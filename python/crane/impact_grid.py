@@ -6,7 +6,7 @@ x_obstacle = 0.3 m of stiffness k and contact damping ratio zeta
 (d = 2 zeta sqrt(k M2)); the latency, hold and force figures of a run.
 Used by tests/test_impact_grid.py and the demo (python/crane/demo_impact.py).
 
-    lower_onto(k, zeta, v, after=3.0, record=RECORD) -> run
+    lower_onto(k, zeta, v, after=3.0, record=RECORD, m2_factor=1.0, noise_seed=None) -> run
     figures(run) -> dict
     table(cases) -> (F_min, markdown lines)
 """
@@ -26,6 +26,10 @@ CORNERS = [(k, z, v) for k in (3e6, 1e9) for z in (0.05, 0.5) for v in (0.02, 0.
 INSIDE = [(1e7, 0.3, 0.10), (3e7, 0.2, 0.08), (3e7, 0.05, 0.15), (1e8, 0.1, 0.05)]
 CASES = CORNERS + INSIDE
 
+# The sensor noise the controller's defaults assume (standard deviations
+# per sample of xp, pLe, aL), as the plant's parameters.
+SENSOR_NOISE = {"sigma_xp": 1e-4, "sigma_pLe": 5e4, "sigma_aL": 0.05}
+
 RECORD = ["plant.vp", "plant.vL", "plant.f_contact", "controller.impact", "controller.impact_cause",
           "controller.f_impact_hat", "controller.f_impact_min"]
 
@@ -35,11 +39,16 @@ def obstacle(k, zeta):
             "d_obstacle": 2 * zeta * np.sqrt(k * M2), "load_holding": True}
 
 
-def lower_onto(k, zeta, v, after=3.0, record=RECORD):
+def lower_onto(k, zeta, v, after=3.0, record=RECORD, m2_factor=1.0, noise_seed=None):
     """The run: from rest, a ramp at v from t = 1 s, until `after` s past
-    the nominal contact."""
+    the nominal contact; with the plant's load M2 times `m2_factor` (the
+    controller not told; the obstacle the same), and with SENSOR_NOISE of
+    that seed unless `noise_seed` is None."""
     t_contact = 1.0 + (X0 - 0.01 - X_OBSTACLE) / v
-    s = master.closed_loop(obstacle(k, zeta), {"u_db": 0.05, "t_adapt": 0.0, "u_max": 1.0},
+    plant = {**obstacle(k, zeta), "M2": m2_factor * M2}
+    if noise_seed is not None:
+        plant.update(SENSOR_NOISE, seed=noise_seed)
+    s = master.closed_loop(plant, {"u_db": 0.05, "t_adapt": 0.0, "u_max": 1.0},
                            xr=lambda t: X0 if t < 1.0 else max(0.1, X0 - v * (t - 1.0)))
     s.record = list(record)
     return master.run_fmpy(s, t_contact + after, H)
