@@ -29,8 +29,16 @@
 //! ```
 //!
 //! at a bandwidth of at most ω_r (on a rigid obstacle, where the stiffness
-//! from ξ to the contact is M2 ω0²). It holds until `impact_reset`, with or
-//! without the plant's load-holding valves.
+//! from ξ to the contact is M2 ω0²).
+//!
+//! A load that has rested on the obstacle with its static weight and then
+//! leaves it again (f̂_c < 0.2 |f_static|) bounces: the contact is stiff
+//! and elastic, and pressing it back with up to F_lim keeps it bouncing at
+//! the contact's restitution (the path from the valve to the load, the
+//! resonance ω0, is slower than the bounce). From then on the limit is
+//! 0.6 |f_static|, and the hold lets the load settle lightly on, or just
+//! above, the obstacle. It holds until `impact_reset`, with or without
+//! the plant's load-holding valves.
 
 use fmi2::{StateReader, StateWriter};
 
@@ -50,6 +58,13 @@ pub const FORCE_LIMIT: f64 = 3.0;
 /// ω_r (rad/s): the force limit's bandwidth on a rigid obstacle.
 pub const W_RELIEF: f64 = 30.0;
 
+/// The contact force, in units of |f_static|, below which a load that
+/// has carried its static weight on the obstacle has left it: it bounces.
+pub const BOUNCE_FLOOR: f64 = 0.2;
+
+/// The force limit after a bounce, in units of |f_static|.
+pub const BOUNCE_LIMIT: f64 = 0.6;
+
 /// What the hold reads in a step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Sample {
@@ -68,6 +83,10 @@ pub struct Sample {
 pub struct Hold {
     /// The reference ξ (m); `None` while not holding.
     pub xi: Option<f64>,
+    /// The contact has carried the static load since detection.
+    pub rested: bool,
+    /// The load has left the obstacle after resting on it.
+    pub bounced: bool,
 }
 
 impl Hold {
@@ -92,8 +111,19 @@ impl Hold {
         if !(m.kx > 0.0 && m.w0 > 0.0) {
             return Command::default();
         }
+        if self.xi.is_none() {
+            (self.rested, self.bounced) = (false, false);
+        }
+        let weight = x.static_load.abs();
+        self.rested |= x.contact > weight;
+        self.bounced |= self.rested && x.contact < BOUNCE_FLOOR * weight;
         let stiffness = m2 * m.w0 * m.w0;
-        let limit = FORCE_LIMIT * x.static_load.abs();
+        let limit = weight
+            * if self.bounced {
+                BOUNCE_LIMIT
+            } else {
+                FORCE_LIMIT
+            };
         let excess = x.contact - x.contact.clamp(-limit, limit);
         let rate = -2.0 * DECAY_HOLD / (m.w0 * m.w0) * x.al + W_RELIEF * excess / stiffness;
         let xi = self.xi.get_or_insert(x.xp);
@@ -101,19 +131,22 @@ impl Hold {
         Command::limit((rate + W_HOLD * (*xi - x.xp)) / m.kx, u_max)
     }
 
-    /// The dynamic state (FMU state): ξ, if holding.
+    /// The dynamic state (FMU state): ξ and the contact's history, if holding.
     pub fn save(&self, w: &mut StateWriter) {
         if let Some(x) = self.xi {
             w.real("xi", x);
+            w.flag("rested", self.rested);
+            w.flag("bounced", self.bounced);
         }
     }
 
     pub fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
-        self.xi = if r.has_more() {
-            Some(r.real("xi")?)
-        } else {
-            None
-        };
+        *self = Hold::default();
+        if r.has_more() {
+            self.xi = Some(r.real("xi")?);
+            self.rested = r.flag("rested")?;
+            self.bounced = r.flag("bounced")?;
+        }
         Ok(())
     }
 }
@@ -174,7 +207,8 @@ mod tests {
     }
 
     /// A contact force beyond F_lim moves ξ back at ω_r times the excess
-    /// over the rigid path's stiffness M2 ω0²; within F_lim it does not.
+    /// over the rigid path's stiffness M2 ω0² (and forward as much for a
+    /// pull beyond it); within F_lim it does not.
     #[test]
     fn beyond_the_force_limit_the_reference_gives_back() {
         let mut hold = Hold::default();
@@ -196,8 +230,36 @@ mod tests {
             contact: -1.7e5,
             ..inside
         };
-        hold.step(true, &below, &MODEL, M2, 1.0, H);
-        assert!((hold.xi.unwrap() - 0.3).abs() < 1e-15);
+        let mut pulled = Hold::default();
+        pulled.step(true, &below, &MODEL, M2, 1.0, H);
+        assert!((pulled.xi.unwrap() - (0.6 - expect)).abs() < 1e-15);
+    }
+
+    /// A contact of 0.7 |f_static| is within F_lim, until the load has
+    /// rested on the obstacle (f̂_c > |f_static|) and left it (f̂_c <
+    /// 0.2 |f_static|): then it is beyond the bounce's limit 0.6 |f_static|.
+    #[test]
+    fn after_a_bounce_the_force_limit_is_lower() {
+        let mut hold = Hold::default();
+        let with = |contact| Sample {
+            contact,
+            ..at(0.3, 0.0)
+        };
+        hold.step(true, &with(0.7 * 5e4), &MODEL, M2, 1.0, H);
+        hold.step(true, &with(0.7 * 5e4), &MODEL, M2, 1.0, H);
+        assert_eq!(hold.xi, Some(0.3));
+        hold.step(true, &with(0.1 * 5e4), &MODEL, M2, 1.0, H);
+        assert!(!hold.bounced, "it has not rested on the obstacle yet");
+        hold.step(true, &with(1.1 * 5e4), &MODEL, M2, 1.0, H);
+        hold.step(true, &with(0.1 * 5e4), &MODEL, M2, 1.0, H);
+        assert!(hold.bounced);
+        assert_eq!(hold.xi, Some(0.3));
+        hold.step(true, &with(0.7 * 5e4), &MODEL, M2, 1.0, H);
+        let expect = 0.3 + W_RELIEF * 0.1 * 5e4 / (M2 * MODEL.w0 * MODEL.w0) * H;
+        assert!((hold.xi.unwrap() - expect).abs() < 1e-15);
+        hold.step(false, &with(0.0), &MODEL, M2, 1.0, H);
+        hold.step(true, &with(0.7 * 5e4), &MODEL, M2, 1.0, H);
+        assert!(!hold.bounced, "a new hold starts without the history");
     }
 
     #[test]
@@ -214,8 +276,13 @@ mod tests {
     fn save_load_round_trip() {
         let mut hold = Hold::default();
         for k in 0..10 {
-            hold.step(k > 5, &at(0.4, 0.1), &MODEL, M2, 1.0, H);
+            let x = Sample {
+                contact: 6e4,
+                ..at(0.4, 0.1)
+            };
+            hold.step(k > 5, &x, &MODEL, M2, 1.0, H);
         }
+        assert!(hold.rested);
         let mut other = Hold::default();
         let bytes = fmi2::snapshot::to_bytes(|w| hold.save(w));
         fmi2::snapshot::from_bytes(&bytes, |r| other.load(r)).unwrap();

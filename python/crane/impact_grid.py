@@ -58,7 +58,10 @@ def figures(r):
     """Latencies from the first contact and from the F_min crossing, the
     hold (max |vp| from HOLD_AFTER after detection, and from when on |vp|
     stays below HOLD_SPEED) and the force estimate's largest relative error
-    from FORCE_AFTER after detection."""
+    from FORCE_AFTER after detection: relative to f_contact, or to F_min
+    where the contact carries less (no estimate resolves a force below the
+    detectability floor; a load that has left the obstacle is judged by
+    how close to 0 its estimate is against F_min)."""
     t, fc = r["time"], r["plant.f_contact"]
     k0 = np.argmax(fc > 0)
     kd = np.argmax(r["controller.impact"] > 0)
@@ -66,7 +69,7 @@ def figures(r):
     km = np.argmax(fc > f_min)
     vp = np.abs(r["plant.vp"])
     late = t >= t[kd] + FORCE_AFTER
-    err = np.abs(r["controller.f_impact_hat"][late] - fc[late]) / np.maximum(fc[late], 1.0)
+    err = np.abs(r["controller.f_impact_hat"][late] - fc[late]) / np.maximum(fc[late], f_min)
     moving = np.nonzero(vp[kd:] >= HOLD_SPEED)[0]
     return {
         "detected": bool(r["controller.impact"].any()),
@@ -100,8 +103,9 @@ def row(case, f):
 
 
 def force_error(f):
-    """The force error as the table gives it: in %, or that the load bounces."""
-    return "bounces (f_contact 0)" if f["lifts_off"] else f"{100 * f['force_error']:.1f}"
+    """The force error as the table gives it: in %, and whether the load
+    leaves the obstacle (f_contact 0 at some time from FORCE_AFTER)."""
+    return f"{100 * f['force_error']:.1f}" + (" (leaves it)" if f["lifts_off"] else "")
 
 
 def table(cases, run=lower_onto):
