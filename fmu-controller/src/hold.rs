@@ -105,14 +105,11 @@ impl Hold {
         h: f64,
     ) -> Command {
         if !impact {
-            self.xi = None;
+            *self = Hold::default();
             return Command::default();
         }
         if !(m.kx > 0.0 && m.w0 > 0.0) {
             return Command::default();
-        }
-        if self.xi.is_none() {
-            (self.rested, self.bounced) = (false, false);
         }
         let weight = x.static_load.abs();
         self.rested |= x.contact > weight;
