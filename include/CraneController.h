@@ -520,14 +520,29 @@
 #define CraneController_vr_w_static 364
 
 /**
- * Floor of the force criterion without noise (0 = criterion off): an impact when |f_impact_hat| exceeds this + 6 standard deviations of the noise (impact_sigma_*) + impact_uncertainty times M2 |aL| + 0.2 (M1 |ap| + Bp |vp|) (docs/model.md 9); any external force on the load (the plant's f, an end stop) counts as a contact
+ * Floor of the force criterion without noise (0 = criterion off): an impact when |f_impact_hat| exceeds this + 6 standard deviations of the noise (impact_sigma_*) + what any load in [M2_min, M2_max] and 0.2 (M1 |ap| + Bp |vp|) could explain (f_impact_threshold; docs/model.md 9); any external force on the load (the plant's f, an end stop) counts as a contact
  */
 #define CraneController_vr_impact_force_threshold 365
 
 /**
- * Relative uncertainty of the controller's M2 in the contact-force estimate: 0.55 covers loads of M2 +-50 % with a margin (a load beyond that: set M2, or impact_force_threshold = 0)
+ * The lightest load the crane carries: the contact-force criterion takes any load in [M2_min, M2_max] for no contact, so a load picked or dropped at any time raises no alarm; F_min grows as M2/M2_min
  */
-#define CraneController_vr_impact_uncertainty 550
+#define CraneController_vr_M2_min 554
+
+/**
+ * The heaviest load the crane carries (see M2_min)
+ */
+#define CraneController_vr_M2_max 555
+
+/**
+ * Relative standard deviation of the parameter M2 as the prior of the load estimate M2_hat, learnt on line from (1)+(2) in free motion
+ */
+#define CraneController_vr_M2_prior_std 556
+
+/**
+ * Memory of the load estimate M2_hat, in time of accelerating motion (it forgets only while the load accelerates): a changed load is learnt anew within a few of these
+ */
+#define CraneController_vr_M2_memory 557
 
 /**
  * Sensor noise (standard deviation per sample) on xp that the force criterion's floor allows for
@@ -555,7 +570,7 @@
 #define CraneController_vr_impact 380
 
 /**
- * Estimated contact force: the drop of A1 pLe - Bp vp - M1 ap - M2 aL ((1)+(2)) from its value before the contact
+ * Estimated contact force: the drop of A1 pLe - Bp vp - M1 ap - M2_hat aL ((1)+(2)) from its value before the contact
  */
 #define CraneController_vr_f_impact_hat 381
 
@@ -580,12 +595,12 @@
 #define CraneController_vr_aL_hp 385
 
 /**
- * The force criterion's present threshold on |f_impact_hat|: floor + impact_uncertainty (M2 |aL| + M1 |ap| + Bp |vp|)
+ * The force criterion's present threshold on |f_impact_hat|: floor + 3 M2_hat_std |aL| + 0.2 (M1 |ap| + Bp |vp|) + what a load in [M2_min, M2_max] explains on f_impact_hat's side
  */
 #define CraneController_vr_f_impact_threshold 560
 
 /**
- * Detectability floor F_min: a contact force the force criterion sees even at the contact's onset, floor / (1 - impact_uncertainty)
+ * Detectability floor F_min: a contact force the force criterion sees even at the contact's onset, floor (M2_hat + 3 M2_hat_std)/M2_min
  */
 #define CraneController_vr_f_impact_min 561
 
@@ -593,6 +608,16 @@
  * What set the impact latch: 0 none, 1 the high-passed aL, 2 the contact-force estimate
  */
 #define CraneController_vr_impact_cause 562
+
+/**
+ * Load estimate: M2 fitted on line to (1)+(2) in free motion, the parameter M2 its prior; used by the contact-force estimate, its F_min and the hold
+ */
+#define CraneController_vr_M2_hat 563
+
+/**
+ * Standard deviation of the load estimate M2_hat
+ */
+#define CraneController_vr_M2_hat_std 564
 
 /**
  * LQG gain L (36) on xp, SI; u = -L X + l0 xr (34)

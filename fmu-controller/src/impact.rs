@@ -3,9 +3,9 @@
 //! 1. the report's: aL high-pass filtered (first order, corner 60 rad/s)
 //!    beyond a threshold — a hard, sudden contact;
 //! 2. the contact-force estimate below beyond a floor that is derived from
-//!    the sensor noise and the model's uncertainty, so it sees soft contacts
-//!    (soil, timber) as well and raises no alarm on inertia it cannot tell
-//!    from a contact (docs/model.md §9).
+//!    the sensor noise, and beyond what any load the crane carries could
+//!    explain, so it sees soft contacts (soil, timber) as well and raises no
+//!    alarm on a load it was not told of (docs/model.md §9).
 //!
 //! A detection is latched until `impact_reset`; the controller's stop
 //! action is the hold (`hold`).
@@ -16,8 +16,10 @@
 //! the cylinder, and the contact force is its drop from the static value
 //! before the contact: f̂_c = f_static − f_total. The derivatives of xP come
 //! from a state-variable filter (the report's §4.5 building block), and pLe
-//! and aL pass the same filter, so the combination is consistent.
+//! and aL pass the same filter, so the combination is consistent. M2 is the
+//! load estimate (`load`), learnt from the same signals in free motion.
 
+use crate::load::{LoadEstimate, LoadSettings};
 use crate::state_variable_filter::StateVariableFilter;
 use crane_model::Physical;
 use fmi2::{StateReader, StateWriter};
@@ -33,12 +35,6 @@ pub const NOISE_SIGMAS: f64 = 6.0;
 /// leave out on a real crane (seal friction, hoses, valve flow forces); on
 /// the simulated plant (1)+(2) is exact and the estimate stays below 1 N.
 pub const DEFAULT_FORCE_FLOOR: f64 = 500.0;
-
-/// Default of `impact_uncertainty`: the relative uncertainty of the load's
-/// inertia M2 aL in the estimate. The crane lifts loads that change M2 by
-/// ±50 % without the controller being told; 0.55 covers that with a 10 %
-/// margin.
-pub const DEFAULT_UNCERTAINTY: f64 = 0.55;
 
 /// The relative uncertainty of the cylinder's own terms M1 ap and Bp vp:
 /// piston mass and friction from the cylinder's data, to ±20 %.
@@ -75,8 +71,8 @@ pub struct ImpactSettings {
     pub w_static: f64,
     /// Floor of the force criterion without noise (N); 0 = criterion off.
     pub force_threshold: f64,
-    /// Relative uncertainty δ of M2, M1 and Bp in the force estimate.
-    pub uncertainty: f64,
+    /// The load: its prior and the range of loads the crane carries.
+    pub load: LoadSettings,
     /// Sensor noise (standard deviations) on xp (m), pLe (Pa), aL (m/s²).
     pub sigma: [f64; 3],
 }
@@ -109,33 +105,56 @@ impl ImpactSettings {
         g
     }
 
-    /// The standard deviation (N) of the noise on the force statistic
-    /// (the estimate less δ times the inertial and friction terms, see
+    /// The noise on the force statistic f̂_c(M) at a load M (see
     /// `ImpactDetector::step`): pressure noise through A1, aL noise through
-    /// (1 − δ) M2 (the part of it the uncertainty term leaves), xp noise
-    /// through (1 − δ) Bp and (1 − δ) M1 after one and two derivatives.
-    pub fn noise_std(&self, p: &Physical, h: f64) -> f64 {
+    /// M, xp noise through (1 − 0.2) Bp and (1 − 0.2) M1 after one and two
+    /// derivatives (0.2 of them the piston's uncertainty takes back).
+    pub fn noise(&self, p: &Physical, h: f64) -> Noise {
         let g = self.noise_gains(h);
-        let r = 1.0 - self.uncertainty.min(1.0);
+        let r = 1.0 - PISTON_UNCERTAINTY;
         let [sx, sp, sa] = self.sigma;
-        ((p.a1 * sp).powi(2) * g[0]
-            + (r * p.m2 * sa).powi(2) * g[0]
-            + (r * sx).powi(2) * (p.bp * p.bp * g[1] + p.m1 * p.m1 * g[2]))
-            .sqrt()
+        Noise {
+            fixed: (p.a1 * sp).powi(2) * g[0]
+                + (r * sx).powi(2) * (p.bp * p.bp * g[1] + p.m1 * p.m1 * g[2]),
+            per_mass: sa * sa * g[0],
+        }
     }
 
-    /// The floor of the force criterion (N): the absolute floor plus
-    /// NOISE_SIGMAS standard deviations of the noise.
-    pub fn force_floor(&self, p: &Physical, h: f64) -> f64 {
-        self.force_threshold + NOISE_SIGMAS * self.noise_std(p, h)
+    /// The variance (N²) of the load fit's residual noise per independent
+    /// sample: pressure and aL noise (the filtered noise has the variance
+    /// σ² g0 and is correlated over ~1/g0 samples, so as independent
+    /// samples it counts σ² each), and the forces (1)+(2) leave out (the
+    /// floor without noise) as one more such term.
+    pub fn load_noise(&self, p: &Physical, m2: f64) -> f64 {
+        let [_, sp, sa] = self.sigma;
+        (p.a1 * sp).powi(2) + (m2 * sa).powi(2) + self.force_threshold.powi(2)
     }
 
-    /// The detectability floor F_min (N): a contact force the criterion
-    /// sees even at the contact's onset, when all of the load's
-    /// deceleration comes from the contact and the uncertainty term takes
-    /// δ of it: floor / (1 − δ).
-    pub fn detectable_force(&self, p: &Physical, h: f64) -> f64 {
-        self.force_floor(p, h) / (1.0 - self.uncertainty).max(1e-3)
+    /// The detectability floor F_min (N) with the load estimate `load`: a
+    /// contact force the criterion sees even at the contact's onset. Then
+    /// all of the load's deceleration is the contact's, aL = f_c/M2, which
+    /// a load lighter by f_c/aL would explain too: f̂_c(M) = f_c M/M2. The
+    /// criterion needs f̂_c(M) above the floor at M for every load M the
+    /// crane carries; floor(M)/M is largest at M2_min, so
+    /// F_min = floor(M2_min) M2/M2_min, with M2 at the estimate's upper bound.
+    pub fn detectable_force(&self, noise: &Noise, load: &LoadEstimate) -> f64 {
+        noise.floor(self, self.load.min) * load.upper(&self.load) / self.load.min
+    }
+}
+
+/// The variance of the force statistic's noise at a load M (N²):
+/// `fixed` + M² `per_mass`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Noise {
+    pub fixed: f64,
+    pub per_mass: f64,
+}
+
+impl Noise {
+    /// The floor of the force criterion at the load M (N): the absolute
+    /// floor plus NOISE_SIGMAS standard deviations of the noise.
+    pub fn floor(&self, s: &ImpactSettings, m: f64) -> f64 {
+        s.force_threshold + NOISE_SIGMAS * (self.fixed + m * m * self.per_mass).sqrt()
     }
 }
 
@@ -159,19 +178,26 @@ pub struct ImpactDetector {
     weight: f64,
     /// Samples since the start (the filters settle before the mean learns).
     samples: f64,
-    /// The bound on the model's error in f_total: δ M2 |aL| + 0.2 (M1 |ap|
-    /// + Bp |vp|), from the filtered signals (N).
+    /// The bound on the piston's terms' error in f_total:
+    /// 0.2 (M1 |ap| + Bp |vp|), from the filtered signals (N).
+    pub piston: f64,
+    /// The bound on f_total's error: the piston's, and the load's for any
+    /// load in [M2_min, M2_max] (N).
     pub uncertain: f64,
     /// The same bound tracked as f_static is: the share of the model's
     /// error that the static tracker may have taken up (N).
     pub uncertain_static: f64,
-    /// The force criterion's floor for this step size (N), see `ImpactSettings`.
-    pub floor: f64,
+    /// The noise on the force statistic for this step size, see `ImpactSettings`.
+    pub noise: Noise,
+    /// The threshold on |f̂_c| of the last step (N).
+    threshold: f64,
+    /// The load estimate M̂2 (learnt while no impact is latched).
+    pub load: LoadEstimate,
     started: bool,
 }
 
-impl Default for ImpactDetector {
-    fn default() -> Self {
+impl ImpactDetector {
+    pub fn new(s: &ImpactSettings) -> Self {
         ImpactDetector {
             hp_out: 0.0,
             hp_in: 0.0,
@@ -182,15 +208,16 @@ impl Default for ImpactDetector {
             f_static: 0.0,
             weight: 0.0,
             samples: 0.0,
+            piston: 0.0,
             uncertain: 0.0,
             uncertain_static: 0.0,
-            floor: 0.0,
+            noise: Noise::default(),
+            threshold: 0.0,
+            load: LoadEstimate::new(&s.load),
             started: false,
         }
     }
-}
 
-impl ImpactDetector {
     /// The high-passed load acceleration of the last step (m/s²).
     pub fn al_high_pass(&self) -> f64 {
         self.hp_out
@@ -201,11 +228,16 @@ impl ImpactDetector {
         self.f_static - self.f_total
     }
 
-    /// The force threshold of the last step (N): the floor plus the bound
-    /// on the model's error in f_total and in f_static. The criterion is
-    /// |f̂_c| above it.
+    /// The force threshold of the last step (N): the smallest |f̂_c| that
+    /// no load within [M2_min, M2_max] explains, on the side of f̂_c's sign
+    /// (see `step`). The criterion is |f̂_c| above it.
     pub fn force_threshold(&self) -> f64 {
-        self.floor + self.uncertain + self.uncertain_static
+        self.threshold
+    }
+
+    /// The detectability floor F_min (N) with the present load estimate.
+    pub fn detectable_force(&self, s: &ImpactSettings) -> f64 {
+        s.detectable_force(&self.noise, &self.load)
     }
 
     /// One step with the samples at t. `reset` clears the latch and re-arms
@@ -245,7 +277,7 @@ impl ImpactDetector {
                 f[1].update(ple);
                 f[2].update(al);
                 self.filters = Some((h, f));
-                self.floor = s.force_floor(p, h);
+                self.noise = s.noise(p, h);
             }
             Some(true) => {
                 let (_, old) = self.filters.as_ref().expect("checked");
@@ -254,7 +286,7 @@ impl ImpactDetector {
                     n.continue_from(o);
                 }
                 self.filters = Some((h, f));
-                self.floor = s.force_floor(p, h);
+                self.noise = s.noise(p, h);
             }
             Some(false) => {}
         }
@@ -262,9 +294,28 @@ impl ImpactDetector {
         let x = *fx.update(xp);
         let pl = fp.update(ple)[0];
         let a = fa.update(al)[0];
-        self.f_total = p.a1 * pl - p.bp * x[1] - p.m1 * x[2] - p.m2 * a;
-        self.uncertain = s.uncertainty * p.m2 * a.abs()
-            + PISTON_UNCERTAINTY * (p.m1 * x[2].abs() + p.bp * x[1].abs());
+        // y: the spring's force on the piston from (1); f_total with M̂2.
+        let y = p.a1 * pl - p.bp * x[1] - p.m1 * x[2];
+        let m2 = self.load.m2;
+        self.f_total = y - m2 * a;
+        self.piston = PISTON_UNCERTAINTY * (p.m1 * x[2].abs() + p.bp * x[1].abs());
+        // f̂_c(M) = f̂_c(M̂2) + (M − M̂2) aL over the loads M the crane carries:
+        // what the band adds on each side.
+        let (d_min, d_max) = ((s.load.min - m2) * a, (s.load.max - m2) * a);
+        self.uncertain = self.piston + d_min.abs().max(d_max.abs());
+        // The criterion: f̂_c(M) beyond the floor at M, on one side, for every
+        // M in the range. f̂_c(M) is linear in M and the floor convex, so the
+        // range's ends decide; the threshold on f̂_c(M̂2) is the larger one.
+        let side = if self.contact_force() >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        };
+        let shrink = self.piston + self.uncertain_static;
+        self.threshold = [(s.load.min, d_min), (s.load.max, d_max)]
+            .iter()
+            .map(|&(m, d)| self.noise.floor(s, m) + shrink - side * d)
+            .fold(0.0, f64::max);
         if !self.started {
             self.f_static = self.f_total;
             self.started = true;
@@ -274,10 +325,10 @@ impl ImpactDetector {
             self.cause = Cause::None;
             self.f_static = self.f_total;
         } else if s.enabled && !self.impact {
-            // The force criterion: |f̂_c| beyond what δ of the inertial and
-            // friction terms could explain, by more than the floor. This is
-            // the smallest |f̂_c| over all M2, M1, Bp within ±δ of the
-            // controller's values (f̂_c is linear in them).
+            // The force criterion: |f̂_c| beyond what any load in
+            // [M2_min, M2_max] and 0.2 of the piston's terms could explain,
+            // by more than the floor. This is the smallest |f̂_c| over all of
+            // them (f̂_c is linear in M2, M1, Bp).
             // Armed once the mean f_static has forgotten the filters' start
             // at a (noisy) first sample.
             let force = s.force_threshold > 0.0
@@ -296,12 +347,15 @@ impl ImpactDetector {
         // learns once they have settled (5 time constants).
         let settled = self.samples * h * s.w_force >= SETTLE;
         if !self.impact && settled {
+            // The load fit (2).
+            let (r, sigma_a) = (s.load_noise(p, m2), self.noise.per_mass.sqrt());
+            self.load.update(&s.load, y, a, r, sigma_a, s.w_static, h);
             // The mean of f_total, learning from the crane at rest and in
             // steady motion, and (almost) not while the model's error bound
             // is beyond the floor: weight g = 1/(1 + (bound/floor)²). A
             // weighted mean while younger than the tracker's memory
             // 1/w_static, then exponential.
-            let q = self.uncertain / self.floor.max(1e-9);
+            let q = self.uncertain / self.noise.floor(s, m2).max(1e-9);
             let g = 1.0 / (1.0 + q * q);
             let memory = 1.0 / (1.0 - (-s.w_static * h).exp());
             let gain = g / (self.weight + g).min(memory);
@@ -321,9 +375,16 @@ impl ImpactDetector {
         w.flag("impact", self.impact);
         w.count("cause", self.cause as u64);
         w.reals("force", &[self.f_total, self.f_static]);
-        w.reals("uncertain", &[self.uncertain, self.uncertain_static]);
+        w.reals(
+            "uncertain",
+            &[self.piston, self.uncertain, self.uncertain_static],
+        );
         w.reals("static_weight", &[self.weight, self.samples]);
-        w.real("floor", self.floor);
+        w.reals(
+            "noise",
+            &[self.noise.fixed, self.noise.per_mass, self.threshold],
+        );
+        w.part("load", |w| self.load.save(w));
         w.flag("started", self.started);
         if let Some((h, f)) = &self.filters {
             w.part("force_filters", |w| {
@@ -350,9 +411,12 @@ impl ImpactDetector {
             }
         };
         [self.f_total, self.f_static] = r.reals("force")?;
-        [self.uncertain, self.uncertain_static] = r.reals("uncertain")?;
+        [self.piston, self.uncertain, self.uncertain_static] = r.reals("uncertain")?;
         [self.weight, self.samples] = r.reals("static_weight")?;
-        self.floor = r.real("floor")?;
+        let [fixed, per_mass, threshold] = r.reals("noise")?;
+        self.noise = Noise { fixed, per_mass };
+        self.threshold = threshold;
+        r.part("load", |r| self.load.load(&s.load, r))?;
         self.started = r.flag("started")?;
         self.filters = if r.has_more() {
             Some(r.part("force_filters", |r| {
@@ -390,7 +454,13 @@ mod tests {
             w_force: 20.0,
             w_static: 0.5,
             force_threshold: 0.0,
-            uncertainty: DEFAULT_UNCERTAINTY,
+            load: LoadSettings {
+                prior: DEFAULT.m2,
+                prior_std: crate::load::DEFAULT_PRIOR_STD,
+                min: crate::load::DEFAULT_MIN,
+                max: crate::load::DEFAULT_MAX,
+                memory: crate::load::DEFAULT_MEMORY,
+            },
             sigma: [0.0; 3],
         }
     }
@@ -398,7 +468,7 @@ mod tests {
     #[test]
     fn a_slow_acceleration_passes_a_jump_is_detected_and_latched() {
         let s = settings();
-        let mut d = ImpactDetector::default();
+        let mut d = ImpactDetector::new(&s);
         let h = 1e-3;
         for k in 0..2000 {
             let al = 0.5 * (k as f64 * h).sin();
@@ -415,7 +485,7 @@ mod tests {
     #[test]
     fn static_force_step_is_the_contact_force() {
         let s = settings();
-        let mut d = ImpactDetector::default();
+        let mut d = ImpactDetector::new(&s);
         let h = 1e-3;
         let p0 = 4e6;
         for _ in 0..5000 {
@@ -442,7 +512,7 @@ mod tests {
         // The load settles onto a soft obstacle: the contact takes up to
         // 2e4 N over 0.2 s (pLe falls by that over A1), aL stays small.
         let run = |s: &ImpactSettings| {
-            let mut d = ImpactDetector::default();
+            let mut d = ImpactDetector::new(&s);
             for _ in 0..5000 {
                 d.step(s, &DEFAULT, 0.4, p0, 0.0, false, h);
             }
@@ -472,49 +542,63 @@ mod tests {
         assert!((g[0] / expect - 1.0).abs() < 0.03, "{g:?} {expect}");
     }
 
-    #[test]
-    fn a_load_heavier_within_the_uncertainty_is_no_contact_a_force_is() {
-        // The plant's load is 50 % heavier than the controller's M2: during
-        // a move the cylinder force carries 1.5 M2 aL. Then, at rest, a
-        // contact takes 3 kN.
+    /// The plant's load is 2.5 times the controller's prior: during moves
+    /// the cylinder force carries 2.5 M2 aL. No contact is seen, the load is
+    /// learnt, and then, at rest, a contact of 3 kN is detected.
+    fn moves_then_contact(factor: f64) -> (ImpactDetector, bool) {
         let s = ImpactSettings {
             force_threshold: 500.0,
             w_force: 150.0,
             ..settings()
         };
         let (h, p0) = (1e-3, 4e6);
-        let mut d = ImpactDetector::default();
+        let mut d = ImpactDetector::new(&s);
         let mut x = 0.4;
         let mut v = 0.0;
-        for k in 0..6000 {
+        for k in 0..8000 {
             let t = k as f64 * h;
-            let a = if (1.0..1.5).contains(&t) {
+            let a = if (1.0..1.5).contains(&t) || (4.0..4.5).contains(&t) {
                 0.3
-            } else if (2.0..2.5).contains(&t) {
+            } else if (2.0..2.5).contains(&t) || (5.0..5.5).contains(&t) {
                 -0.3
             } else {
                 0.0
             };
             v += a * h;
             x += v * h;
-            let ple = p0 + (1.5 * DEFAULT.m2 * a + DEFAULT.bp * v) / DEFAULT.a1;
+            let ple = p0 + (factor * DEFAULT.m2 * a + DEFAULT.m1 * a + DEFAULT.bp * v) / DEFAULT.a1;
             assert!(!d.step(&s, &DEFAULT, x, ple, a, false, h), "t = {t}");
         }
         let mut found = false;
         for _ in 0..100 {
             found |= d.step(&s, &DEFAULT, x, p0 - 3e3 / DEFAULT.a1, 0.0, false, h);
         }
-        assert!(found && d.cause == Cause::Force);
+        let detected = found && d.cause == Cause::Force;
+        (d, detected)
+    }
+
+    #[test]
+    fn an_unannounced_load_is_learnt_and_is_no_contact_a_force_is() {
+        for factor in [0.5, 1.0, 2.5] {
+            let (d, found) = moves_then_contact(factor);
+            assert!(found, "{factor}");
+            let m2 = factor * DEFAULT.m2;
+            assert!(
+                (d.load.m2 / m2 - 1.0).abs() < 1e-3,
+                "{factor}: {} against {m2}",
+                d.load.m2
+            );
+        }
     }
 
     #[test]
     fn save_load_round_trip() {
         let s = settings();
-        let mut d = ImpactDetector::default();
+        let mut d = ImpactDetector::new(&s);
         for k in 0..10 {
             d.step(&s, &DEFAULT, 0.4 + k as f64 * 1e-3, 5e6, 0.1, false, 1e-3);
         }
-        let mut e = ImpactDetector::default();
+        let mut e = ImpactDetector::new(&s);
         let bytes = fmi2::snapshot::to_bytes(|w| d.save(w));
         fmi2::snapshot::from_bytes(&bytes, |r| e.load(&s, r)).unwrap();
         assert_eq!(d, e);

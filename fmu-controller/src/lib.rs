@@ -30,6 +30,7 @@ pub mod hold;
 pub mod identification;
 pub mod impact;
 pub mod law;
+pub mod load;
 pub mod lqg;
 pub mod mode_switch;
 pub mod pid_type;
@@ -236,6 +237,7 @@ impl Model for CraneController {
         let deformation = Deformation::new(&settings.deformation, &settings.rls, &settings.plant);
         let pid = PidTypeLaw::new(gains, settings.design, settings.u_max);
         let laws = ModeSwitch::new(&settings, pid, lqg, experiment.start_time);
+        let impact = ImpactDetector::new(&settings.impact);
         Ok(CraneController {
             settings,
             identification,
@@ -248,7 +250,7 @@ impl Model for CraneController {
             deformation,
             deformation_hat: 0.0,
             f_hat: 0.0,
-            impact: ImpactDetector::default(),
+            impact,
             hold: Hold::default(),
         })
     }
@@ -287,7 +289,7 @@ impl Model for CraneController {
             contact: self.impact.contact_force(),
             static_load: self.impact.f_static,
         };
-        let (model, m2) = (self.control_model(), self.settings.plant.m2);
+        let (model, m2) = (self.control_model(), self.impact.load.m2);
         let held = self
             .hold
             .step(impact, &sample, &model, m2, self.settings.u_max, h);
@@ -330,9 +332,11 @@ impl Model for CraneController {
             (vr::f_impact_threshold, self.impact.force_threshold()),
             (
                 vr::f_impact_min,
-                self.impact.floor / (1.0 - self.settings.impact.uncertainty),
+                self.impact.detectable_force(&self.settings.impact),
             ),
             (vr::impact_cause, self.impact.cause as u8 as f64),
+            (vr::M2_hat, self.impact.load.m2),
+            (vr::M2_hat_std, self.impact.load.std()),
             (vr::deformation_hat, self.deformation_hat),
             (vr::Kpx_hat, self.deformation.kpx),
             (vr::f_hat, self.f_hat),

@@ -8,6 +8,7 @@ use crate::control_model::ControlModel;
 use crate::deformation::DeformationSettings;
 use crate::identification::{FilterCorners, Method};
 use crate::impact::ImpactSettings;
+use crate::load::LoadSettings;
 use crate::lqg::{Structure, Weights};
 use crate::pid_type::{Design, Feedback};
 use crate::rls::RlsSettings;
@@ -143,7 +144,13 @@ impl Settings {
                 w_force: v.real(vr::w_force),
                 w_static: v.real(vr::w_static),
                 force_threshold: v.real(vr::impact_force_threshold),
-                uncertainty: v.real(vr::impact_uncertainty),
+                load: LoadSettings {
+                    prior: v.real(vr::M2),
+                    prior_std: v.real(vr::M2_prior_std),
+                    min: v.real(vr::M2_min),
+                    max: v.real(vr::M2_max),
+                    memory: v.real(vr::M2_memory),
+                },
                 sigma: [
                     v.real(vr::impact_sigma_xp),
                     v.real(vr::impact_sigma_pLe),
@@ -151,6 +158,7 @@ impl Settings {
                 ],
             },
         };
+        s.impact.load.check()?;
         let t = s.rls.sampling_interval;
         if t >= s.rls.tau_id0 {
             return Err(format!(

@@ -432,21 +432,74 @@ modeldesc::variables! {
     impact_threshold = 362 => V::parameter(crate::impact::DEFAULT_THRESHOLD, "m/s2", "Impact detection threshold on the high-passed aL").range(1e-6, 1e6);
     w_force = 363 => V::parameter(150.0, "rad/s", "Low-pass corner (order 3) of the contact-force estimate from (1)+(2); its delay ~3/w_force against its noise").range(1e-3, 1e4);
     w_static = 364 => V::parameter(0.5, "rad/s", "Corner of the tracker of the static force before a contact").range(1e-3, 1e4);
-    impact_force_threshold = 365 => V::parameter(crate::impact::DEFAULT_FORCE_FLOOR, "N", "Floor of the force criterion without noise (0 = criterion off): an impact when |f_impact_hat| exceeds this + 6 standard deviations of the noise (impact_sigma_*) + impact_uncertainty times M2 |aL| + 0.2 (M1 |ap| + Bp |vp|) (docs/model.md 9); any external force on the load (the plant's f, an end stop) counts as a contact").range(0.0, 1e10).display("kN");
-    impact_uncertainty = 550 => V::parameter(crate::impact::DEFAULT_UNCERTAINTY, "1", "Relative uncertainty of the controller's M2 in the contact-force estimate: 0.55 covers loads of M2 +-50 % with a margin (a load beyond that: set M2, or impact_force_threshold = 0)").range(0.0, 0.95);
+    impact_force_threshold = 365 => V::parameter(
+        crate::impact::DEFAULT_FORCE_FLOOR,
+        "N",
+        "Floor of the force criterion without noise (0 = criterion off): an impact when \
+         |f_impact_hat| exceeds this + 6 standard deviations of the noise (impact_sigma_*) + \
+         what any load in [M2_min, M2_max] and 0.2 (M1 |ap| + Bp |vp|) could explain \
+         (f_impact_threshold; docs/model.md 9); any external force on the load (the plant's f, \
+         an end stop) counts as a contact",
+    )
+    .range(0.0, 1e10)
+    .display("kN");
+    M2_min = 554 => V::parameter(
+        crate::load::DEFAULT_MIN,
+        "kg",
+        "The lightest load the crane carries: the contact-force criterion takes any load in \
+         [M2_min, M2_max] for no contact, so a load picked or dropped at any time raises no \
+         alarm; F_min grows as M2/M2_min",
+    )
+    .range(1.0, 1e9);
+    M2_max = 555 => V::parameter(
+        crate::load::DEFAULT_MAX,
+        "kg",
+        "The heaviest load the crane carries (see M2_min)",
+    )
+    .range(1.0, 1e9);
+    M2_prior_std = 556 => V::parameter(
+        crate::load::DEFAULT_PRIOR_STD,
+        "1",
+        "Relative standard deviation of the parameter M2 as the prior of the load estimate \
+         M2_hat, learnt on line from (1)+(2) in free motion",
+    )
+    .range(1e-6, 10.0);
+    M2_memory = 557 => V::parameter(
+        crate::load::DEFAULT_MEMORY,
+        "s",
+        "Memory of the load estimate M2_hat, in time of accelerating motion (it forgets only \
+         while the load accelerates): a changed load is learnt anew within a few of these",
+    )
+    .range(1e-3, 1e6);
     impact_sigma_xp = 551 => V::parameter(crate::impact::DEFAULT_SIGMA[0], "m", "Sensor noise (standard deviation per sample) on xp that the force criterion's floor allows for").range(0.0, 1.0).display("mm");
     impact_sigma_pLe = 552 => V::parameter(crate::impact::DEFAULT_SIGMA[1], "Pa", "Sensor noise (standard deviation per sample) on pLe that the force criterion's floor allows for").range(0.0, 1e8).display("MPa");
     impact_sigma_aL = 553 => V::parameter(crate::impact::DEFAULT_SIGMA[2], "m/s2", "Sensor noise (standard deviation per sample) on aL that the force criterion's floor allows for").range(0.0, 1e4);
     impact_reset = 370 => V::boolean(Causality::Input, Some(false), "True clears the impact latch (and disarms the detection while true)");
     impact = 380 => V::boolean(Causality::Output, None, "True from an impact detection until impact_reset: the crane holds the piston at the detection point");
-    f_impact_hat = 381 => V::output("N", "Estimated contact force: the drop of A1 pLe - Bp vp - M1 ap - M2 aL ((1)+(2)) from its value before the contact").display("kN");
+    f_impact_hat = 381 => V::output("N", "Estimated contact force: the drop of A1 pLe - Bp vp - M1 ap - M2_hat aL ((1)+(2)) from its value before the contact").display("kN");
     deformation_hat = 382 => V::output("m", "Estimated deformation xp - xL: pLe/Kpx low-passed (98), or f_hat/K in LQG mode with deformation compensation (6.2)").display("mm");
     Kpx_hat = 383 => V::output("Pa/m", "Estimated Kpx = K/A1 (114) from the G_xp identifier (109)");
     f_hat = 384 => V::output("N", "Estimated static force on the load: the LQG observer's disturbance state (6.2), else A1 pLe low-passed (97)").display("kN");
     aL_hp = 385 => V::output("m/s2", "Load acceleration high-passed at w_impact: the impact detector's signal (7)");
-    f_impact_threshold = 560 => V::output("N", "The force criterion's present threshold on |f_impact_hat|: floor + impact_uncertainty (M2 |aL| + M1 |ap| + Bp |vp|)").display("kN");
-    f_impact_min = 561 => V::output("N", "Detectability floor F_min: a contact force the force criterion sees even at the contact's onset, floor / (1 - impact_uncertainty)").display("kN");
+    f_impact_threshold = 560 => V::output(
+        "N",
+        "The force criterion's present threshold on |f_impact_hat|: floor + 3 M2_hat_std |aL| + \
+         0.2 (M1 |ap| + Bp |vp|) + what a load in [M2_min, M2_max] explains on f_impact_hat's side",
+    )
+    .display("kN");
+    f_impact_min = 561 => V::output(
+        "N",
+        "Detectability floor F_min: a contact force the force criterion sees even at the \
+         contact's onset, floor (M2_hat + 3 M2_hat_std)/M2_min",
+    )
+    .display("kN");
     impact_cause = 562 => V::integer(Causality::Output, None, "What set the impact latch: 0 none, 1 the high-passed aL, 2 the contact-force estimate");
+    M2_hat = 563 => V::output(
+        "kg",
+        "Load estimate: M2 fitted on line to (1)+(2) in free motion, the parameter M2 its prior; \
+         used by the contact-force estimate, its F_min and the hold",
+    );
+    M2_hat_std = 564 => V::output("kg", "Standard deviation of the load estimate M2_hat");
     Lbar = 390 => Rows::family(
         "LQG gain L (36) on X = (xp, vp, xL, vL, p1, p2, xv, vv, x9), SI; u = -L X + l0 xr (34)",
         &STATE_LABELS,
