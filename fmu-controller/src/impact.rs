@@ -512,7 +512,7 @@ mod tests {
         // The load settles onto a soft obstacle: the contact takes up to
         // 2e4 N over 0.2 s (pLe falls by that over A1), aL stays small.
         let run = |s: &ImpactSettings| {
-            let mut d = ImpactDetector::new(&s);
+            let mut d = ImpactDetector::new(s);
             for _ in 0..5000 {
                 d.step(s, &DEFAULT, 0.4, p0, 0.0, false, h);
             }

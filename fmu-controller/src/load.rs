@@ -51,7 +51,7 @@ impl LoadSettings {
 
     /// Checks the settings together; the message names the parameter.
     pub fn check(&self) -> Result<(), String> {
-        if !(self.min < self.max) {
+        if self.min >= self.max {
             return Err(format!(
                 "M2_min = {} kg is out of range: must be < M2_max = {} kg",
                 Num(self.min),
