@@ -61,12 +61,8 @@ def noise(level, seed):
 
 
 def final_errors(plant, controller, stop=STOP, truth_plant=None):
-    """The relative errors of w0_hat, Kx_hat, Kp1_hat at `stop`. The
-    controller is told the load, as an operator enters it: its impact
-    detection's force criterion takes a load beyond ±55 % of its own M2 for a
-    contact (docs/model.md §9); the identification does not use it."""
-    if "M2" in plant:
-        controller = {"M2": plant["M2"], **controller}
+    """The relative errors of w0_hat, Kx_hat, Kp1_hat at `stop`; the
+    controller is told nothing of the plant's load."""
     system = master.closed_loop(plant, controller)
     system.record = RECORD
     r = master.run_fmpy(system, stop, H)
@@ -168,16 +164,19 @@ def test_nonlinear_plant_estimates_under_noise_over_seeds(level):
     assert_worst_seed(errors, {"w0": 0.07, "Kx": 0.07, "Kp1": 0.07})
 
 
-@pytest.mark.xfail(strict=True, reason="known limitation (docs/findings.md, Light loads on the nonlinear "
-                   "plant): the demo's large-command freeze (u_id 0.3, t_id_hold 1 s) discards most of a step's "
-                   "excitation away from the nominal load; measured worst w0 -36.8 % at 3e4, +13.9 % at 1.2e5 "
-                   "(without the freeze -5.2 %, -5.2 %)")
+LARGE_COMMAND_FREEZE = {"u_id": 0.3, "t_id_hold": 1.0}  # an option, off by default
+
+
+@pytest.mark.xfail(strict=True, reason="known limitation of the option (docs/findings.md, Light loads on "
+                   "the nonlinear plant): the large-command freeze (u_id 0.3, t_id_hold 1 s) discards most of a "
+                   "step's excitation away from the nominal load; measured worst w0 -36.8 % at 3e4, +13.9 % at "
+                   "1.2e5 (without the freeze, the default, -5.2 %, -5.2 %)")
 @pytest.mark.parametrize("m2", [3e4, 1.2e5])
-def test_nonlinear_plant_off_nominal_loads_with_the_demos_freeze(m2):
-    """The demo's settings (crane.scenario) at a light and a heavy load, full
-    noise: the nonlinear plant's 7 % (module notes), worst of 5 seeds."""
-    errors = nonlinear_errors(m2, scenario.CONTROLLER)
-    print(f"\nnonlinear plant, M2 = {m2:.0e}, the demo's freeze: {distribution(errors)}", end="")
+def test_nonlinear_plant_off_nominal_loads_with_the_large_command_freeze(m2):
+    """The option u_id = 0.3, t_id_hold = 1 s at a light and a heavy load,
+    full noise: the nonlinear plant's 7 % (module notes), worst of 5 seeds."""
+    errors = nonlinear_errors(m2, scenario.CONTROLLER | LARGE_COMMAND_FREEZE)
+    print(f"\nnonlinear plant, M2 = {m2:.0e}, the large-command freeze: {distribution(errors)}", end="")
     assert_worst_seed(errors, {"w0": 0.07, "Kx": 0.07, "Kp1": 0.07})
 
 
@@ -204,11 +203,9 @@ def load_change(m2_before, m2_after, seed):
     the steps after it."""
     key = (m2_before, m2_after, seed)
     if key not in _load_runs:
-        # The load changes unknown to the controller, which is the point: the
-        # force criterion of the impact detection would take that for a
-        # contact (docs/model.md §9), so it is off here.
-        system = master.closed_loop(dict(noise("full", seed), M2=m2_before),
-                                    {"M2": m2_before, "impact_force_threshold": 0.0},
+        # The load changes unknown to the controller, which is the point; the
+        # controller runs at its defaults, impact detection included.
+        system = master.closed_loop(dict(noise("full", seed), M2=m2_before), {},
                                     xr=master.reference_steps(LOAD_LEVELS),
                                     events=[(T_CHANGE, "plant.M2", m2_after)])
         system.record = RECORD + ["controller.xr"]
@@ -262,7 +259,7 @@ def test_no_false_impact_alarm_in_10_minutes_under_noise(case):
     lightest load has the largest accelerations of normal operation."""
     plant, controller = {
         "nonlinear": (dict(scenario.PLANT), dict(scenario.CONTROLLER)),
-        "linear M2 = 3e4": (dict(scenario.SENSOR_NOISE, M2=3e4), {"M2": 3e4}),  # the load entered
+        "linear M2 = 3e4": (dict(scenario.SENSOR_NOISE, M2=3e4), {}),  # the controller not told
     }[case]
     system = master.closed_loop(plant, controller, xr=master.reference_steps((0.5, 0.3) * 30))
     system.record = ["controller.aL_hp", "controller.impact"]

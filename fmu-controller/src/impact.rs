@@ -312,9 +312,15 @@ impl ImpactDetector {
             -1.0
         };
         let shrink = self.piston + self.uncertain_static;
-        self.threshold = [(s.load.min, d_min), (s.load.max, d_max)]
+        let ends = [(s.load.min, d_min), (s.load.max, d_max)];
+        self.threshold = ends
             .iter()
             .map(|&(m, d)| self.noise.floor(s, m) + shrink - side * d)
+            .fold(0.0, f64::max);
+        // What a load in the range explains of f̂_c, without the noise floor.
+        let explained = ends
+            .iter()
+            .map(|&(_, d)| shrink - side * d)
             .fold(0.0, f64::max);
         if !self.started {
             self.f_static = self.f_total;
@@ -334,12 +340,21 @@ impl ImpactDetector {
             let force = s.force_threshold > 0.0
                 && self.samples * h >= ARM_TIME
                 && self.contact_force().abs() > self.force_threshold();
-            if self.hp_out.abs() > s.threshold {
+            // The report's criterion, for a jump of aL that no load in the
+            // range explains: a load picked or dropped, and its ring, keep
+            // (2) with the new load, a contact does not (docs/model.md §9).
+            // The jump itself stands far above the noise, so no floor.
+            let jump = self.hp_out.abs() > s.threshold && self.contact_force().abs() > explained;
+            if jump {
                 self.impact = true;
                 self.cause = Cause::Acceleration;
             } else if force {
                 self.impact = true;
                 self.cause = Cause::Force;
+            }
+            if self.impact {
+                // The contact's onset is not the load's.
+                self.load.discard_pending();
             }
         }
         self.samples += 1.0;
@@ -465,21 +480,60 @@ mod tests {
         }
     }
 
+    /// The load moves slowly (the cylinder's force carries its inertia);
+    /// then its acceleration jumps by 5 m/s² with no change in that force,
+    /// as a contact makes it: the high-pass passes the jump, no load in the
+    /// range explains it, and the latch holds until the reset.
     #[test]
     fn a_slow_acceleration_passes_a_jump_is_detected_and_latched() {
-        let s = settings();
+        let s = ImpactSettings {
+            w_force: 150.0,
+            ..settings()
+        };
         let mut d = ImpactDetector::new(&s);
         let h = 1e-3;
+        let ple = |a: f64| 5e6 + (DEFAULT.m2 + DEFAULT.m1) * a / DEFAULT.a1;
+        // At rest for a second (the static force is learnt), then moving.
+        let al = |k: usize| 0.5 * (k.saturating_sub(1000) as f64 * h).sin();
+        for k in 0..3000 {
+            assert!(!d.step(&s, &DEFAULT, 0.4, ple(al(k)), al(k), false, h));
+        }
+        let before = ple(al(3000));
+        // While the load accelerates at a0 = 0.45 m/s², a lighter load would
+        // explain the jump until its filtered part exceeds
+        // a0 (M2 - M2_min)/M2_min = 0.9 m/s²: about 10 ms at w_force.
+        let detected = (0..20).position(|_| d.step(&s, &DEFAULT, 0.4, before, 5.0, false, h));
+        assert!(
+            detected.is_some() && d.cause == Cause::Acceleration,
+            "{detected:?}"
+        );
+        for _ in 0..100 {
+            assert!(d.step(&s, &DEFAULT, 0.4, before, 0.0, false, h));
+        }
+        assert!(!d.step(&s, &DEFAULT, 0.4, before, 0.0, true, h));
+    }
+
+    /// The same jump of aL where the cylinder's force follows it as a load
+    /// within the range would make it (a load dropped): no impact.
+    #[test]
+    fn a_jump_that_a_load_explains_is_no_impact() {
+        let s = ImpactSettings {
+            w_force: 150.0,
+            ..settings()
+        };
+        let mut d = ImpactDetector::new(&s);
+        let h = 1e-3;
+        let ple = |m: f64, a: f64| 5e6 + (m + DEFAULT.m1) * a / DEFAULT.a1;
         for k in 0..2000 {
             let al = 0.5 * (k as f64 * h).sin();
-            assert!(!d.step(&s, &DEFAULT, 0.4, 5e6, al, false, h));
+            assert!(!d.step(&s, &DEFAULT, 0.4, ple(DEFAULT.m2, al), al, false, h));
         }
-        // A 5 m/s² jump: the high-pass passes it at once.
-        assert!(d.step(&s, &DEFAULT, 0.4, 5e6, 5.0, false, h));
-        for _ in 0..100 {
-            assert!(d.step(&s, &DEFAULT, 0.4, 5e6, 0.0, false, h));
+        // The load drops to a third: the same cylinder force accelerates it 3 times as much.
+        let f = ple(DEFAULT.m2, 0.5 * (2000.0 * h).sin());
+        let a = (f - 5e6) * DEFAULT.a1 / (DEFAULT.m2 / 3.0 + DEFAULT.m1);
+        for _ in 0..200 {
+            assert!(!d.step(&s, &DEFAULT, 0.4, f, a, false, h));
         }
-        assert!(!d.step(&s, &DEFAULT, 0.4, 5e6, 0.0, true, h));
     }
 
     #[test]

@@ -11,6 +11,12 @@
 //! seen, so it is not forgotten either), so a load picked or dropped is
 //! learnt anew within that much motion; at rest only F is fitted, with the
 //! memory of the static-force tracker.
+//!
+//! The fit learns from samples DELAY old, and the samples not yet learnt
+//! from are dropped when an impact latches: a contact's onset, which looks
+//! like the load getting lighter until the detection sees it, never
+//! reaches the estimate (detection takes at most 30 ms after the force
+//! passes F_min; the delay is longer).
 
 use fmi2::{StateReader, StateWriter};
 use modeldesc::Num;
@@ -29,6 +35,10 @@ pub const DEFAULT_MEMORY: f64 = 0.5;
 pub const EXCITATION_SIGMAS: f64 = 3.0;
 /// The estimate's confidence bounds, in standard deviations.
 pub const CONFIDENCE_SIGMAS: f64 = 3.0;
+/// How old a sample is when the fit learns from it (s).
+pub const DELAY: f64 = 0.05;
+/// The most samples the delay holds (DELAY at steps down to 0.1 ms).
+pub const PENDING: usize = 512;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LoadSettings {
@@ -80,6 +90,10 @@ pub struct LoadEstimate {
     pub p: [f64; 3],
     /// Whether F̂ has its first sample.
     started: bool,
+    /// The samples (y, aL) not yet learnt from, oldest first from `head`.
+    pending: [(f64, f64); PENDING],
+    head: usize,
+    len: usize,
 }
 
 impl LoadEstimate {
@@ -90,7 +104,31 @@ impl LoadEstimate {
             f: 0.0,
             p: [s.prior_variance(), 0.0, 0.0],
             started: false,
+            pending: [(0.0, 0.0); PENDING],
+            head: 0,
+            len: 0,
         }
+    }
+
+    /// Drops the samples not yet learnt from (an impact latched).
+    pub fn discard_pending(&mut self) {
+        self.len = 0;
+    }
+
+    /// Queues the sample (y, aL) taken now with the step h; returns the one
+    /// DELAY old, to learn from, once the queue holds that much.
+    fn delayed(&mut self, sample: (f64, f64), h: f64) -> Option<(f64, f64)> {
+        let steps = ((DELAY / h).round() as usize).clamp(1, PENDING - 1);
+        let tail = (self.head + self.len) % PENDING;
+        self.pending[tail] = sample;
+        self.len += 1;
+        let mut out = None;
+        while self.len > steps {
+            out = Some(self.pending[self.head]);
+            self.head = (self.head + 1) % PENDING;
+            self.len -= 1;
+        }
+        out
     }
 
     /// The standard deviation of M̂2 (kg).
@@ -121,6 +159,9 @@ impl LoadEstimate {
         if !(y.is_finite() && a.is_finite()) {
             return;
         }
+        let Some((y, a)) = self.delayed((y, a), h) else {
+            return;
+        };
         let excited = a.abs() > EXCITATION_SIGMAS * sigma_a;
         if !self.started {
             // F̂ from the first sample, as uncertain as M2's prior makes it.
@@ -163,6 +204,13 @@ impl LoadEstimate {
         w.reals("load", &[self.m2, self.f]);
         w.reals("covariance", &self.p);
         w.flag("started", self.started);
+        let queued: Vec<f64> = (0..self.len)
+            .flat_map(|i| {
+                let (y, a) = self.pending[(self.head + i) % PENDING];
+                [y, a]
+            })
+            .collect();
+        w.reals("pending", &queued);
     }
 
     /// Restores `save`'s sections: an estimate within the range, a finite
@@ -171,6 +219,13 @@ impl LoadEstimate {
         let [m2, f] = r.reals("load")?;
         let p: [f64; 3] = r.reals("covariance")?;
         let started = r.flag("started")?;
+        let queued = r.reals_any("pending")?;
+        if queued.len() % 2 != 0 || queued.len() / 2 >= PENDING {
+            return Err(format!(
+                "FMU state section load.pending: {} numbers, not pairs of (y, aL) below {PENDING}",
+                queued.len()
+            ));
+        }
         if !(s.min..=s.max).contains(&m2) || !f.is_finite() || f.abs() > 1e12 {
             return Err(format!(
                 "FMU state section load: M2 estimate {} kg outside [M2_min, M2_max] = [{}, {}] kg, \
@@ -195,7 +250,18 @@ impl LoadEstimate {
                 Num(s.prior_variance())
             ));
         }
-        *self = LoadEstimate { m2, f, p, started };
+        *self = LoadEstimate {
+            m2,
+            f,
+            p,
+            started,
+            pending: [(0.0, 0.0); PENDING],
+            head: 0,
+            len: queued.len() / 2,
+        };
+        for (i, pair) in queued.chunks(2).enumerate() {
+            self.pending[i] = (pair[0], pair[1]);
+        }
         Ok(())
     }
 }
@@ -290,6 +356,7 @@ mod tests {
             w.reals("load", &[1e300, 1.0]);
             w.reals("covariance", &[1.0, 0.0, 1.0]);
             w.flag("started", true);
+            w.reals("pending", &[]);
         });
         let err = fmi2::snapshot::from_bytes(&bad, |r| e.load(&S, r)).unwrap_err();
         assert!(err.contains("load"), "{err}");

@@ -4,16 +4,16 @@ the SSP package, the closed-loop FMU and the parameter studies alike."""
 STOP, STEP = 60.0, 1e-3  # s: six reference steps of 10 s, 1 ms communication step
 
 # Nonlinear plant: dead band (spool overlap 5 %) compensated in the controller;
-# identification frozen while |u| > 0.3 and 1 s after: with the valve far open
-# the plant in motion is another linear system (ζ 0.14-0.22) and, learnt
-# from, drove ω0_hat 15-19 % low and ζ0_hat +130 % by 60 s.
+# every other setting the controller's default. (The large-command freeze,
+# u_id 0.3 with t_id_hold 1 s, stays an option: it outlasts the ring of a
+# light load, whose identification it starves: docs/findings.md.)
 # Sensor noise as on the real crane (§5), white per communication point:
 # ordinary industrial transducers — 0.1 mm on the position, 0.05 MPa on the
 # load pressure (a 25 MPa sensor at 0.2 % FS), 0.05 m/s² on the
 # acceleration; the plant's default seed.
 SENSOR_NOISE = {"sigma_xp": 1e-4, "sigma_pLe": 5e4, "sigma_aL": 0.05}
 PLANT = {"model": "nonlinear", **SENSOR_NOISE}
-CONTROLLER = {"u_db": 0.05, "u_id": 0.3, "t_id_hold": 1.0}
+CONTROLLER = {"u_db": 0.05}
 
 
 def is_nonlinear(plant_start: dict) -> bool:
