@@ -58,6 +58,9 @@ pub const SETTLE: f64 = 5.0;
 /// almost whole: 6σ = 0.3 m/s².
 pub const DEFAULT_THRESHOLD: f64 = 2.0;
 
+/// The force filters' names in the FMU state.
+const FILTERS: [&str; 4] = ["xp", "pLe", "aL", "abs_aL"];
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ImpactSettings {
     pub enabled: bool,
@@ -163,7 +166,8 @@ pub struct ImpactDetector {
     hp_out: f64,
     hp_in: f64,
     /// Filters for the force estimate, built at the first step (they need h).
-    filters: Option<(f64, [StateVariableFilter<3>; 3])>,
+    /// On xp, pLe, aL, and on |aL| filtered (for a load that changes).
+    filters: Option<(f64, [StateVariableFilter<3>; 4])>,
     /// The latch: true from detection until reset.
     pub impact: bool,
     /// What set it.
@@ -271,17 +275,18 @@ impl ImpactDetector {
         let mk = || StateVariableFilter::<3>::new(0.0, s.w_force, h);
         match changed {
             None => {
-                let mut f = [mk(), mk(), mk()];
+                let mut f = [mk(), mk(), mk(), mk()];
                 // Start at the current samples (no transient).
                 f[0].update(xp);
                 f[1].update(ple);
                 f[2].update(al);
+                f[3].update(0.0);
                 self.filters = Some((h, f));
                 self.noise = s.noise(p, h);
             }
             Some(true) => {
                 let (_, old) = self.filters.as_ref().expect("checked");
-                let mut f = [mk(), mk(), mk()];
+                let mut f = [mk(), mk(), mk(), mk()];
                 for (n, o) in f.iter_mut().zip(old) {
                     n.continue_from(o);
                 }
@@ -290,10 +295,11 @@ impl ImpactDetector {
             }
             Some(false) => {}
         }
-        let (_, [fx, fp, fa]) = self.filters.as_mut().expect("just built");
+        let (_, [fx, fp, fa, f_abs]) = self.filters.as_mut().expect("just built");
         let x = *fx.update(xp);
         let pl = fp.update(ple)[0];
         let a = fa.update(al)[0];
+        let a_abs = f_abs.update(a.abs())[0];
         // y: the spring's force on the piston from (1); f_total with M̂2.
         let y = p.a1 * pl - p.bp * x[1] - p.m1 * x[2];
         let m2 = self.load.m2;
@@ -311,7 +317,13 @@ impl ImpactDetector {
         } else {
             -1.0
         };
-        let shrink = self.piston + self.uncertain_static;
+        // A load that changed within the filter's memory: the filtered
+        // M2(t) aL(t) lies within c aL_f ± r filter(|aL|), c and r the range's
+        // centre and half-width, where a constant load gives c aL_f ± r |aL_f|;
+        // the difference widens the band (|aL_f| filtered again stands for
+        // filter(|aL|)).
+        let history = 0.5 * (s.load.max - s.load.min) * (a_abs - a.abs()).max(0.0);
+        let shrink = self.piston + self.uncertain_static + history;
         let ends = [(s.load.min, d_min), (s.load.max, d_max)];
         self.threshold = ends
             .iter()
@@ -404,7 +416,7 @@ impl ImpactDetector {
         if let Some((h, f)) = &self.filters {
             w.part("force_filters", |w| {
                 w.real("h", *h);
-                for (name, fi) in ["xp", "pLe", "aL"].iter().zip(f) {
+                for (name, fi) in FILTERS.iter().zip(f) {
                     w.part(name, |w| fi.save(w));
                 }
             });
@@ -442,8 +454,8 @@ impl ImpactDetector {
                     ));
                 }
                 let mk = || StateVariableFilter::<3>::new(0.0, s.w_force, h);
-                let mut f = [mk(), mk(), mk()];
-                for (name, fi) in ["xp", "pLe", "aL"].iter().zip(&mut f) {
+                let mut f = [mk(), mk(), mk(), mk()];
+                for (name, fi) in FILTERS.iter().zip(&mut f) {
                     r.part(name, |r| fi.load(r))?;
                 }
                 Ok((h, f))

@@ -32,7 +32,8 @@ AL_ONLY = {"impact_force_threshold": 0.0}  # the §7 acceleration criterion alon
 TIMBER = (3e7, 0.2, 0.05)  # k (N/m), contact damping ratio, approach speed (m/s)
 TIMBER_RECORD = ["controller.xr", "plant.xp", "plant.xL", "plant.vp", "plant.pLe", "plant.aL", "controller.aL_hp",
                  "controller.u", "controller.impact", "plant.f_contact", "controller.f_impact_hat",
-                 "controller.f_impact_threshold", "controller.f_impact_min", "plant.vL", "controller.impact_cause"]
+                 "controller.f_impact_threshold", "controller.f_impact_min", "plant.vL", "controller.impact_cause",
+                 "controller.M2_hat", "controller.M2_hat_std"]
 
 
 def impact_stop(plant=OBSTACLE, **controller):
@@ -106,10 +107,9 @@ def timber_figures(out, plt):
              f"contact ({when}); "
              f"max |vp| from +0.3 s {1e3 * f['v_hold']:.2f} mm/s, below 1 mm/s from +{f['t_hold']:.2f} s; "
              f"force error from +0.5 s {impact_grid.force_error(f)} %"]
-    f_min, table = impact_grid.table(impact_grid.CASES)
-    lines.append(f"Impact latency table (load-holding valves, the hold; F_min = {f_min:.0f} N with the "
-                 "controller's default sensor noise):")
-    lines += table
+    lines.append("Impact latency table (load-holding valves, the hold, no sensor noise; F_min at the contact "
+                 "from the load estimate):")
+    lines += impact_grid.table(impact_grid.CASES)
     return lines
 
 

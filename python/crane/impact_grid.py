@@ -8,7 +8,7 @@ Used by tests/test_impact_grid.py and the demo (python/crane/demo_impact.py).
 
     lower_onto(k, zeta, v, after=3.0, record=RECORD, m2_factor=1.0, noise_seed=None) -> run
     figures(run) -> dict
-    table(cases) -> (F_min, markdown lines)
+    table(cases, run=lower_onto) -> markdown lines
 """
 import numpy as np
 
@@ -31,7 +31,7 @@ CASES = CORNERS + INSIDE
 SENSOR_NOISE = {"sigma_xp": 1e-4, "sigma_pLe": 5e4, "sigma_aL": 0.05}
 
 RECORD = ["plant.vp", "plant.vL", "plant.f_contact", "controller.impact", "controller.impact_cause",
-          "controller.f_impact_hat", "controller.f_impact_min"]
+          "controller.f_impact_hat", "controller.f_impact_min", "controller.M2_hat", "controller.M2_hat_std"]
 
 
 def obstacle(k, zeta):
@@ -77,6 +77,8 @@ def figures(r):
         "v_contact": -r["plant.vL"][k0],
         "f_min": f_min,
         "at_once": t[km] - t[k0] <= H,
+        "m2_hat": r["controller.M2_hat"][k0],
+        "m2_hat_std": r["controller.M2_hat_std"][k0],
         "from_contact": t[kd] - t[k0],
         "from_f_min": t[kd] - t[km],
         "k_contact": k0,
@@ -88,16 +90,16 @@ def figures(r):
     }
 
 
-HEADER = ["| k (N/m) | zeta | v (mm/s) set (at contact) | criterion | latency from contact (ms) | "
+HEADER = ["| k (N/m) | zeta | v (mm/s) set (at contact) | F_min (kN) | criterion | latency from contact (ms) | "
           "from F_min (ms) | max abs(vp) from +0.3 s (mm/s) | abs(vp) < 1 mm/s from (s) | "
           "force error from +0.5 s (%) |",
-          "|---|---|---|---|---|---|---|---|---|"]
+          "|---|---|---|---|---|---|---|---|---|---|"]
 
 
 def row(case, f):
     k, zeta, v = case
     from_f_min = "at once" if f["at_once"] else f"{1e3 * f['from_f_min']:.0f}"
-    return (f"| {k:.0e} | {zeta} | {1e3 * v:.0f} ({1e3 * f['v_contact']:.0f}) | "
+    return (f"| {k:.0e} | {zeta} | {1e3 * v:.0f} ({1e3 * f['v_contact']:.0f}) | {1e-3 * f['f_min']:.1f} | "
             f"{['-', 'aL', 'force'][f['cause']]} | {1e3 * f['from_contact']:.0f} | {from_f_min} | "
             f"{1e3 * f['v_hold']:.2f} | {f['t_hold']:.2f} | {force_error(f)} |")
 
@@ -109,10 +111,5 @@ def force_error(f):
 
 
 def table(cases, run=lower_onto):
-    """F_min and the table's lines (markdown) for the cases."""
-    lines, f_min = list(HEADER), None
-    for c in cases:
-        f = figures(run(*c))
-        f_min = f["f_min"]
-        lines.append(row(c, f))
-    return f_min, lines
+    """The table's lines (markdown) for the cases."""
+    return list(HEADER) + [row(c, figures(run(*c))) for c in cases]

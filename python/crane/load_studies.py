@@ -56,9 +56,11 @@ def load_change(model: str, m2_before: float, m2_after: float, when: str, seed: 
     """The report's experiment with the plant's M2 changed at CHANGE_AT[when]
     (its tunable parameter; the controller not told). Figures: whether an
     impact was latched, the worst overshoot of the steps after the change,
-    and the largest relative errors of w0_hat, Kx_hat (against the plant's
-    truth for the new load at the final position) and of M2_hat from the
-    change + AFTER to the end."""
+    and the largest relative errors of w0_hat, Kx_hat and M2_hat at rest
+    from the change + AFTER on: at the end of each reference step's hold
+    (the last sample before the next step, and the run's end), against the
+    plant's truth for the new load at the held position (the nonlinear
+    plant's linearization there)."""
     from crane.demo_closed_loop import true_values
 
     plant, controller = starts(model, m2_before, seed)
@@ -70,18 +72,16 @@ def load_change(model: str, m2_before: float, m2_after: float, when: str, seed: 
     t = r["time"]
     ks = list(step_times(r)) + [len(t)]
     after = [step_metrics(r, k0, k1) for k0, k1 in zip(ks[:-1], ks[1:]) if t[k1 - 1] > t_change]
-    truth = true_values(dict(plant, M2=m2_after), float(r["plant.xp"][-1]))
-    late = t >= t_change + AFTER
-
-    def worst(name, true):
-        return float(np.max(np.abs(r[name][late] / true - 1.0)))
-
+    at_rest = [k - 1 for k in ks[1:] if t[k - 1] >= t_change + AFTER]
+    errors = {"w0": 0.0, "Kx": 0.0, "M2": 0.0}
+    for k in at_rest:
+        truth = true_values(dict(plant, M2=m2_after), float(r["plant.xp"][k]))
+        for name, true in (("w0", truth["w0"]), ("Kx", truth["Kx"]), ("M2", m2_after)):
+            errors[name] = max(errors[name], abs(float(r[f"controller.{name}_hat"][k]) / true - 1.0))
     return {
         "model": model, "m2_before": m2_before, "m2_after": m2_after, "when": when, "seed": seed,
         "impact": bool(r["controller.impact"].any()),
         "overshoot": max(m["overshoot"] for m in after),
         "settled": all(np.isfinite(m["settling_time"]) for m in after),
-        "w0_error": worst("controller.w0_hat", truth["w0"]),
-        "Kx_error": worst("controller.Kx_hat", truth["Kx"]),
-        "M2_error": worst("controller.M2_hat", m2_after),
+        **{f"{name}_error": e for name, e in errors.items()},
     }
