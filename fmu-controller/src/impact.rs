@@ -329,11 +329,17 @@ impl ImpactDetector {
             .iter()
             .map(|&(m, d)| self.noise.floor(s, m) + shrink - side * d)
             .fold(0.0, f64::max);
-        // What a load in the range explains of f̂_c, without the noise floor.
-        let explained = ends
-            .iter()
-            .map(|&(_, d)| shrink - side * d)
-            .fold(0.0, f64::max);
+        // The same test on this sample's own pLe and aL, for the report's
+        // criterion: no filter delay, the noise of one sample.
+        let f_now = self.f_static - (p.a1 * ple - p.bp * x[1] - p.m1 * x[2]);
+        let unexplained = |side: f64| {
+            [s.load.min, s.load.max].iter().all(|&m| {
+                let noise = (p.a1 * s.sigma[1]).hypot(m * s.sigma[2]);
+                side * (f_now + m * al)
+                    > s.force_threshold + NOISE_SIGMAS * noise + self.piston + self.uncertain_static
+            })
+        };
+        let no_load = unexplained(1.0) || unexplained(-1.0);
         if !self.started {
             self.f_static = self.f_total;
             self.started = true;
@@ -353,10 +359,10 @@ impl ImpactDetector {
                 && self.samples * h >= ARM_TIME
                 && self.contact_force().abs() > self.force_threshold();
             // The report's criterion, for a jump of aL that no load in the
-            // range explains: a load picked or dropped, and its ring, keep
-            // (2) with the new load, a contact does not (docs/model.md §9).
-            // The jump itself stands far above the noise, so no floor.
-            let jump = self.hp_out.abs() > s.threshold && self.contact_force().abs() > explained;
+            // range explains in the sample itself: a load picked or dropped,
+            // and its ring, keep (2) with the new load, a contact does not
+            // (docs/model.md §9).
+            let jump = self.hp_out.abs() > s.threshold && no_load;
             if jump {
                 self.impact = true;
                 self.cause = Cause::Acceleration;
