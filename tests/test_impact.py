@@ -149,9 +149,10 @@ def test_force_criterion_detects_the_plants_soft_obstacle(mode):
     machines it moves at rounding level."""
     runs = {}
     # "force": the criterion as a fixed 1 kN threshold (no noise allowance,
-    # no model uncertainty), as this test was written for.
-    fixed = {"impact_force_threshold": 1e3, "impact_uncertainty": 0.0, "impact_sigma_xp": 0.0,
-             "impact_sigma_pLe": 0.0, "impact_sigma_aL": 0.0}
+    # the load told to the controller within ±0.1 %: the option of a known
+    # load), as this test was written for.
+    fixed = {"impact_force_threshold": 1e3, "M2_min": 0.999 * 6e4, "M2_max": 1.001 * 6e4,
+             "M2_prior_std": 1e-3, "impact_sigma_xp": 0.0, "impact_sigma_pLe": 0.0, "impact_sigma_aL": 0.0}
     for name, extra in (("aL only", AL_ONLY), ("force", fixed)):
         cs = {"u_db": 0.05, "mode": mode, "t_adapt": 0.0, **extra}
         s = master.closed_loop(SOFT, cs, xr=lambda t: 0.4 if t < 1 else 0.25, record="all")

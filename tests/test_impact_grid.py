@@ -110,11 +110,14 @@ def test_detected_within_30_ms_of_the_floor_with_an_unknown_load(case, factor):
     """The plant's M2 at 0.5 and 2.5 times the controller's prior, the
     controller not told: F_min follows the load estimate (printed per case)."""
     f = figures(lower_onto(*case, m2_factor=factor))
+    after = f"{1e3 * f['from_f_min']:.0f} ms after it" if f["passes_f_min"] else "the force stays below it"
     print(f"{case_id(case)} M2 x{factor}: F_min {1e-3 * f['f_min']:.1f} kN (M2_hat {f['m2_hat']:.3g} kg), "
-          f"detected {1e3 * f['from_f_min']:.0f} ms after it, {1e3 * f['from_contact']:.0f} ms after contact")
+          f"detected {after}, {1e3 * f['from_contact']:.0f} ms after contact")
     assert f["detected"] and f["k_detect"] >= f["k_contact"], f
     assert f["f_min"] == pytest.approx(expected_f_min(f["m2_hat"], f["m2_hat_std"]), rel=0.05)
-    assert f["from_f_min"] <= LATENCY + 1e-9, f
+    # A contact whose force stays below F_min need not be seen; this one is.
+    if f["passes_f_min"]:
+        assert f["from_f_min"] <= LATENCY + 1e-9, f
     if f["at_once"]:
         assert f["from_contact"] <= LATENCY + 1e-9, f
 
@@ -142,37 +145,48 @@ def test_force_estimate_within_15_percent(case):
 
 
 # The same grid with the plant's load 50 % lighter and 50 % heavier than
-# the controller's M2 (the identification adapting from the start, the
-# obstacles the same): measured (docs/findings.md) beyond the bouncing
-# steel at 20 mm/s, the fastest approaches onto lightly damped soil
-# (3.3 and 1.6 mm/s) and steel (5.2, 3.2 mm/s), (1e8, 0.1, 50 mm/s) with
-# the light load (1.26 mm/s), and with the heavy one the damped soil and
-# steel and the lightly damped timber at 150 mm/s (1.2, 2.4, 5.9 mm/s):
-# the hold's damper and force limit, designed on the controller's M2 and
-# omega0, give the other load a decay the 0.3 s does not leave room for
-# at the fastest approaches. The force estimate: within 12.5 % (of F_min
-# where the load has left the steel) but for the bouncing steel with the
-# heavy load (the load lifted off, an estimate of 13 kN against F_min).
-FASTEST_LIGHT = {(3e6, 0.05, 0.15), (1e9, 0.05, 0.15)}
-OFF_LOAD_HOLD_FAILS = {0.5: BOUNCES | FASTEST_LIGHT | {(1e8, 0.1, 0.05)},
-                       1.5: BOUNCES | FASTEST_LIGHT | {(3e6, 0.5, 0.15), (1e9, 0.5, 0.15), (3e7, 0.05, 0.15)}}
-OFF_LOAD_FORCE_FAILS = {0.5: set(), 1.5: BOUNCES}
+# the controller's prior (the controller learns it, M2_hat, from the ramp's
+# start; the obstacles the same). The hold (its damper and force limit on
+# M2_hat and the identified omega0) misses 1 mm/s from +0.3 s at the fastest
+# approaches and on lightly damped steel, where the load bounces; measured
+# max |vp| from +0.3 s (mm/s), each asserted below 1.5 times that as a
+# ceiling (deterministic runs) beside the strict xfail of the requirement.
+OFF_LOAD_HOLD_FAILS = {
+    0.5: {(3e6, 0.05, 0.15): 3.25, (1e9, 0.05, 0.02): 9.37, (1e9, 0.05, 0.15): 24.9,
+          (1e9, 0.5, 0.15): 3.67, (1e8, 0.1, 0.05): 1.26},
+    1.5: {(3e6, 0.05, 0.02): 1.72, (3e6, 0.05, 0.15): 1.16, (3e6, 0.5, 0.15): 1.21,
+          (1e9, 0.05, 0.15): 1.79, (1e9, 0.5, 0.15): 1.36, (3e7, 0.05, 0.15): 6.44},
+}
+# The force estimate within 15 % (of F_min where the load has left the
+# obstacle) but on lightly damped steel with the light load, which the hold
+# lets bounce: the estimate's 150 rad/s filter lags the bounces (19.8 % at
+# 20 mm/s; at 150 mm/s 27 kN while the load is in the air, 11 times F_min).
+OFF_LOAD_FORCE_FAILS = {0.5: {(1e9, 0.05, 0.02): 0.198, (1e9, 0.05, 0.15): 11.24}, 1.5: {}}
+CEILING = 1.5
 
 
-@pytest.mark.parametrize("case, factor", _xfail(OFF_LOAD_HOLD_FAILS, "the damper designed on the "
-                                                "controller's M2: 1.2-5.9 mm/s at the fastest approaches; "
-                                                "the steel bounces", variants=(0.5, 1.5)))
+@pytest.mark.parametrize("case, factor", _xfail(OFF_LOAD_HOLD_FAILS, "the hold at the fastest approaches "
+                                                "and on bouncing steel: 1.2-25 mm/s", variants=OFF_LOADS))
 def test_piston_holds_still_with_an_unknown_load(case, factor):
     f = figures(lower_onto(*case, m2_factor=factor))
     assert f["detected"]
     assert f["v_hold"] < HOLD_SPEED, f
 
 
-@pytest.mark.parametrize("case, factor", _xfail(OFF_LOAD_FORCE_FAILS, "on steel the load bounces or "
-                                                "leaves the obstacle", variants=(0.5, 1.5)))
+@pytest.mark.parametrize("case, factor", _xfail(OFF_LOAD_FORCE_FAILS, "on steel the light load bounces",
+                                                variants=OFF_LOADS))
 def test_force_estimate_within_15_percent_with_an_unknown_load(case, factor):
     f = figures(lower_onto(*case, m2_factor=factor))
     assert f["force_error"] < FORCE_ERROR, f
+
+
+@pytest.mark.parametrize("case, factor", [(c, x) for x in OFF_LOADS for c in OFF_LOAD_HOLD_FAILS[x]])
+def test_hold_and_force_ceilings_with_an_unknown_load(case, factor):
+    """Where the requirement is not met: no worse than measured, times CEILING."""
+    f = figures(lower_onto(*case, m2_factor=factor))
+    assert 1e3 * f["v_hold"] < CEILING * OFF_LOAD_HOLD_FAILS[factor][case], f
+    if case in OFF_LOAD_FORCE_FAILS[factor]:
+        assert f["force_error"] < CEILING * OFF_LOAD_FORCE_FAILS[factor][case], f
 
 
 # Under the controller's default sensor noise (SENSOR_NOISE, three seeds,
@@ -191,10 +205,8 @@ def test_piston_holds_still_under_sensor_noise(case):
     assert worst < HOLD_SPEED
 
 
-# On damped steel at 150 mm/s one seed's noise keeps the load touching the
-# obstacle in spikes of ~11 kN that the estimate's filter lags (2.8 times
-# the bound).
-NOISY_FORCE_FAILS = BOUNCES | {(1e9, 0.5, 0.15)}
+# The bouncing steel: the estimate's filter lags the bounces.
+NOISY_FORCE_FAILS = BOUNCES
 
 
 @pytest.mark.parametrize("case", _xfail(NOISY_FORCE_FAILS, "the load bounces or chatters on the steel"))

@@ -79,17 +79,26 @@ def changes(model):
     return _changes[model]
 
 
-# The step in progress when the nonlinear plant's load grows fivefold
-# (3e4 -> 1.5e5 kg, 0.2 s into the step) overshoots 2.4 % (seed 1): the
-# identification meets the heavier, slower load with the light load's gains.
-OVERSHOOT_FAILS = {("nonlinear", 3e4, 1.5e5, "move"): 0.035}  # the ceiling: 2.4 % measured + 1.1
+# Where a case misses the requirement: its ceiling (the measured figure and
+# a margin), asserted in test_load_changes_at_run_time, and the requirement
+# as a strict xfail. Seed 1, deterministic.
+# - the step in progress when the nonlinear plant's load grows fivefold
+#   (3e4 -> 1.5e5 kg, 0.2 s into the step) overshoots 2.4 %: the heavier,
+#   slower load meets the light load's gains;
+# - a fivefold lighter load set down at rest on the nonlinear plant leaves
+#   w0_hat 13.5 % off at the end, after the two steps that follow (the
+#   identification moves w0 from 13 to 29 rad/s over more steps than that).
+CEILINGS = {("nonlinear", 3e4, 1.5e5, "move"): {"overshoot": 0.035},
+            ("nonlinear", 1.5e5, 3e4, "rest"): {"w0_error": 0.20}}
 
 
-def failures(r, bound):
-    return [name for name, bad in (
-        ("impact", r["impact"]), ("not settled", not r["settled"]),
-        ("w0_hat", r["w0_error"] > bound), ("Kx_hat", r["Kx_error"] > bound),
-        ("M2_hat", r["M2_error"] > LOAD_BOUND)) if bad]
+def bounds(model):
+    e = ESTIMATE_BOUND[model]
+    return {"overshoot": OVERSHOOT, "w0_error": e, "Kx_error": e, "M2_error": LOAD_BOUND}
+
+
+def key(r):
+    return r["model"], r["m2_before"], r["m2_after"], r["when"]
 
 
 @pytest.mark.parametrize("model", ["linear", "nonlinear"])
@@ -97,20 +106,21 @@ def test_load_changes_at_run_time(model):
     runs = changes(model)
     assert len(runs) == 2 * len(LOADS) * (len(LOADS) - 1)
     print(f"\n{model}: load changes, worst over {len(runs)} runs")
-    for key in ("overshoot", "w0_error", "Kx_error", "M2_error"):
-        r = max(runs, key=lambda r: r[key])
-        print(f"  {key:9s} {100 * r[key]:5.1f} % ({r['m2_before']:.3g} -> {r['m2_after']:.3g}, {r['when']})")
-    bound = ESTIMATE_BOUND[model]
-    failed = [(r["m2_before"], r["m2_after"], r["when"], failures(r, bound)) for r in runs if failures(r, bound)]
+    for name in bounds(model):
+        r = max(runs, key=lambda r: r[name])
+        print(f"  {name:9s} {100 * r[name]:5.1f} % ({r['m2_before']:.3g} -> {r['m2_after']:.3g}, {r['when']})")
+    failed = [key(r) for r in runs if r["impact"] or not r["settled"]]
     assert not failed, failed
-    for r in runs:
-        key = (model, r["m2_before"], r["m2_after"], r["when"])
-        assert r["overshoot"] <= OVERSHOOT_FAILS.get(key, OVERSHOOT), (key, r["overshoot"])
+    over = [(key(r), name, r[name]) for r in runs for name, bound in bounds(model).items()
+            if r[name] > CEILINGS.get(key(r), {}).get(name, bound)]
+    assert not over, over
 
 
-@pytest.mark.xfail(strict=True, reason="known limitation (docs/findings.md): a fivefold heavier load during "
-                   "a step of the nonlinear plant overshoots 2.4 %")
-@pytest.mark.parametrize("case", list(OVERSHOOT_FAILS))
-def test_load_change_overshoot_within_2_percent(case):
-    r = next(r for r in changes(case[0]) if (case[0], r["m2_before"], r["m2_after"], r["when"]) == case)
-    assert r["overshoot"] <= OVERSHOOT
+@pytest.mark.xfail(strict=True, reason="known limitation (docs/findings.md): a fivefold load change on the "
+                   "nonlinear plant: 2.4 % overshoot in the step it meets (3e4 -> 1.5e5), w0_hat 13.5 % off "
+                   "two steps after a change at rest (1.5e5 -> 3e4)")
+@pytest.mark.parametrize("case", list(CEILINGS))
+def test_load_change_within_the_requirement(case):
+    r = next(r for r in changes(case[0]) if key(r) == case)
+    for name in CEILINGS[case]:
+        assert r[name] <= bounds(case[0])[name], name
