@@ -445,8 +445,16 @@ impl ImpactDetector {
         };
         [self.f_total, self.f_static] = r.reals("force")?;
         [self.piston, self.uncertain, self.uncertain_static] = r.reals("uncertain")?;
+        if self.piston < 0.0 || self.uncertain < 0.0 || self.uncertain_static < 0.0 {
+            return Err("FMU state section impact.uncertain: the bounds must be >= 0".to_string());
+        }
         [self.weight, self.samples] = r.reals("static_weight")?;
         let [fixed, per_mass, threshold] = r.reals("noise")?;
+        if fixed < 0.0 || per_mass < 0.0 || threshold < 0.0 {
+            return Err(format!(
+                "FMU state section impact.noise: ({fixed}, {per_mass}, {threshold}) must be >= 0"
+            ));
+        }
         self.noise = Noise { fixed, per_mass };
         self.threshold = threshold;
         r.part("load", |r| self.load.load(&s.load, r))?;

@@ -35,6 +35,10 @@ pub const DEFAULT_MEMORY: f64 = 0.5;
 pub const EXCITATION_SIGMAS: f64 = 3.0;
 /// The estimate's confidence bounds, in standard deviations.
 pub const CONFIDENCE_SIGMAS: f64 = 3.0;
+/// The ceilings of a restored sample and static force: forces (N) and
+/// accelerations (m/s²) no crane reaches.
+pub const MAX_FORCE: f64 = 1e12;
+pub const MAX_ACCELERATION: f64 = 1e6;
 /// How old a sample is when the fit learns from it (s).
 pub const DELAY: f64 = 0.05;
 /// The most samples the delay holds (DELAY at steps down to 0.1 ms).
@@ -226,14 +230,27 @@ impl LoadEstimate {
                 queued.len()
             ));
         }
-        if !(s.min..=s.max).contains(&m2) || !f.is_finite() || f.abs() > 1e12 {
+        if let Some(pair) = queued
+            .chunks(2)
+            .find(|p| p[0].abs() > MAX_FORCE || p[1].abs() > MAX_ACCELERATION)
+        {
+            return Err(format!(
+                "FMU state section load.pending: sample ({} N, {} m/s2) beyond {} N or {} m/s2",
+                Num(pair[0]),
+                Num(pair[1]),
+                Num(MAX_FORCE),
+                Num(MAX_ACCELERATION)
+            ));
+        }
+        if !(s.min..=s.max).contains(&m2) || !f.is_finite() || f.abs() > MAX_FORCE {
             return Err(format!(
                 "FMU state section load: M2 estimate {} kg outside [M2_min, M2_max] = [{}, {}] kg, \
-                 or static force {} N not finite within 1e12 N",
+                 or static force {} N not finite within {} N",
                 Num(m2),
                 Num(s.min),
                 Num(s.max),
-                Num(f)
+                Num(f),
+                Num(MAX_FORCE)
             ));
         }
         let [pmm, pmf, pff] = p;
