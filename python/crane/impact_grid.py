@@ -77,7 +77,7 @@ def figures(r):
         "v_contact": -r["plant.vL"][k0],
         "f_min": f_min,
         "passes_f_min": bool((fc > f_min).any()),
-        "at_once": t[km] - t[k0] <= H,
+        "at_once": bool((fc > f_min).any()) and t[km] - t[k0] <= H,
         "m2_hat": r["controller.M2_hat"][k0],
         "m2_hat_std": r["controller.M2_hat_std"][k0],
         "from_contact": t[kd] - t[k0],
