@@ -5,7 +5,7 @@
 //! pointer-to-slice checks, instantiation and the FMU-state objects. Only
 //! the function names and the state tables differ between the versions.
 
-use std::collections::BTreeSet;
+use std::collections::BTreeMap;
 use std::ffi::{CStr, c_char, c_int, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
@@ -13,7 +13,7 @@ use std::sync::Mutex;
 
 use crate::export_hook;
 use crate::instance::{CallResult, Component, Failure};
-use crate::logger::Logger;
+use crate::logger::{Logger, echo};
 use crate::state_machine::State;
 use crate::types::Status;
 
@@ -39,46 +39,67 @@ pub trait Rule: Copy {
     fn allowed_in(self, state: State) -> bool;
 }
 
-/// The addresses of the live objects of one kind this library handed out.
-/// A pointer is dereferenced only after it was found here, so NULL, foreign
-/// and freed pointers are refused without reading the memory they point to
-/// (after a free the memory may belong to someone else).
-struct Registry(Mutex<BTreeSet<usize>>);
+/// The addresses of the live objects of one kind this library handed out,
+/// each with its owner (an FMU state: the instance that wrote it; an
+/// instance: none). A pointer is dereferenced only after it was found here,
+/// so NULL, foreign and freed pointers are refused without reading the
+/// memory they point to (after a free the memory may belong to someone else).
+struct Registry(Mutex<BTreeMap<usize, usize>>);
 
 impl Registry {
     const fn new() -> Self {
-        Registry(Mutex::new(BTreeSet::new()))
+        Registry(Mutex::new(BTreeMap::new()))
     }
 
-    fn set(&self) -> std::sync::MutexGuard<'_, BTreeSet<usize>> {
-        // A panic while the lock is held cannot leave the set inconsistent.
+    fn map(&self) -> std::sync::MutexGuard<'_, BTreeMap<usize, usize>> {
+        // A panic while the lock is held cannot leave the map inconsistent.
         self.0.lock().unwrap_or_else(|e| e.into_inner())
     }
 
-    fn insert<T>(&self, p: *mut T) {
-        self.set().insert(p as usize);
+    fn insert<T>(&self, p: *mut T, owner: usize) {
+        self.map().insert(p as usize, owner);
     }
 
     fn contains<T>(&self, p: *const T) -> bool {
-        !p.is_null() && self.set().contains(&(p as usize))
+        !p.is_null() && self.map().contains_key(&(p as usize))
     }
 
     /// Whether `p` was live; it is not any more.
     fn remove<T>(&self, p: *const T) -> bool {
-        let mut set = self.set();
-        let was = !p.is_null() && set.remove(&(p as usize));
-        if set.is_empty() {
-            // Free the set's node too: a static is never dropped, and a
-            // library unloaded with dlclose would leak it.
-            *set = BTreeSet::new();
-        }
+        let mut map = self.map();
+        let was = !p.is_null() && map.remove(&(p as usize)).is_some();
+        Self::release_if_empty(&mut map);
         was
+    }
+
+    /// The live objects `owner` owns, unregistered.
+    fn remove_owned_by(&self, owner: usize) -> Vec<usize> {
+        let mut map = self.map();
+        let owned: Vec<usize> = (map.iter())
+            .filter(|&(_, &o)| o == owner)
+            .map(|(&p, _)| p)
+            .collect();
+        owned.iter().for_each(|p| {
+            map.remove(p);
+        });
+        Self::release_if_empty(&mut map);
+        owned
+    }
+
+    fn release_if_empty(map: &mut BTreeMap<usize, usize>) {
+        if map.is_empty() {
+            // Free the map's node too: a static is never dropped, and a
+            // library unloaded with dlclose would leak it.
+            *map = BTreeMap::new();
+        }
     }
 }
 
 /// The live instances (from fmi2Instantiate or fmi3InstantiateCoSimulation, not yet freed).
 static INSTANCES: Registry = Registry::new();
-/// The live FMU state objects.
+/// The live FMU state objects, by the instance that wrote them: freeing an
+/// instance frees its FMU states (FMI 2.0 §2.1.5, FMI 3.0 §2.3.1: all
+/// memory the FMU allocated), and a state used after that is refused.
 static STATES: Registry = Registry::new();
 
 struct Handle {
@@ -91,10 +112,11 @@ struct FmuState {
     bytes: Vec<u8>,
 }
 
-/// A new FMU state object holding `bytes`, registered as live.
-fn new_fmu_state(bytes: Vec<u8>) -> *mut c_void {
+/// A new FMU state object holding `bytes`, registered as live and owned by
+/// the instance `owner`.
+fn new_fmu_state(bytes: Vec<u8>, owner: *mut c_void) -> *mut c_void {
     let p = Box::into_raw(Box::new(FmuState { bytes }));
-    STATES.insert(p);
+    STATES.insert(p, owner as usize);
     p.cast()
 }
 
@@ -208,9 +230,14 @@ pub fn instantiate(
     let inner = (export_hook().instantiate)(logger);
     if inner.guid() != token {
         let message = match api {
-            Api::Fmi2 => format!("wrong GUID {token}: this binary is {}", inner.guid()),
+            Api::Fmi2 => format!(
+                "wrong GUID {}: this binary is {}",
+                echo(token),
+                inner.guid()
+            ),
             Api::Fmi3 => format!(
-                "wrong instantiationToken {token}: this binary is {}",
+                "wrong instantiationToken {}: this binary is {}",
+                echo(token),
                 inner.guid()
             ),
         };
@@ -220,17 +247,23 @@ pub fn instantiate(
         return ptr::null_mut();
     }
     let h = Box::into_raw(Box::new(Handle { api, inner }));
-    INSTANCES.insert(h);
+    INSTANCES.insert(h, 0);
     h.cast()
 }
 
-/// Free the instance `c` if it is a live one; anything else is ignored.
+/// Free the instance `c` and the FMU states it wrote, if it is a live one;
+/// anything else is ignored.
 ///
 /// # Safety
-/// No other thread may use `c` during the call.
+/// No other thread may use `c` or its FMU states during the call.
 pub unsafe fn free_instance(c: *mut c_void) {
     let h = c.cast::<Handle>();
     if INSTANCES.remove(h) {
+        for s in STATES.remove_owned_by(h as usize) {
+            // SAFETY: `s` was live (from `new_fmu_state`) and is no longer
+            // registered, so it is freed exactly once.
+            drop(unsafe { Box::from_raw(s as *mut FmuState) });
+        }
         // SAFETY: the pointer was live: it came from Box::into_raw in
         // `instantiate`, and it is no longer registered, so never freed twice.
         let owned = unsafe { Box::from_raw(h) };
@@ -238,11 +271,28 @@ pub unsafe fn free_instance(c: *mut c_void) {
     }
 }
 
+/// The longest array a call may pass (2^24 elements): far beyond any
+/// master's call (the models have a few hundred variables and FMU states of
+/// a few kilobytes), and a count beyond it can only be a caller's lie about
+/// its array, refused before anything is read.
+pub const MAX_ARRAY_LENGTH: usize = 1 << 24;
+
+fn plausible(n: usize, what: &str) -> Result<(), Failure> {
+    if n > MAX_ARRAY_LENGTH {
+        return Err(Failure::usage(format!(
+            "the length of {what}, {n}, is beyond any array this library reads \
+             (at most {MAX_ARRAY_LENGTH}); nothing was read"
+        )));
+    }
+    Ok(())
+}
+
 /// `n` elements at `p`; NULL is allowed only for `n == 0`.
 ///
 /// # Safety
 /// A non-NULL `p` must point to `n` readable elements.
 pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Failure> {
+    plausible(n, what)?;
     match (n, p.is_null()) {
         (0, _) => Ok(&[]),
         (_, true) => Err(Failure::usage(format!(
@@ -256,6 +306,7 @@ pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T],
 /// # Safety
 /// A non-NULL `p` must point to `n` writable elements.
 pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Failure> {
+    plausible(n, what)?;
     match (n, p.is_null()) {
         (0, _) => Ok(&mut []),
         (_, true) => Err(Failure::usage(format!(
@@ -327,19 +378,34 @@ fn not_a_state() -> Failure {
     Failure::usage("FMUstate is NULL or not an FMU state of this library (or already freed)")
 }
 
-/// GetFMUState: the instance's state into `*slot` (NULL: a new object).
+/// GetFMUState: the state of the instance `i` (at `c`) into `*slot` (NULL:
+/// a new object); the object then belongs to `c`.
 ///
 /// # Safety
 /// `slot` NULL or writable; `*slot` NULL or any pointer (checked).
-pub unsafe fn get_fmu_state(i: &mut dyn Component, slot: *mut *mut c_void) -> CallResult {
+pub unsafe fn get_fmu_state(
+    c: *mut c_void,
+    i: &mut dyn Component,
+    slot: *mut *mut c_void,
+) -> CallResult {
     // SAFETY: per this function's contract.
     let slot = unsafe { out(slot, "FMUstate") }?;
     let bytes = i.save_state()?;
+    // SAFETY: per this function's contract.
+    unsafe { store_fmu_state(c, slot, bytes) }
+}
+
+/// `bytes` into the FMU state `*slot` (NULL: a new object), owned by `c`.
+///
+/// # Safety
+/// `*slot` NULL or any pointer (checked).
+unsafe fn store_fmu_state(c: *mut c_void, slot: &mut *mut c_void, bytes: Vec<u8>) -> CallResult {
     if slot.is_null() {
-        *slot = new_fmu_state(bytes);
+        *slot = new_fmu_state(bytes, c);
     } else {
         // SAFETY: checked against the registry.
         unsafe { fmu_state(*slot) }?.bytes = bytes;
+        STATES.insert(*slot, c as usize);
     }
     Ok(Status::Ok)
 }
@@ -409,6 +475,7 @@ pub unsafe fn serialize_fmu_state(s: *mut c_void, buffer: *mut u8, size: usize) 
 /// `bytes` NULL or `size` readable bytes; `slot` NULL or writable; `*slot`
 /// NULL or any pointer (checked).
 pub unsafe fn deserialize_fmu_state(
+    c: *mut c_void,
     i: &mut dyn Component,
     bytes: *const u8,
     size: usize,
@@ -419,11 +486,6 @@ pub unsafe fn deserialize_fmu_state(
     // SAFETY: per this function's contract.
     let bytes = unsafe { slice(bytes, size, "serializedState") }?;
     i.check_state(bytes)?;
-    if slot.is_null() {
-        *slot = new_fmu_state(bytes.to_vec());
-    } else {
-        // SAFETY: checked against the registry.
-        unsafe { fmu_state(*slot) }?.bytes = bytes.to_vec();
-    }
-    Ok(Status::Ok)
+    // SAFETY: per this function's contract.
+    unsafe { store_fmu_state(c, slot, bytes.to_vec()) }
 }

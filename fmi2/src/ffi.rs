@@ -400,7 +400,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
 ) -> fmi2Status {
     unsafe {
         boundary(c, "fmi2GetFMUstate", Call::FmuState, |i| {
-            boundary::get_fmu_state(i, FMUstate)
+            boundary::get_fmu_state(c, i, FMUstate)
         })
     }
 }
@@ -472,7 +472,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 ) -> fmi2Status {
     unsafe {
         boundary(c, "fmi2DeSerializeFMUstate", Call::FmuState, |i| {
-            boundary::deserialize_fmu_state(i, serializedState.cast(), size, FMUstate)
+            boundary::deserialize_fmu_state(c, i, serializedState.cast(), size, FMUstate)
         })
     }
 }

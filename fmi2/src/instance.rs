@@ -201,10 +201,15 @@ impl<M: Model> Instance<M> {
     fn check_restored_outputs(&self, values: &Values, model: &mut M) -> Result<(), String> {
         let mut outputs = values.clone();
         model.outputs(&mut outputs);
-        match self.non_finite_output(&outputs) {
-            Some(bad) => Err(format!("FMU state gives {bad}")),
-            None => Ok(()),
+        if let Some(bad) = self.non_finite_output(&outputs) {
+            return Err(format!("FMU state gives {bad}"));
         }
+        // Integer and Boolean outputs within their types (and any output's range).
+        for v in (self.table.variables.iter()).filter(|v| v.causality == Causality::Output) {
+            v.check(outputs.real(v.value_reference))
+                .map_err(|e| format!("FMU state gives an output a get could not return: {e}"))?;
+        }
+        Ok(())
     }
 
     /// What sealed FMU-state bytes restore, checked as `set` and `get`
@@ -246,6 +251,7 @@ impl<M: Model> Instance<M> {
                 let mut inner = StateReader::new(r.bytes()?);
                 m.load(&mut inner)?;
                 inner.finish()?;
+                m.check_restored(time)?;
                 Some(m)
             } else {
                 None
@@ -535,7 +541,6 @@ impl<M: Model> Component for Instance<M> {
             .expect("a model exists after initialization");
         match model.do_step(&self.values, t, h) {
             Ok(()) => {
-                self.time = t + h;
                 model.outputs(&mut self.values);
                 self.outputs_fresh = true;
                 // Never hand out NaN: a step that leaves the representable
@@ -547,8 +552,10 @@ impl<M: Model> Component for Instance<M> {
                         Num(t),
                         Num(t + h),
                     );
+                    // The time stays that of the last successful step.
                     return Err(self.model_error(message));
                 }
+                self.time = t + h;
                 Ok(Status::Ok)
             }
             Err(StepFailure::Discard(m)) => {

@@ -106,8 +106,9 @@ impl Logger {
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
         let mut enabled = [categories.is_empty(); LOG_CATEGORIES.len()];
         for c in categories {
-            let i = (LOG_CATEGORIES.iter().position(|(name, _)| name == c))
-                .ok_or_else(|| format!("unknown log category \"{c}\"; known are {:?}", names()))?;
+            let i = (LOG_CATEGORIES.iter().position(|(name, _)| name == c)).ok_or_else(|| {
+                format!("unknown log category {}; known are {:?}", echo(c), names())
+            })?;
             enabled[i] = true;
         }
         self.logging_on = on;
@@ -139,6 +140,47 @@ impl Logger {
     }
 }
 
+/// The most characters of a caller's text (an instantiation token, a
+/// category, a name found in an FMU state) a log message repeats.
+pub const ECHO_LENGTH: usize = 80;
+
+/// `text` as a message repeats it: quoted, control characters escaped
+/// (`\n`, `\u{1b}`), cut after `ECHO_LENGTH` characters with the length
+/// of the whole, so a message stays one short line whatever it quotes.
+pub fn echo(text: &str) -> String {
+    let mut out = String::from("\"");
+    for c in text.chars().take(ECHO_LENGTH) {
+        match c {
+            '"' | '\\' => out.extend(['\\', c]),
+            c if c.is_control() => out.extend(c.escape_default()),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    let n = text.chars().count();
+    if n > ECHO_LENGTH {
+        out.push_str(&format!("... ({n} characters)"));
+    }
+    out
+}
+
 fn names() -> Vec<&'static str> {
     LOG_CATEGORIES.iter().map(|(n, _)| *n).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn echo_escapes_control_characters_and_caps_the_length() {
+        assert_eq!(echo("a\nb\u{1b}[0m\"\\"), r#""a\nb\u{1b}[0m\"\\""#);
+        let long = "x".repeat(1_000_000);
+        let e = echo(&long);
+        assert_eq!(
+            e,
+            format!("\"{}\"... (1000000 characters)", "x".repeat(ECHO_LENGTH))
+        );
+        assert!(!echo("\r\t\0").chars().any(char::is_control));
+    }
 }

@@ -49,5 +49,14 @@ pub trait Model: Sized + Send + 'static {
     fn save(&self, w: &mut StateWriter);
 
     /// Read back what `save` wrote, into a model freshly built by `new`.
+    /// Each part checks what it reads as setting it would: a state no
+    /// sequence of calls can reach is refused, naming the section.
     fn load(&mut self, r: &mut StateReader) -> Result<(), String>;
+
+    /// After `load`: whether the state fits the instance's time `time` (a
+    /// sampled model's counters); the error names the section.
+    fn check_restored(&self, time: f64) -> Result<(), String> {
+        let _ = time;
+        Ok(())
+    }
 }

@@ -7,6 +7,8 @@
 
 use modeldesc::guid::fnv1a_128;
 
+use crate::logger::echo;
+
 const MAGIC: &[u8; 8] = b"CRANEFMU";
 /// Bump when the payload layout changes.
 pub const FORMAT_VERSION: u32 = 3;
@@ -114,8 +116,8 @@ impl<'a> StateReader<'a> {
             return Err(self.error(
                 name,
                 format!(
-                    "found section {:?} in its place",
-                    String::from_utf8_lossy(found)
+                    "found section {} in its place",
+                    echo(&String::from_utf8_lossy(found))
                 ),
             ));
         }
@@ -302,7 +304,7 @@ pub fn open<'a>(guid: &str, bytes: &'a [u8]) -> Result<&'a [u8], String> {
     if theirs != guid.as_bytes() {
         return Err(format!(
             "FMU state belongs to another model (GUID {}, this is {guid})",
-            String::from_utf8_lossy(theirs)
+            echo(&String::from_utf8_lossy(theirs))
         ));
     }
     let payload = r.bytes()?;

@@ -317,6 +317,20 @@ pub unsafe extern "C" fn fmi3Reset(instance: fmi3Instance) -> fmi3Status {
 
 // ----- Getting and setting variable values --------------------------------
 
+/// Every value reference holds at least one value, so `nValueReferences >
+/// nValues` is wrong whatever the references are: refused before either
+/// array is read (a caller whose arrays are shorter than it says would
+/// otherwise have them read past their end).
+fn more_references_than_values(nvr: usize, n_values: usize) -> Result<(), Failure> {
+    if nvr > n_values {
+        return Err(Failure::usage(format!(
+            "nValueReferences = {nvr} > nValues = {n_values}: every value reference holds at \
+             least one value; nothing was read"
+        )));
+    }
+    Ok(())
+}
+
 /// `nValues` must be what the value references hold together.
 fn check_count(
     i: &dyn Component,
@@ -349,6 +363,7 @@ unsafe fn get<T>(
 ) -> fmi3Status {
     unsafe {
         boundary(c, function, Call::Get, |i| {
+            more_references_than_values(nvr, n_values)?;
             let vrs = slice(vr, nvr, "valueReferences")?;
             let out = slice_mut(values, n_values, "values")?;
             check_count(i, ty, vrs, n_values)?;
@@ -371,6 +386,7 @@ unsafe fn set<T: Copy>(
 ) -> fmi3Status {
     unsafe {
         boundary(c, function, Call::Set, |i| {
+            more_references_than_values(nvr, n_values)?;
             let vrs = slice(vr, nvr, "valueReferences")?;
             let values = slice(values, n_values, "values")?;
             check_count(i, ty, vrs, n_values)?;
@@ -1047,7 +1063,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(
 ) -> fmi3Status {
     unsafe {
         boundary(instance, "fmi3GetFMUState", Call::FmuState, |i| {
-            boundary::get_fmu_state(i, FMUState)
+            boundary::get_fmu_state(instance, i, FMUState)
         })
     }
 }
@@ -1125,7 +1141,7 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
 ) -> fmi3Status {
     unsafe {
         boundary(instance, "fmi3DeserializeFMUState", Call::FmuState, |i| {
-            boundary::deserialize_fmu_state(i, serializedState, size, FMUState)
+            boundary::deserialize_fmu_state(instance, i, serializedState, size, FMUState)
         })
     }
 }

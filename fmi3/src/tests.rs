@@ -269,11 +269,11 @@ fn n_values_must_match_the_variables() {
             ERROR,
             "nValues = {n}"
         );
-        assert!(
-            fmu.since(before)
-                .join(" ")
-                .contains(&format!("nValues = {n}, but the 2 value references hold 2"))
-        );
+        let expected = match n {
+            3 => format!("nValues = {n}, but the 2 value references hold 2"),
+            _ => format!("nValueReferences = 2 > nValues = {n}"),
+        };
+        assert!(fmu.since(before).join(" ").contains(&expected), "{n}");
         assert_eq!(fmu.set_n(&[vr::u, vr::T], &[0.1, 0.2, 0.3], n), ERROR);
     }
     assert_eq!(fmu.get_n(&[vr::y, vr::u], &mut out, 2), OK);
@@ -416,4 +416,102 @@ fn messages_go_to_the_fmi3_callback_with_their_category() {
     let n = fmu.messages().len();
     assert_eq!(fmu.reset(), OK);
     assert_eq!(fmu.since(n), vec!["fmi3Reset: Ok".to_string()]);
+}
+
+/// A caller that says it passes more value references than values is
+/// refused before either array is read: the one-element arrays below are
+/// never read past (before, nValueReferences = 10^6 read 10^6 references).
+/// A length beyond any array (2^24) is refused by both APIs.
+#[test]
+fn more_references_than_values_are_refused_before_reading() {
+    let fmu = in_state(State::StepComplete);
+    let (vrs, mut out) = ([vr::y], [0.0]);
+    let n = fmu.messages().len();
+    // SAFETY: the lengths are lies on purpose; the FMU refuses them unread.
+    let got =
+        fmu.with(|c| unsafe { fmi3GetFloat64(c, vrs.as_ptr(), 1_000_000, out.as_mut_ptr(), 1) });
+    assert_eq!(got, ERROR);
+    assert!(
+        fmu.since(n)
+            .join(" ")
+            .contains("nValueReferences = 1000000 > nValues = 1"),
+        "{:?}",
+        fmu.since(n)
+    );
+    // SAFETY: as above.
+    let set = fmu.with(|c| unsafe { fmi3SetFloat64(c, vrs.as_ptr(), 2, [1.0].as_ptr(), 1) });
+    assert_eq!(set, ERROR);
+    let huge = fmi2::boundary::MAX_ARRAY_LENGTH + 1;
+    // SAFETY: as above.
+    let got =
+        fmu.with(|c| unsafe { fmi3GetFloat64(c, vrs.as_ptr(), huge, out.as_mut_ptr(), huge) });
+    assert_eq!(got, ERROR);
+    assert!(fmu.since(n).join(" ").contains("beyond any array"));
+    let two = Fmu::running::<Lag>();
+    // SAFETY: as above.
+    let got =
+        two.with(|c| unsafe { fmi2::ffi::fmi2GetReal(c, vrs.as_ptr(), huge, out.as_mut_ptr()) });
+    assert_eq!(got, ERROR);
+    assert_eq!(out, [0.0], "nothing was written");
+    assert_eq!(
+        fmu.get_n(&[vr::y], &mut out, 1),
+        OK,
+        "the instance is unchanged"
+    );
+}
+
+/// FreeInstance frees the FMU states the instance wrote (FMI 2.0 and 3.0:
+/// all memory the FMU allocated); a state used after that is refused, not
+/// read. States of a live instance can still be used by another one.
+#[test]
+fn free_instance_frees_its_fmu_states_and_they_are_refused_after() {
+    let (a, b) = (in_state(State::StepComplete), in_state(State::StepComplete));
+    let mut states = vec![ptr::null_mut(); 100];
+    for s in &mut states {
+        assert_eq!(a.get_state(s), OK);
+    }
+    assert_eq!(b.set_state(states[0]), OK, "a live instance's state");
+    drop(a);
+    for &s in &states {
+        let n = b.messages().len();
+        assert_eq!(b.set_state(s), ERROR);
+        assert!(b.since(n).join(" ").contains("already freed"));
+        let mut slot = s;
+        assert_eq!(
+            b.free_state(&mut slot),
+            ERROR,
+            "freed once, with the instance"
+        );
+    }
+    let two = Fmu::running::<Lag>();
+    let mut s = ptr::null_mut();
+    assert_eq!(two.get_state(&mut s), 0);
+    drop(two);
+    assert_eq!(b.set_state(s), ERROR, "FMI 2.0 alike");
+}
+
+/// Echoed input is cut at a stated length with its control characters
+/// escaped: a 1 MB token with newlines and escape sequences gives one short line.
+#[test]
+fn a_wrong_token_is_echoed_short_and_escaped() {
+    let token = format!("\n\u{1b}[2J{}", "x".repeat(1 << 20));
+    let token = CString::new(token).unwrap();
+    let log = instantiate_with(&token, false, &[]).err().unwrap();
+    let line = log.join(" ");
+    assert!(line.contains("wrong instantiationToken"), "{line}");
+    assert!(line.len() < 400, "{} bytes", line.len());
+    assert!(!line.chars().any(char::is_control), "{line}");
+    assert!(line.contains("\\n\\u{1b}[2J") && line.contains("(1048581 characters)"));
+}
+
+/// A failed step leaves the time at the last successful one (FMI 3.0's
+/// lastSuccessfulTime and `time`; FMI 2.0 reads the same `Instance::time`).
+#[test]
+fn an_error_step_does_not_advance_time() {
+    let fmu = in_state(State::StepComplete);
+    fmu.steps(0.0, 2, 0.25);
+    assert_eq!(fmu.set(&[vr::u], &[800.0]), OK);
+    assert_eq!(fmu.step(0.5, 0.1), (ERROR, 0.5));
+    let time = modeldesc::xml3::TIME_VALUE_REFERENCE;
+    assert_eq!(fmu.get(&[time]), Ok(vec![0.5]));
 }

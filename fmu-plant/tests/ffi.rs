@@ -1057,6 +1057,9 @@ fn a_crafted_state_with_values_a_set_refuses_is_refused() {
         (vr::M1, -1.0),
         (vr::A1, 1e300),
         (vr::model, 3.0),
+        // Integers within their declared 32-bit type.
+        (vr::seed, 2f64.powi(31)),
+        (vr::seed, 1e300),
     ] {
         let bytes = hand_made_state_with(1, |values| values.set(v, x));
         let mut slot = ptr::null_mut();

@@ -332,6 +332,15 @@ impl Variable {
         if matches!(self.kind, Kind::Integer | Kind::Enumeration { .. }) && value.fract() != 0.0 {
             return Err(format!("{} = {x} is not an integer", self.name));
         }
+        // The declared type: fmi2Integer and fmi3Int32 are 32 bits.
+        if matches!(self.kind, Kind::Integer | Kind::Enumeration { .. })
+            && !(f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(&value)
+        {
+            return Err(format!(
+                "{} = {x} is beyond the 32-bit integers of its type",
+                self.name
+            ));
+        }
         if self.kind == Kind::Boolean && value != 0.0 && value != 1.0 {
             return Err(format!("{} = {x} is not a Boolean (0 or 1)", self.name));
         }
