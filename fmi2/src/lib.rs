@@ -10,6 +10,8 @@
 
 pub mod boundary;
 pub mod ffi;
+#[doc(hidden)]
+pub mod forge;
 pub mod harness;
 pub mod header;
 pub mod instance;

@@ -150,7 +150,12 @@ impl CraneController {
         let frozen_outside = frozen || !s.identify || near_end;
         let t_sample = s.rls.sampling_interval;
         self.identification.read(self.command.limited, xp, ple);
-        while self.start_time + self.samples as f64 * t_sample <= t + 0.5 * h {
+        // At most the samples of the longest step (`check_step`, plus one at
+        // each end), whatever a state restored: the work of a step is bounded.
+        for _ in 0..MAX_SAMPLES_PER_STEP + 2 {
+            if self.start_time + self.samples as f64 * t_sample > t + 0.5 * h {
+                break;
+            }
             let frozen = frozen_outside || self.limited_since_sample;
             // `iv` learns on through a limited command (`learns_while_limited`).
             let limited = self.limited_since_sample && !self.identification.learns_while_limited();
@@ -383,7 +388,15 @@ impl Model for CraneController {
         };
         self.u = u;
         self.limited_since_sample = r.flag("limited_since_sample")?;
-        self.start_time = r.real("start_time")?;
+        // The samples are counted from the experiment's start (`identify`).
+        let start_time = r.real("start_time")?;
+        if start_time != self.start_time {
+            return Err(format!(
+                "FMU state section start_time: {} is not the experiment's start time {}",
+                Num(start_time),
+                Num(self.start_time)
+            ));
+        }
         self.samples = r.count("samples")?;
         self.laws.active = match r.count("active")? {
             1 => Active::Proportional,
@@ -403,6 +416,31 @@ impl Model for CraneController {
         r.part("impact", |r| self.impact.load(s, r))?;
         [self.deformation_hat, self.f_hat] = r.reals("estimates")?;
         r.part("hold", |r| self.hold.load(r))?;
+        Ok(())
+    }
+
+    /// The next identification sample, start_time + samples T, is due
+    /// within T after the time and at most half the longest step before it
+    /// (`identify` takes every sample up to the middle of a step), so the
+    /// next step's catch-up is bounded.
+    fn check_restored(&self, time: f64) -> Result<(), String> {
+        let t = self.settings.rls.sampling_interval;
+        let next = self.start_time + self.samples as f64 * t;
+        let earliest = time - (MAX_SAMPLES_PER_STEP as f64 / 2.0 + 1.0) * t;
+        let latest = time + 2.0 * t;
+        if self.samples > 1 << 53 || !(earliest..=latest).contains(&next) {
+            return Err(format!(
+                "FMU state section samples: {} samples of T = {} s from {} s put the next one at \
+                 {} s, not within [{}, {}] s around the time {} s",
+                self.samples,
+                Num(t),
+                Num(self.start_time),
+                Num(next),
+                Num(earliest),
+                Num(latest),
+                Num(time)
+            ));
+        }
         Ok(())
     }
 }
@@ -437,6 +475,20 @@ mod tests {
             let missed = fmi2::values::unwritten_outputs(&md, &mut v, |v| c.outputs(v));
             assert!(missed.is_empty(), "mode {mode}: {missed:?}");
         }
+    }
+
+    /// Whatever the sample counter says, a step takes at most the samples of
+    /// the longest step (a restore refuses such a counter; `identify` is
+    /// bounded on its own).
+    #[test]
+    fn a_step_takes_a_bounded_number_of_samples() {
+        let mut v = values();
+        let mut c = CraneController::new(&v, &Experiment::default()).unwrap();
+        c.start_time = -1e9;
+        c.do_step(&v, 0.0, 1e-3).unwrap();
+        assert_eq!(c.samples, MAX_SAMPLES_PER_STEP as u64 + 2);
+        c.outputs(&mut v);
+        assert!(v.real(vr::u).is_finite());
     }
 
     /// The state sections restore a controller that continues bit for bit,
