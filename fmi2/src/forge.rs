@@ -61,7 +61,7 @@ pub fn put_u64(bytes: &mut [u8], at: usize, x: u64) {
 pub struct Rng(pub u64);
 
 impl Rng {
-    pub fn next(&mut self) -> u64 {
+    pub fn word(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -71,7 +71,7 @@ impl Rng {
 
     /// Uniform in 0..n.
     pub fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
+        (self.word() % n.max(1) as u64) as usize
     }
 }
 
@@ -135,7 +135,7 @@ pub fn mutate(rng: &mut Rng, payload: &mut Vec<u8>, tags: &[usize]) {
             let x = word(payload);
             put_u64(payload, at, x.wrapping_add(1 + rng.below(3) as u64));
         }
-        6 => put_u64(payload, at, rng.next()),
+        6 => put_u64(payload, at, rng.word()),
         7 => payload[at] ^= 1 << rng.below(8),
         8 => payload[at] = 2,
         _ => match rng.below(2) {
@@ -143,7 +143,7 @@ pub fn mutate(rng: &mut Rng, payload: &mut Vec<u8>, tags: &[usize]) {
                 payload.drain(at..(at + 1 + rng.below(16)).min(n));
             }
             _ => {
-                let b = rng.next().to_le_bytes();
+                let b = rng.word().to_le_bytes();
                 payload.splice(at..at, b);
             }
         },
