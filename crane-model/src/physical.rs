@@ -121,6 +121,18 @@ impl Physical {
         }
     }
 
+    /// The largest |xV| the valve (10) reaches from rest for commands |u| ≤ 1:
+    /// the L1 norm of its impulse response, (1 + q)/(1 − q) with
+    /// q = exp(−πζv/√(1 − ζv²)) the ratio of successive overshoots (1 for
+    /// ζv ≥ 1, no overshoot): 1.0093 at the default ζv = 0.7, 63.6 at 0.01.
+    pub fn spool_reach(&self) -> f64 {
+        if self.zv >= 1.0 {
+            return 1.0;
+        }
+        let q = (-std::f64::consts::PI * self.zv / (1.0 - self.zv * self.zv).sqrt()).exp();
+        (1.0 + q) / (1.0 - q)
+    }
+
     /// Chamber capacitances C1, C2 (6).
     pub fn capacitances(&self) -> (f64, f64) {
         (

@@ -183,7 +183,11 @@ impl<'a> StateReader<'a> {
             bytes,
             path: format!("{}{name}.", self.path),
         };
-        let out = f(&mut inner)?;
+        // A part's own check that names no section names the part.
+        let out = f(&mut inner).map_err(|e| match e.starts_with("FMU state") {
+            true => e,
+            false => self.error(name, e),
+        })?;
         if !inner.bytes.is_empty() {
             return Err(self.error(name, "has more sections than this library reads"));
         }

@@ -25,6 +25,35 @@ impl Command {
     }
 }
 
+impl Command {
+    /// A restored command with its output `u`: one that `limit` gives for
+    /// some limit within the valve's range (u_max is tunable, so a state
+    /// saved between a retune and the next step holds the old limit's
+    /// command), and `u` its dead-band compensation for some u_db ≥ 0
+    /// (also tunable): of the command's sign, |limited| ≤ |u| ≤ 1.
+    pub fn check_restored(&self, u: f64) -> Result<(), String> {
+        let l = self.limited;
+        let limited = (Command::limit(self.unlimited, l.abs()) == *self
+            || Command::limit(self.unlimited, 1.0) == *self)
+            && l.abs() <= 1.0;
+        if !limited {
+            return Err(format!(
+                "FMU state section command: {self:?} is not a command limited to |u| <= u_max <= 1"
+            ));
+        }
+        let compensated = u.abs() <= 1.0
+            && u.abs() >= l.abs()
+            && (l == 0.0 && u == 0.0 || u.signum() == l.signum() && l != 0.0);
+        if !compensated {
+            return Err(format!(
+                "FMU state section command: u = {u} is not the dead-band compensation of the \
+                 limited command {l} (|u| within [|{l}|, 1], of its sign)"
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// The limit of the command with dead band compensation: the smoothing
 /// width of the compensation's sign function (command units).
 pub const DEADBAND_WIDTH: f64 = 0.01;

@@ -386,6 +386,8 @@ impl Model for CraneController {
             limited,
             is_limited: r.flag("limited")?,
         };
+        self.command.check_restored(u)?;
+        self.laws.pid.check_gains(&self.control_model())?;
         self.u = u;
         self.limited_since_sample = r.flag("limited_since_sample")?;
         // The samples are counted from the experiment's start (`identify`).

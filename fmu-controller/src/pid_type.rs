@@ -162,6 +162,13 @@ impl PidType {
 
     pub fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
         self.integral = r.real("integral")?;
+        // `command` keeps it within ±u_max, and u_max <= 1.
+        if self.integral.abs() > 1.0 {
+            return Err(format!(
+                "FMU state section pid_type.integral: {} is beyond |u_max| <= 1",
+                self.integral
+            ));
+        }
         [self.f2_state, self.f2_in] = r.reals("F2")?;
         let [a, b, f3_in] = r.reals("F3")?;
         (self.f3_state, self.f3_in) = ([a, b], f3_in);
@@ -194,6 +201,18 @@ impl PidTypeLaw {
 
     /// The gains (63)(69) of the model `m`; the last valid ones are kept
     /// when `m` gives none.
+    /// Restored gains: those of the model `m`, as `update_gains` leaves
+    /// them (when `m` gives none, those of an earlier model stand).
+    pub fn check_gains(&self, m: &ControlModel) -> Result<(), String> {
+        match Gains::new(m, &self.design) {
+            Some(g) if g != self.gains => Err(format!(
+                "FMU state section gains: {:?} are not the gains of the model, {g:?}",
+                self.gains
+            )),
+            _ => Ok(()),
+        }
+    }
+
     pub fn update_gains(&mut self, m: &ControlModel) {
         if let Some(g) = Gains::new(m, &self.design) {
             self.gains = g;

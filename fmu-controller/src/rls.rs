@@ -36,6 +36,11 @@ impl RlsSettings {
     }
 }
 
+/// The largest |θ_i| a restored estimator may hold: a stated ceiling, far
+/// beyond every model within the parameters' ranges (the pressure model's
+/// a2 = ω0² is at most 1e8 for ω0 <= 1e4 rad/s).
+pub const THETA_MAX: f64 = 1e12;
+
 /// RLS with adjustable forgetting factor λ_t (85) and dead-zone factor a_t (86).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rls<const N: usize> {
@@ -94,10 +99,11 @@ impl<const N: usize> Rls<N> {
             ));
         }
         let p = SMatrix::<f64, N, N>::from_column_slice(&p);
-        if (0..N).any(|i| p[(i, i)] <= 0.0) {
-            return Err(
-                "FMU state: an estimator's covariance P has a diagonal element <= 0".into(),
-            );
+        self.check_covariance(&p)?;
+        if let Some(x) = theta.iter().find(|x| x.abs() > THETA_MAX) {
+            return Err(format!(
+                "the estimator's theta holds {x}, beyond the stated |theta| <= {THETA_MAX}"
+            ));
         }
         if !(lambda > 0.0 && lambda <= 1.0 && (0.0..=1.0).contains(&a)) {
             return Err(format!(
@@ -109,6 +115,32 @@ impl<const N: usize> Rls<N> {
         self.p = p;
         (self.forgetting_factor, self.dead_zone_factor) = (lambda, a);
         Ok(())
+    }
+
+    /// A restored P as `update_iv` leaves it: symmetric (exactly, it is
+    /// symmetrized), positive definite within rounding (P + 1e-9 Γmax I
+    /// has a Cholesky factor: eigenvalues > -1e-9 Γmax; a positive diagonal) and trace P <= Γmax (89) within
+    /// rounding (1e-12 relative).
+    fn check_covariance(&self, p: &SMatrix<f64, N, N>) -> Result<(), String> {
+        let why = if p != &p.transpose() {
+            "is not symmetric"
+        } else if (0..N).any(|i| p[(i, i)] <= 0.0) {
+            "has a diagonal element <= 0"
+        } else if p.trace() > self.gamma_max * (1.0 + 1e-12) {
+            "has a trace beyond Gamma_max (89)"
+        } else if (p + SMatrix::identity() * (1e-9 * self.gamma_max))
+            .cholesky()
+            .is_none()
+        {
+            "is not positive definite"
+        } else {
+            return Ok(());
+        };
+        Err(format!(
+            "the estimator's covariance P {why} (trace {}, Gamma_max {})",
+            p.trace(),
+            self.gamma_max
+        ))
     }
 
     /// Γ_t = trace P_t.

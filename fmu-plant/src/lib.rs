@@ -7,6 +7,7 @@ pub mod linear;
 pub mod noise;
 pub mod nonlinear;
 pub mod parameters;
+pub mod reach;
 pub mod variables;
 
 pub use variables::vr;

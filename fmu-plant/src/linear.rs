@@ -10,6 +10,8 @@ use fmi2::{StateReader, StateWriter};
 
 use crate::noise::{NoiseParameters, SensorNoise};
 use crate::parameters::Parameters;
+use crate::reach::{self, Reach};
+use crate::variables::{F_MAX, U_MAX};
 
 pub type State = SVector<f64, 8>;
 
@@ -24,11 +26,32 @@ pub fn discretization(ss: &StateSpace) -> Zoh<U10> {
     Zoh::scaled(ab, |i| if i == 4 || i == 5 { Mpa::PER_PA } else { 1.0 })
 }
 
+/// The states' names, for messages.
+const NAMES: [&str; 8] = ["xP", "vP", "xL", "vL", "p1", "p2", "xV", "vV"];
+
+/// How far the positions may be from the cylinder (m): the linear model
+/// has no end stops, so this is a stated ceiling, not physics.
+pub const POSITION_REACH: f64 = 1e3;
+
+/// The states the linear plant can reach (docs/model.md §3.6): the spool
+/// within U_MAX times its reach (`spool_reach`), the pressure deviations
+/// within what the valve gives against a blocked piston, Kq xV/Kc, plus
+/// twice the largest force over A2; the positions within POSITION_REACH.
+fn reach(p: &Parameters) -> Reach<8> {
+    let xv = U_MAX * p.spool_reach();
+    let dp = p.kq * xv / p.kc + 2.0 * F_MAX / p.a2.min(p.a1);
+    let any = (f64::NEG_INFINITY, f64::INFINITY);
+    let x = (-POSITION_REACH, POSITION_REACH);
+    [x, any, x, any, (-dp, dp), (-dp, dp), (-xv, xv), any]
+}
+
 /// The linear plant: its model, the discretization cached for the last step
 /// size, the state and the sensors' noise.
 #[derive(Clone, Debug)]
 pub struct LinearPlant {
     pub ss: StateSpace,
+    /// The states it can reach, for restored states.
+    reach: Reach<8>,
     zoh: Zoh<U10>,
     pub x: State,
     pub noise: SensorNoise,
@@ -43,6 +66,7 @@ impl LinearPlant {
         let ss = StateSpace::new(p);
         LinearPlant {
             zoh: discretization(&ss),
+            reach: reach(p),
             ss,
             x,
             noise: SensorNoise::new(noise),
@@ -53,6 +77,7 @@ impl LinearPlant {
     pub fn retune(&mut self, p: &Parameters, noise: &NoiseParameters) {
         self.ss = StateSpace::new(p);
         self.zoh = discretization(&self.ss);
+        self.reach = reach(p);
         self.noise.retune(noise);
     }
 
@@ -78,6 +103,7 @@ impl LinearPlant {
 
     pub fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
         let x: [f64; 8] = r.reals("x")?;
+        reach::check("linear.x", &NAMES, &x, &self.reach)?;
         r.part("noise", |r| self.noise.load(r))?;
         self.x.copy_from_slice(&x);
         Ok(())

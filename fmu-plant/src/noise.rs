@@ -82,9 +82,24 @@ impl SensorNoise {
 
     pub fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
         let sample = r.reals("sample")?;
+        check_deviates("noise.sample", &sample)?;
         self.noise = r.part("generator", Noise::load)?;
         self.sample = sample;
         Ok(())
+    }
+}
+
+/// The largest |deviate| `Noise::normal` gives: Box–Muller's radius
+/// √(−2 ln u) at the smallest uniform u = 2^-53, √(106 ln 2) = 8.5717.
+pub const MAX_DEVIATE: f64 = 8.572;
+
+/// Refuses a restored deviate beyond what the generator gives.
+fn check_deviates(section: &str, z: &[f64]) -> Result<(), String> {
+    match z.iter().find(|z| z.abs() > MAX_DEVIATE) {
+        Some(z) => Err(format!(
+            "FMU state section {section}: deviate {z} is beyond the generator's {MAX_DEVIATE}"
+        )),
+        None => Ok(()),
     }
 }
 
@@ -163,6 +178,7 @@ impl Noise {
         }
         let has_spare = r.flag("has_spare")?;
         let spare = r.real("spare")?;
+        check_deviates("generator.spare", &[spare])?;
         Ok(Noise {
             s,
             spare: has_spare.then_some(spare),

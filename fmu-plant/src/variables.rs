@@ -17,19 +17,24 @@ pub const VARIANTS: &[(&str, &str)] = &[
     ),
 ];
 
+/// The range of the valve command `u`: |u| <= U_MAX.
+pub const U_MAX: f64 = 10.0;
+/// The range of the external force `f`: |f| <= F_MAX (N).
+pub const F_MAX: f64 = 1e10;
+
 modeldesc::variables! {
     u = 0 => V::input(
         0.0,
         "1",
         "Valve command, normalized; |u| <= 1 is the valve's range",
     )
-    .range(-10.0, 10.0); // the linear model is linear beyond |u| = 1; ten times the range
+    .range(-U_MAX, U_MAX); // the linear model is linear beyond |u| = 1; ten times the range
     f = 1 => V::input(
         0.0,
         "N",
         "External force on the load; positive pushes the load toward -x (2)",
     )
-    .range(-1e10, 1e10); // forces: up to the weight of 1e6 t
+    .range(-F_MAX, F_MAX); // forces: up to the weight of 1e6 t
     xp = 10 => V::output("m", "Piston position xP, measurement y1 (16)").display("mm");
     pLe = 11 => V::output(
         "Pa",

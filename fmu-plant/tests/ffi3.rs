@@ -155,3 +155,57 @@ fn an_fmi2_instance_is_no_fmi3_instance() {
     assert_eq!(status, ERROR);
     assert_eq!(two.step(0.0, 1e-3), 0, "and it still works as FMI 2.0");
 }
+
+/// The serialized state of `fmu` after `n` steps of 1 ms.
+fn blob_after(fmu: &Fmu3, n: usize) -> Vec<u8> {
+    fmu.steps(0.0, n, 1e-3);
+    let mut s = ptr::null_mut();
+    assert_eq!(fmu.get_state(&mut s), OK);
+    let blob = fmu.serialize(s).expect("serialized");
+    assert_eq!(fmu.free_state(&mut s), OK);
+    blob
+}
+
+/// A plant state no calls can reach (the checksum recomputed) is refused
+/// naming the state: the noise's spare deviate 1e300 (it gave xp = 1e296 m),
+/// the linear x[0] = 1e100, the nonlinear piston a kilometre out, chamber
+/// pressures of -1 GPa and 1e15 Pa, a spool far beyond its reach.
+#[test]
+fn unreachable_plant_states_are_refused_by_section() {
+    use fmi2::Model;
+    use fmi2::forge::{reseal, set_real};
+    let guid = CranePlant::description().guid();
+    let linear = Fmu3::running::<CranePlant>();
+    let blob = blob_after(&linear, 10);
+    let (_, nonlinear) = pair();
+    let nonlinear_blob = blob_after(&nonlinear, 10);
+    let cases: [(&Fmu3, &Vec<u8>, &str, usize, f64, &str); 7] = [
+        (&linear, &blob, "spare", 0, 1e300, "generator.spare"),
+        (&linear, &blob, "sample", 1, 9.0, "noise.sample"),
+        (&linear, &blob, "x", 0, 1e100, "xP = 1e100"),
+        (&nonlinear, &nonlinear_blob, "s", 0, -1000.0, "xP = -1000"),
+        (&nonlinear, &nonlinear_blob, "s", 4, -1e9, "p1 = -1e9"),
+        (&nonlinear, &nonlinear_blob, "s", 5, 1e15, "p2 = 1e15"),
+        (&nonlinear, &nonlinear_blob, "s", 6, 2.0, "xV = 2"),
+    ];
+    for (fmu, blob, name, i, x, said) in cases {
+        let forged = reseal(&guid, blob, |p| set_real(p, name, i, x));
+        let n = fmu.messages().len();
+        let mut slot = ptr::null_mut();
+        assert_eq!(
+            fmu.deserialize(&forged, &mut slot),
+            ERROR,
+            "{name}[{i}] = {x}"
+        );
+        let log = fmu.since(n).join(" ");
+        assert!(
+            log.contains("FMU state section") && log.contains(said),
+            "{log}"
+        );
+    }
+    // Within reach, the same sections restore.
+    let ok = reseal(&guid, &nonlinear_blob, |p| set_real(p, "s", 6, 0.5));
+    let mut slot = ptr::null_mut();
+    assert_eq!(nonlinear.deserialize(&ok, &mut slot), OK);
+    assert_eq!(nonlinear.free_state(&mut slot), OK);
+}

@@ -194,6 +194,11 @@ impl Lqg {
                 self.x_hat.len()
             ));
         }
+        if let Some(x) = x_hat.iter().find(|x| x.abs() > X_HAT_MAX) {
+            return Err(format!(
+                "x_hat holds {x}, beyond the stated |x_hat| <= {X_HAT_MAX} (design units)"
+            ));
+        }
         self.x_hat.copy_from_slice(&x_hat);
         self.integral = r.real("integral")?;
         self.ple0 = r.real("pLe0")?;
@@ -201,6 +206,10 @@ impl Lqg {
         Ok(())
     }
 }
+
+/// The largest |x̂_i| a restored observer may hold, in design units (m,
+/// m/s, MPa): a stated ceiling a million times beyond any crane's.
+pub const X_HAT_MAX: f64 = 1e6;
 
 /// LQG as a control law (Fig. 7): the design, the state, and what the
 /// step needs besides the inputs.

@@ -10,6 +10,8 @@ pub mod valve;
 
 use crate::integrator::{DormandPrince, IntegrationError, System};
 use crate::noise::SensorNoise;
+use crate::reach::{self, Reach};
+use crate::variables::F_MAX;
 use crane_model::Physical;
 use fmi2::{StateReader, StateWriter};
 
@@ -24,6 +26,9 @@ pub const N: usize = 8;
 /// deflection xL − xP is a state instead of xL so the error control sees it
 /// at its own (millimetre) scale: the load acceleration (18) depends on it.
 pub type State = [f64; N];
+
+/// The states' names, for messages.
+pub const NAMES: [&str; N] = ["xP", "vP", "xL - xP", "vL", "p1", "p2", "xV", "vV"];
 
 /// Index of each state.
 pub mod ix {
@@ -142,6 +147,32 @@ impl Dynamics {
         // (10), the command limited to the valve's range |u| <= 1.
         ds[ix::XV] = vv;
         ds[ix::VV] = ph.wv * ph.wv * (u.clamp(-1.0, 1.0) - xv) - 2.0 * ph.zv * ph.wv * vv;
+    }
+
+    /// The states the plant can reach (docs/model.md §3.6): the largest
+    /// load force is twice the static F0 + f at |f| = F_MAX (a bounce);
+    /// pressures in [−ps, ps + that force / A2] (cavitation keeps an emptied
+    /// chamber near 0; only the load can compress the oil beyond ps); the
+    /// piston within the stroke plus the penetration that the pressures'
+    /// largest force gives against k_stop; the spring's deflection within
+    /// that force over K; the spool within its reach (`spool_reach`).
+    pub fn reach(&self) -> Reach<N> {
+        let ph = &self.physical;
+        let load = 2.0 * (F_MAX + self.f0.abs());
+        let ps = self.valve.ps;
+        let p_max = ps + load / ph.a2.min(ph.a1);
+        let push = (ph.a1 + ph.a2) * p_max;
+        let penetration = push / self.stop.k;
+        let dl = (push + load) / ph.k;
+        let xv = ph.spool_reach();
+        let any = (f64::NEG_INFINITY, f64::INFINITY);
+        let mut r = [any; N];
+        r[ix::XP] = (-penetration, ph.l + penetration);
+        r[ix::DL] = (-dl, dl);
+        r[ix::P1] = (-ps, p_max);
+        r[ix::P2] = (-ps, p_max);
+        r[ix::XV] = (-xv, xv);
+        r
     }
 
     /// The state at rest at xP = xp0 carrying F0 + f: the spring deflected by
@@ -266,6 +297,7 @@ impl NonlinearPlant {
 
     pub fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
         let s: [f64; N] = r.reals("s")?;
+        reach::check("nonlinear.s", &NAMES, &s, &self.dynamics.reach())?;
         let memory: [f64; 2] = r.reals("integrator")?;
         if !(memory[0] > 0.0 && memory[1] >= 0.0) {
             return Err(format!(
@@ -274,6 +306,12 @@ impl NonlinearPlant {
             ));
         }
         let n_steps = r.count("n_steps")?;
+        if n_steps > self.integrator.max_steps as u64 {
+            return Err(format!(
+                "FMU state section n_steps: {n_steps} is more than the {} steps a step may take",
+                self.integrator.max_steps
+            ));
+        }
         let mut noise = self.noise.clone();
         r.part("noise", |r| noise.load(r))?;
         self.s.copy_from_slice(&s);

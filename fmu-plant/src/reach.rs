@@ -1,0 +1,30 @@
+//! The states a plant can reach, as an interval per state, and the check of
+//! a restored state against it: a state outside cannot come from any
+//! sequence of calls and is refused, naming the state and its interval.
+
+use modeldesc::Num;
+
+/// The interval of each state (unbounded: ±∞).
+pub type Reach<const N: usize> = [(f64, f64); N];
+
+/// Whether `x` lies in `reach`; the error names section `section`'s state.
+pub fn check<const N: usize>(
+    section: &str,
+    names: &[&str; N],
+    x: &[f64; N],
+    reach: &Reach<N>,
+) -> Result<(), String> {
+    for i in 0..N {
+        let (lo, hi) = reach[i];
+        if !(lo..=hi).contains(&x[i]) {
+            return Err(format!(
+                "FMU state section {section}: {} = {} is beyond the reachable [{}, {}]",
+                names[i],
+                Num(x[i]),
+                Num(lo),
+                Num(hi)
+            ));
+        }
+    }
+    Ok(())
+}
