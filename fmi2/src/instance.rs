@@ -423,19 +423,20 @@ impl<M: Model> Component for Instance<M> {
     }
 
     fn get(&mut self, ty: ScalarType, vrs: &[u32], sink: &mut dyn FnMut(usize, f64)) -> CallResult {
-        let flat = self.table.flatten(ty, vrs).map_err(Failure::usage)?;
-        let vrs = &flat[..];
-        for &vr in vrs.iter().filter(|&&vr| !is_time(ty, vr)) {
-            self.variable_of(ty, vr)?;
+        for vr in self.table.flatten(ty, vrs).map_err(Failure::usage)? {
+            if !is_time(ty, vr) {
+                self.variable_of(ty, vr)?;
+            }
         }
         self.refresh_outputs()?;
+        let vrs = self.table.flatten(ty, vrs).expect("checked above");
         let value = |vr| match is_time(ty, vr) {
             true => self.time,
             false => self.values.real(vr),
         };
         // Never hand out a non-finite number (an output the model cannot
         // represent with these parameters and inputs): nothing is written.
-        if let Some(&vr) = vrs.iter().find(|&&vr| !value(vr).is_finite()) {
+        if let Some(vr) = vrs.clone().find(|&vr| !value(vr).is_finite()) {
             let name = self.table.get(vr).map_or("?", |v| &v.name);
             return Err(Failure::usage(format!(
                 "{name} = {} is not a finite number: the model cannot represent it with these \
@@ -443,17 +444,16 @@ impl<M: Model> Component for Instance<M> {
                 Num(self.values.real(vr))
             )));
         }
-        for (i, &vr) in vrs.iter().enumerate() {
+        for (i, vr) in vrs.enumerate() {
             sink(i, value(vr));
         }
         Ok(Status::Ok)
     }
 
     fn set(&mut self, ty: ScalarType, vrs: &[u32], source: &dyn Fn(usize) -> f64) -> CallResult {
-        let flat = self.table.flatten(ty, vrs).map_err(Failure::usage)?;
-        let vrs = &flat[..];
+        let vrs = self.table.flatten(ty, vrs).map_err(Failure::usage)?;
         let mut retune = false;
-        for (i, &vr) in vrs.iter().enumerate() {
+        for (i, vr) in vrs.clone().enumerate() {
             let v = self.variable_of(ty, vr)?;
             let effect = settable(v, self.state).map_err(Failure::usage)?;
             v.check(source(i))
@@ -462,7 +462,7 @@ impl<M: Model> Component for Instance<M> {
         }
         // Only a retune can be refused after storing, so only then keep the old values.
         let old = retune.then(|| self.values.clone());
-        for (i, &vr) in vrs.iter().enumerate() {
+        for (i, vr) in vrs.enumerate() {
             self.values.set(vr, source(i));
         }
         self.outputs_fresh = false;

@@ -9,6 +9,8 @@
 //! (`boundary`). It never knows what a crane is.
 
 pub mod boundary;
+#[doc(hidden)]
+pub mod counting;
 pub mod ffi;
 #[doc(hidden)]
 pub mod forge;

@@ -78,20 +78,17 @@ impl Table {
         }
     }
 
-    /// `vrs` with each FMI 3.0 array replaced by its elements' value references.
+    /// `vrs` with each FMI 3.0 array replaced by its elements' value
+    /// references, without allocating (a master's cycle must not).
     pub fn flatten<'a>(
-        &self,
+        &'a self,
         ty: ScalarType,
         vrs: &'a [u32],
-    ) -> Result<std::borrow::Cow<'a, [u32]>, String> {
-        let mut out = Vec::new();
-        let mut any = false;
+    ) -> Result<impl Iterator<Item = u32> + Clone + 'a, String> {
         for &vr in vrs {
-            let r = self.elements(ty, vr)?;
-            any |= r.start() != r.end();
-            out.extend(r);
+            self.elements(ty, vr)?;
         }
-        Ok(if any { out.into() } else { vrs.into() })
+        Ok((vrs.iter()).flat_map(move |&vr| self.elements(ty, vr).unwrap_or(vr..=vr)))
     }
 
     /// The start values, indexed by value reference (outputs start at 0).

@@ -57,6 +57,10 @@ use crate::mode_switch::{Active, ModeSwitch};
 use crate::pid_type::{Gains, PidTypeLaw};
 use crate::settings::{Mode, Settings};
 
+/// The default experiment's step size (s): the step the LQG observer's
+/// discretization is made for at ExitInitializationMode.
+pub const DEFAULT_STEP_SIZE: f64 = 1e-3;
+
 /// The most identification samples one communication step may take.
 const MAX_SAMPLES_PER_STEP: usize = 1000;
 
@@ -209,7 +213,7 @@ impl Model for CraneController {
                 start_time: 0.0,
                 stop_time: 60.0,
                 tolerance: 1e-6,
-                step_size: 1e-3,
+                step_size: DEFAULT_STEP_SIZE,
             },
             documentation: include_str!("documentation.html"),
         }

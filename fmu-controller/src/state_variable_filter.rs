@@ -6,7 +6,7 @@
 //! regression works on the continuous-time model (91).
 
 use fmi2::{StateReader, StateWriter};
-use nalgebra::{DMatrix, SMatrix, SVector};
+use nalgebra::{SMatrix, SVector};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct StateVariableFilter<const M: usize> {
@@ -31,24 +31,26 @@ impl<const M: usize> StateVariableFilter<M> {
     /// `w_hp = 0` leaves out the high-pass. Requires T > 0, w_lp > 0.
     pub fn new(w_hp: f64, w_lp: f64, t: f64) -> Self {
         // Companion form of (s/ω + 1)^M: y^(M) = ω^M v − Σ_k C(M,k) ω^(M−k) y^(k).
-        let mut a = DMatrix::<f64>::zeros(M, M);
+        let mut a = SMatrix::<f64, M, M>::zeros();
         for k in 0..M - 1 {
             a[(k, k + 1)] = 1.0;
         }
         for k in 0..M {
             a[(M - 1, k)] = -binomial(M, k) * w_lp.powi((M - k) as i32);
         }
-        let mut b = DMatrix::<f64>::zeros(M, 1);
-        b[(M - 1, 0)] = w_lp.powi(M as i32);
-        let i = DMatrix::<f64>::identity(M, M);
-        let inv = (&i - &a * (t / 2.0))
+        let mut b = SVector::<f64, M>::zeros();
+        b[M - 1] = w_lp.powi(M as i32);
+        let i = SMatrix::<f64, M, M>::identity();
+        // Fixed-size matrices: no allocation (the impact detector builds
+        // its filter at its first step).
+        let inv = (i - a * (t / 2.0))
             .try_inverse()
             .expect("I − T A/2 is invertible for a stable filter");
-        let ad = &inv * (&i + &a * (t / 2.0));
-        let bd = &inv * &b * (t / 2.0);
+        let ad = inv * (i + a * (t / 2.0));
+        let bd = inv * b * (t / 2.0);
         StateVariableFilter {
-            ad: SMatrix::from_fn(|r, c| ad[(r, c)]),
-            bd: SVector::from_fn(|r, _| bd[(r, 0)]),
+            ad,
+            bd,
             hp_pole: (2.0 - w_hp * t) / (2.0 + w_hp * t),
             hp_gain: if w_hp > 0.0 {
                 2.0 / (2.0 + w_hp * t)

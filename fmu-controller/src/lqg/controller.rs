@@ -226,7 +226,11 @@ pub struct LqgLaw {
 }
 
 impl LqgLaw {
-    pub fn new(design: Design, plant: Physical, u_max: f64, u_db: f64) -> Self {
+    /// Discretized for the default step at once (at ExitInitializationMode),
+    /// so a master stepping by it allocates nothing in its steps; another
+    /// step size is discretized (and allocates) at its first step.
+    pub fn new(mut design: Design, plant: Physical, u_max: f64, u_db: f64) -> Self {
+        design.observer_discretization(crate::DEFAULT_STEP_SIZE);
         let state = Lqg::new(design.n_observer());
         LqgLaw {
             design,
