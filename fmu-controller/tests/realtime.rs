@@ -25,7 +25,11 @@ const ESTIMATES: [u32; 4] = [vr::u, vr::Kx_hat, vr::w0_hat, vr::trace_Pp];
 /// acceleration pulse, so identification, limits and detection all run.
 fn inputs(k: usize) -> [f64; 4] {
     let t = k as f64 * H;
-    let xr = if (k / 2000).is_multiple_of(2) { 0.3 } else { 0.5 };
+    let xr = if (k / 2000).is_multiple_of(2) {
+        0.3
+    } else {
+        0.5
+    };
     let xp = 0.4 + 0.1 * (1.0 - (-t).exp()) * (3.0 * t).sin();
     let ple = 4e6 + 2e5 * (40.0 * t).sin() * (-((t % 2.0) * 2.0)).exp();
     let al = if k % 3000 == 2500 {

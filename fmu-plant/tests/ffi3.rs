@@ -179,7 +179,7 @@ fn unreachable_plant_states_are_refused_by_section() {
     let blob = blob_after(&linear, 10);
     let (_, nonlinear) = pair();
     let nonlinear_blob = blob_after(&nonlinear, 10);
-    let cases: [(&Fmu3, &Vec<u8>, &str, usize, f64, &str); 7] = [
+    let cases = [
         (&linear, &blob, "spare", 0, 1e300, "generator.spare"),
         (&linear, &blob, "sample", 1, 9.0, "noise.sample"),
         (&linear, &blob, "x", 0, 1e100, "xP = 1e100"),

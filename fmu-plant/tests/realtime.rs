@@ -24,7 +24,11 @@ const VARIANTS: [(i32, bool, f64); 3] = [(1, false, 1e-5), (2, false, 0.0), (2, 
 /// The command and force of cycle `k`: a square wave into the end stops
 /// and a force pulse, so every branch of the step runs.
 fn inputs(k: usize) -> [f64; 2] {
-    let u = if (k / 2000).is_multiple_of(2) { 1.0 } else { -0.6 };
+    let u = if (k / 2000).is_multiple_of(2) {
+        1.0
+    } else {
+        -0.6
+    };
     let f = if (k / 500) % 7 == 3 { 2e4 } else { 0.0 };
     [u, f]
 }
