@@ -126,11 +126,28 @@ impl Physical {
     /// q = exp(−πζv/√(1 − ζv²)) the ratio of successive overshoots (1 for
     /// ζv ≥ 1, no overshoot): 1.0093 at the default ζv = 0.7, 63.6 at 0.01.
     pub fn spool_reach(&self) -> f64 {
-        if self.zv >= 1.0 {
-            return 1.0;
-        }
-        let q = (-std::f64::consts::PI * self.zv / (1.0 - self.zv * self.zv).sqrt()).exp();
+        let q = self.overshoot_ratio();
         (1.0 + q) / (1.0 - q)
+    }
+
+    /// The largest |ẋV| for commands |u| ≤ 1 from rest: the L1 norm of the
+    /// impulse response's derivative, its total variation, twice the sum of
+    /// its lobes' peaks: at most 2 ωv/(√(1 − ζv²)(1 − q)) (2 ωv for ζv ≥ 1).
+    pub fn spool_rate_reach(&self) -> f64 {
+        let q = self.overshoot_ratio();
+        let damped = (1.0 - self.zv * self.zv).max(0.0).sqrt();
+        match self.zv < 1.0 {
+            true => 2.0 * self.wv / (damped * (1.0 - q)),
+            false => 2.0 * self.wv,
+        }
+    }
+
+    /// q = exp(−πζv/√(1 − ζv²)), the valve's ratio of successive overshoots (0 for ζv ≥ 1).
+    fn overshoot_ratio(&self) -> f64 {
+        match self.zv < 1.0 {
+            true => (-std::f64::consts::PI * self.zv / (1.0 - self.zv * self.zv).sqrt()).exp(),
+            false => 0.0,
+        }
     }
 
     /// Chamber capacitances C1, C2 (6).

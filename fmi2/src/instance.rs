@@ -237,8 +237,11 @@ impl<M: Model> Instance<M> {
             if tolerance.is_some_and(|t| !(lo..=hi).contains(&t)) {
                 return Err("FMU state holds a tolerance out of range".into());
             }
-            if stop_time.is_some_and(|s| !(s.is_finite() && s >= start_time)) {
-                return Err("FMU state holds a stop time before its start time".into());
+            if time < start_time {
+                return Err("FMU state holds a time before its start time".into());
+            }
+            if stop_time.is_some_and(|s| !(s.is_finite() && s >= time)) {
+                return Err("FMU state holds a stop time before its time".into());
             }
             // The values as a set would check them, before a model sees them.
             self.check_restored_values(&values)?;

@@ -7,6 +7,8 @@
 //! one binary, which goes into the FMI 2.0 and the FMI 3.0 FMU alike.
 
 pub mod ffi;
+#[doc(hidden)]
+pub mod fuzz;
 pub mod harness;
 pub mod state_machine;
 pub mod types;

@@ -21,6 +21,28 @@ pub struct StateVariableFilter<const M: usize> {
     hp_in: f64,
     hp_out: f64,
     started: bool,
+    /// The largest |z_k| any input within ±SIGNAL_MAX gives (`reach`).
+    reach: SVector<f64, M>,
+}
+
+/// The largest |input| of any of the controller's filters: the load
+/// acceleration's range, 1e8 m/s² (commands are within ±1, positions ±1e3
+/// m, pressures ±1e4 MPa).
+pub const SIGNAL_MAX: f64 = 1e8;
+
+/// The largest |z_k| of the filter (s/ω + 1)^−M after a high-pass, for
+/// inputs within ±SIGNAL_MAX: the high-pass at most doubles a signal; the
+/// k-th derivative of the low-pass's impulse response (an Erlang density,
+/// whose derivative is ω times a difference of two) has an L1 norm of at
+/// most (2ω)^k; the trapezoidal rule's pole p = (1 − ωT/2)/(1 + ωT/2)
+/// rings when p < 0, by at most ((1 + |p|)/(1 − |p|))^M; and twice that.
+fn reach<const M: usize>(w_lp: f64, t: f64) -> SVector<f64, M> {
+    let p = (1.0 - w_lp * t / 2.0) / (1.0 + w_lp * t / 2.0);
+    let ringing = match p < 0.0 {
+        true => ((1.0 - p) / (1.0 + p)).powi(M as i32),
+        false => 1.0,
+    };
+    SVector::from_fn(|k, _| 4.0 * SIGNAL_MAX * (2.0 * w_lp).powi(k as i32) * ringing)
 }
 
 fn binomial(n: usize, k: usize) -> f64 {
@@ -61,6 +83,7 @@ impl<const M: usize> StateVariableFilter<M> {
             hp_in: 0.0,
             hp_out: 0.0,
             started: false,
+            reach: reach(w_lp, t),
         }
     }
 
@@ -105,7 +128,18 @@ impl<const M: usize> StateVariableFilter<M> {
 
     pub fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
         let z: [f64; M] = r.reals("z")?;
+        if let Some(k) = (0..M).find(|&k| z[k].abs() > self.reach[k]) {
+            return Err(format!(
+                "z[{k}] = {} is beyond what inputs within ±{SIGNAL_MAX} give, {}",
+                z[k], self.reach[k]
+            ));
+        }
         let [hp_in, hp_out] = r.reals("high_pass")?;
+        if hp_in.abs() > SIGNAL_MAX || hp_out.abs() > 2.0 * SIGNAL_MAX {
+            return Err(format!(
+                "high_pass ({hp_in}, {hp_out}) is beyond inputs within ±{SIGNAL_MAX}"
+            ));
+        }
         self.started = r.flag("started")?;
         self.z.copy_from_slice(&z);
         (self.hp_in, self.hp_out) = (hp_in, hp_out);

@@ -117,6 +117,24 @@ impl<const N: usize> DormandPrince<N> {
         [self.h_next, self.err_old]
     }
 
+    /// A restored memory at time `t` as `step` leaves it: the step-size
+    /// guess 0 (none yet) or above the smallest step `step` takes at t
+    /// (16 ε |t|), the last error in [1e-4, 1] (accepted steps only).
+    pub fn check_memory(m: [f64; 2], t: f64) -> Result<(), String> {
+        let [h, err] = m;
+        let smallest = 16.0 * f64::EPSILON * t.abs();
+        if !(h == 0.0 || h > smallest) {
+            return Err(format!(
+                "next step {h:e} s must be 0 (none yet) or above the smallest step at t = {}, {smallest:e} s",
+                Num(t)
+            ));
+        }
+        if !(1e-4..=1.0).contains(&err) {
+            return Err(format!("last error {err:e} must be in [1e-4, 1]"));
+        }
+        Ok(())
+    }
+
     pub fn set_memory(&mut self, m: [f64; 2]) {
         self.h_next = m[0];
         self.err_old = m[1];

@@ -150,6 +150,13 @@ impl Model for CranePlant {
             CranePlant::Nonlinear(p) => r.part("nonlinear", |r| p.load(r)),
         }
     }
+
+    fn check_restored(&self, time: f64) -> Result<(), String> {
+        match self {
+            CranePlant::Linear(_) => Ok(()),
+            CranePlant::Nonlinear(p) => p.check_restored(time),
+        }
+    }
 }
 
 fmi2::export_model!(CranePlant);

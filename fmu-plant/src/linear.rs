@@ -34,15 +34,31 @@ const NAMES: [&str; 8] = ["xP", "vP", "xL", "vL", "p1", "p2", "xV", "vV"];
 pub const POSITION_REACH: f64 = 1e3;
 
 /// The states the linear plant can reach (docs/model.md §3.6): the spool
-/// within U_MAX times its reach (`spool_reach`), the pressure deviations
-/// within what the valve gives against a blocked piston, Kq xV/Kc, plus
-/// twice the largest force over A2; the positions within POSITION_REACH.
+/// and its rate within U_MAX times their reach (`spool_reach`,
+/// `spool_rate_reach`), the pressure deviations within what the valve
+/// gives against a blocked piston, Kq xV/Kc, plus twice the largest force
+/// over A2; the positions within POSITION_REACH, the speeds within what the
+/// largest forces' work over that travel gives.
 fn reach(p: &Parameters) -> Reach<8> {
-    let xv = U_MAX * p.spool_reach();
+    let (xv, vv) = (U_MAX * p.spool_reach(), U_MAX * p.spool_rate_reach());
     let dp = p.kq * xv / p.kc + 2.0 * F_MAX / p.a2.min(p.a1);
-    let any = (f64::NEG_INFINITY, f64::INFINITY);
+    let force = 2.0 * F_MAX + (p.a1 + p.a2) * dp;
+    let travel = 2.0 * POSITION_REACH;
+    let (vp, vl) = (
+        reach::speed(force, travel, p.m1),
+        reach::speed(force, travel, p.m2),
+    );
     let x = (-POSITION_REACH, POSITION_REACH);
-    [x, any, x, any, (-dp, dp), (-dp, dp), (-xv, xv), any]
+    [
+        x,
+        (-vp, vp),
+        x,
+        (-vl, vl),
+        (-dp, dp),
+        (-dp, dp),
+        (-xv, xv),
+        (-vv, vv),
+    ]
 }
 
 /// The linear plant: its model, the discretization cached for the last step

@@ -7,6 +7,13 @@ use modeldesc::Num;
 /// The interval of each state (unbounded: ±∞).
 pub type Reach<const N: usize> = [(f64, f64); N];
 
+/// The largest speed a mass `m` reaches when a force of at most `force`
+/// works on it over at most `travel`: all the work as kinetic energy,
+/// √(2 force travel / m).
+pub fn speed(force: f64, travel: f64, m: f64) -> f64 {
+    (2.0 * force * travel / m).sqrt()
+}
+
 /// Whether `x` lies in `reach`; the error names section `section`'s state.
 pub fn check<const N: usize>(
     section: &str,

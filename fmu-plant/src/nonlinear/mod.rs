@@ -155,7 +155,9 @@ impl Dynamics {
     /// chamber near 0; only the load can compress the oil beyond ps); the
     /// piston within the stroke plus the penetration that the pressures'
     /// largest force gives against k_stop; the spring's deflection within
-    /// that force over K; the spool within its reach (`spool_reach`).
+    /// that force over K; the spool and its rate within their reach
+    /// (`spool_reach`, `spool_rate_reach`); the speeds of piston and load
+    /// within what that force's work over the whole travel gives.
     pub fn reach(&self) -> Reach<N> {
         let ph = &self.physical;
         let load = 2.0 * (F_MAX + self.f0.abs());
@@ -164,11 +166,19 @@ impl Dynamics {
         let push = (ph.a1 + ph.a2) * p_max;
         let penetration = push / self.stop.k;
         let dl = (push + load) / ph.k;
-        let xv = ph.spool_reach();
-        let any = (f64::NEG_INFINITY, f64::INFINITY);
-        let mut r = [any; N];
+        let (xv, vv) = (ph.spool_reach(), ph.spool_rate_reach());
+        // The masses' speeds: the largest forces' work over the largest travel.
+        let travel = ph.l + 2.0 * (penetration + dl);
+        let (vp, vl) = (
+            reach::speed(push + load, travel, ph.m1),
+            reach::speed(push + load, travel, ph.m2),
+        );
+        let mut r = [(0.0, 0.0); N];
         r[ix::XP] = (-penetration, ph.l + penetration);
+        r[ix::VP] = (-vp, vp);
         r[ix::DL] = (-dl, dl);
+        r[ix::VL] = (-vl, vl);
+        r[ix::VV] = (-vv, vv);
         r[ix::P1] = (-ps, p_max);
         r[ix::P2] = (-ps, p_max);
         r[ix::XV] = (-xv, xv);
@@ -252,6 +262,12 @@ impl NonlinearPlant {
         self.noise.retune(&p.noise);
     }
 
+    /// After a restore at time `t`: the integrator's memory fits it.
+    pub fn check_restored(&self, t: f64) -> Result<(), String> {
+        DormandPrince::<N>::check_memory(self.integrator.memory(), t)
+            .map_err(|e| format!("FMU state section nonlinear.integrator: {e}"))
+    }
+
     /// Advance over `h` with u and f held. On failure the state is that of
     /// the start of the step.
     pub fn step(&mut self, u: f64, f: f64, t: f64, h: f64) -> Result<(), IntegrationError> {
@@ -299,12 +315,9 @@ impl NonlinearPlant {
         let s: [f64; N] = r.reals("s")?;
         reach::check("nonlinear.s", &NAMES, &s, &self.dynamics.reach())?;
         let memory: [f64; 2] = r.reals("integrator")?;
-        if !(memory[0] > 0.0 && memory[1] >= 0.0) {
-            return Err(format!(
-                "FMU state section integrator: next step {} must be > 0, error {} >= 0",
-                memory[0], memory[1]
-            ));
-        }
+        // The time is checked with it by `check_restored`; here at t = 0.
+        DormandPrince::<N>::check_memory(memory, 0.0)
+            .map_err(|e| format!("FMU state section integrator: {e}"))?;
         let n_steps = r.count("n_steps")?;
         if n_steps > self.integrator.max_steps as u64 {
             return Err(format!(
