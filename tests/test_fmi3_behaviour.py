@@ -77,7 +77,7 @@ def test_instantiation_refuses_what_the_fmu_does_not_offer(case, unpacked):
     wrong = u.slave(guid="{12345678-0000-0000-0000-000000000000}", instantiate=False)
     with pytest.raises(Exception, match="Failed to instantiate"):
         wrong.instantiate(callbacks=wrong.cb)
-    assert "wrong instantiationToken {12345678" in " | ".join(wrong.log.texts())
+    assert "wrong instantiationToken \"{12345678" in " | ".join(wrong.log.texts())
     # Model Exchange is not offered: NULL and a message saying why
     log = []
     callback = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_char_p)

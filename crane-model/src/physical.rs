@@ -124,7 +124,7 @@ impl Physical {
     /// The largest |xV| the valve (10) reaches from rest for commands |u| ≤ 1:
     /// the L1 norm of its impulse response, (1 + q)/(1 − q) with
     /// q = exp(−πζv/√(1 − ζv²)) the ratio of successive overshoots (1 for
-    /// ζv ≥ 1, no overshoot): 1.0093 at the default ζv = 0.7, 63.6 at 0.01.
+    /// ζv ≥ 1, no overshoot): 1.096 at the default ζv = 0.7, 63.6 at 0.01.
     pub fn spool_reach(&self) -> f64 {
         let q = self.overshoot_ratio();
         (1.0 + q) / (1.0 - q)
@@ -156,5 +156,51 @@ impl Physical {
             self.a1 * self.l / (2.0 * self.beta),
             self.a2 * self.l / (2.0 * self.beta),
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The valve (10), ẍ = ωv² (u − x) − 2 ζv ωv ẋ, from rest under the
+    /// command that drives it hardest: u = ±1 switching where the impulse
+    /// response h(T − t) changes sign (every half damped period), by RK4 at
+    /// 1/2000 of a period. The largest |x| and |ẋ| reached approach the
+    /// bounds from below as the run lengthens, and never pass them.
+    #[test]
+    fn spool_reach_is_the_bang_bang_response() {
+        for zv in [0.05, 0.3, 0.7] {
+            let p = Physical {
+                zv,
+                ..Physical::DEFAULT
+            };
+            let wd = p.wv * (1.0 - zv * zv).sqrt();
+            let half = std::f64::consts::PI / wd;
+            let (n, dt) = (40, half / 1000.0);
+            let f = |x: f64, v: f64, u: f64| (v, p.wv * p.wv * (u - x) - 2.0 * zv * p.wv * v);
+            let (mut x, mut v, mut top, mut rate) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+            for k in 0..n * 1000 {
+                // The last half period is +1, the one before -1, ...
+                let u = if (n - 1 - k / 1000) % 2 == 0 {
+                    1.0
+                } else {
+                    -1.0
+                };
+                let (a1, b1) = f(x, v, u);
+                let (a2, b2) = f(x + a1 * dt / 2.0, v + b1 * dt / 2.0, u);
+                let (a3, b3) = f(x + a2 * dt / 2.0, v + b2 * dt / 2.0, u);
+                let (a4, b4) = f(x + a3 * dt, v + b3 * dt, u);
+                x += dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+                v += dt / 6.0 * (b1 + 2.0 * b2 + 2.0 * b3 + b4);
+                top = top.max(x.abs());
+                rate = rate.max(v.abs());
+            }
+            let (reach, rate_reach) = (p.spool_reach(), p.spool_rate_reach());
+            assert!(top <= reach * (1.0 + 1e-9), "zv {zv}: {top} > {reach}");
+            // Reached within 1 %: the bound is the supremum, not a loose one.
+            assert!(top >= 0.99 * reach, "zv {zv}: {top} << {reach}");
+            assert!(rate <= rate_reach, "zv {zv}: rate {rate} > {rate_reach}");
+        }
     }
 }

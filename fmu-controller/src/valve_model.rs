@@ -31,10 +31,14 @@ impl ValveModel {
             -w * w, -2.0 * z * w,    w * w,
             0.0,    0.0,             0.0,
         );
+        let mut zoh = Zoh::new(ab);
+        // Discretized for the default step now (at ExitInitializationMode),
+        // not in the first step.
+        zoh.at(crate::DEFAULT_STEP_SIZE);
         (wv > 0.0).then_some(ValveModel {
             x: SVector::zeros(),
             pending: 0.0,
-            zoh: Zoh::new(ab),
+            zoh,
         })
     }
 

@@ -33,7 +33,7 @@ const NAMES: [&str; 8] = ["xP", "vP", "xL", "vL", "p1", "p2", "xV", "vV"];
 /// has no end stops, so this is a stated ceiling, not physics.
 pub const POSITION_REACH: f64 = 1e3;
 
-/// The states the linear plant can reach (docs/model.md §3.6): the spool
+/// The states the linear plant can reach (docs/model.md §10): the spool
 /// and its rate within U_MAX times their reach (`spool_reach`,
 /// `spool_rate_reach`), the pressure deviations within what the valve
 /// gives against a blocked piston, Kq xV/Kc, plus twice the largest force

@@ -149,7 +149,7 @@ impl Dynamics {
         ds[ix::VV] = ph.wv * ph.wv * (u.clamp(-1.0, 1.0) - xv) - 2.0 * ph.zv * ph.wv * vv;
     }
 
-    /// The states the plant can reach (docs/model.md §3.6): the largest
+    /// The states the plant can reach (docs/model.md §10): the largest
     /// load force is twice the static F0 + f at |f| = F_MAX (a bounce);
     /// pressures in [−ps, ps + that force / A2] (cavitation keeps an emptied
     /// chamber near 0; only the load can compress the oil beyond ps); the
