@@ -203,6 +203,13 @@ fn unreachable_plant_states_are_refused_by_section() {
             "{log}"
         );
     }
+    // A state saved before the first step (no step-size guess yet) restores.
+    let (_, fresh) = pair();
+    let at_start = blob_after(&fresh, 0);
+    let mut slot = ptr::null_mut();
+    assert_eq!(fresh.deserialize(&at_start, &mut slot), OK);
+    assert_eq!(fresh.set_state(slot), OK);
+    assert_eq!(fresh.free_state(&mut slot), OK);
     // Within reach, the same sections restore.
     let ok = reseal(&guid, &nonlinear_blob, |p| set_real(p, "s", 6, 0.5));
     let mut slot = ptr::null_mut();
