@@ -37,19 +37,32 @@ fn blob(mode: i32, n: usize, impact: bool) -> Vec<u8> {
     fmu.serialize(s).expect("serialized")
 }
 
-#[test]
-fn forged_states_are_refused_or_reachable() {
-    let bases = [
+fn bases() -> Vec<Vec<u8>> {
+    vec![
         blob(1, 0, false),
         blob(2, 200, false),
         blob(3, 500, false),
         blob(3, 300, true),
         blob(4, 200, false),
-    ];
-    let tally = fmi3::fuzz::fuzz::<CraneController>(&bases, 1000, 0x5EED_0002);
+    ]
+}
+
+/// `n` cases from `seed` (two seeds, two tests: they run in parallel).
+fn fuzz(seed: u64) {
+    let tally = fmi3::fuzz::fuzz::<CraneController>(&bases(), 500, seed);
     println!("{tally:?}");
     assert!(
         tally.accepted > tally.cases / 20,
         "{tally:?}: the forger reaches too little"
     );
+}
+
+#[test]
+fn forged_states_are_refused_or_reachable() {
+    fuzz(0x5EED_0002);
+}
+
+#[test]
+fn forged_states_are_refused_or_reachable_other_seed() {
+    fuzz(0x5EED_0004);
 }

@@ -27,19 +27,32 @@ fn blob(model: i32, obstacle: bool, holding: bool, u: f64, n: usize) -> Vec<u8> 
     fmu.serialize(s).expect("serialized")
 }
 
-#[test]
-fn forged_states_are_refused_or_reachable() {
-    let bases = [
+fn bases() -> Vec<Vec<u8>> {
+    vec![
         blob(1, false, false, 0.0, 0),
         blob(1, false, false, 0.5, 300),
         blob(2, false, false, 0.0, 1),
         blob(2, true, true, -0.8, 400),
         blob(2, false, false, 1.0, 700), // into the end stop
-    ];
-    let tally = fmi3::fuzz::fuzz::<CranePlant>(&bases, 2000, 0x5EED_0001);
+    ]
+}
+
+/// `n` cases from `seed` (two seeds, two tests: they run in parallel).
+fn fuzz(seed: u64) {
+    let tally = fmi3::fuzz::fuzz::<CranePlant>(&bases(), 1500, seed);
     println!("{tally:?}");
     assert!(
         tally.accepted > tally.cases / 20,
         "{tally:?}: the forger reaches too little"
     );
+}
+
+#[test]
+fn forged_states_are_refused_or_reachable() {
+    fuzz(0x5EED_0001);
+}
+
+#[test]
+fn forged_states_are_refused_or_reachable_other_seed() {
+    fuzz(0x5EED_0003);
 }
