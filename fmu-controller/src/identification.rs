@@ -142,6 +142,10 @@ impl AuxiliaryModel {
     }
 }
 
+/// How a state writes "no reference seen yet": beyond any reference xr
+/// (whose range is ±1e3 m).
+const NO_REFERENCE: f64 = f64::MAX;
+
 /// A running scale of the prediction error and Huber's limit on it
 /// (`Method::Iv`): errors beyond `HUBER_C` times the scale enter the update
 /// at that size, except within `OPEN_AFTER_REFERENCE` of a move of the
@@ -468,7 +472,13 @@ impl Identification {
         w.part("auxiliary", |w| self.auxiliary.save(w));
         w.part("least_squares", |w| self.least_squares.save(w));
         w.real("error_scale", self.scale.s2);
-        w.reals("reference", &[self.last_reference, self.since_reference]);
+        // No reference seen yet (NaN) is written as NO_REFERENCE: a state
+        // holds finite numbers only.
+        let last = match self.last_reference.is_nan() {
+            true => NO_REFERENCE,
+            false => self.last_reference,
+        };
+        w.reals("reference", &[last, self.since_reference]);
         w.part("readings", |w| self.readings.save(w));
     }
 
@@ -499,10 +509,21 @@ impl Identification {
         }
         self.overlap = r.real("overlap")?;
         self.hold_left = r.real("hold_left")?;
+        if !(0.0..=self.hold).contains(&self.hold_left) {
+            return Err(format!(
+                "hold_left = {} s is not within the hold [0, {}] s",
+                self.hold_left, self.hold
+            ));
+        }
         r.part("auxiliary", |r| self.auxiliary.load(r))?;
         r.part("least_squares", |r| self.least_squares.load(r))?;
         self.scale.s2 = r.real("error_scale")?;
-        [self.last_reference, self.since_reference] = r.reals("reference")?;
+        let [last, since] = r.reals("reference")?;
+        if since < 0.0 {
+            return Err(format!("reference: {since} s since its last move is < 0"));
+        }
+        self.last_reference = if last == NO_REFERENCE { f64::NAN } else { last };
+        self.since_reference = since;
         r.part("readings", |r| self.readings.load(r))?;
         Ok(())
     }

@@ -134,3 +134,16 @@ fn an_impossible_observer_state_is_refused() {
     let forged = reseal(&guid(), &blob, |p| set_real(p, "x_hat", 3, 1e300));
     refused(&fmu, &forged, "lqg");
 }
+
+/// A state saved at once after initialization, before any step, restores.
+#[test]
+fn a_state_before_the_first_step_restores() {
+    let (fmu, blob) = stepped(0);
+    let n = fmu.messages().len();
+    let mut slot = ptr::null_mut();
+    let status = fmu.deserialize(&blob, &mut slot);
+    assert_eq!(status, OK, "{:?}", fmu.since(n));
+    assert_eq!(fmu.set_state(slot), OK);
+    assert_eq!(fmu.free_state(&mut slot), OK);
+    assert_eq!(fmu.step(0.0, 1e-3).0, OK);
+}
