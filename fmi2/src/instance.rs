@@ -371,6 +371,9 @@ impl<M: Model> Component for Instance<M> {
         };
         self.stop_time = stop;
         self.time = start;
+        // A model built before (for outputs) was built for the old experiment.
+        self.model = None;
+        self.outputs_fresh = false;
         match (tolerance, clamped) {
             (Some(asked), Some(used)) if asked != used => Err(Failure {
                 status: Status::Warning,
