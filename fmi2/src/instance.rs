@@ -201,10 +201,15 @@ impl<M: Model> Instance<M> {
     fn check_restored_outputs(&self, values: &Values, model: &mut M) -> Result<(), String> {
         let mut outputs = values.clone();
         model.outputs(&mut outputs);
-        match self.non_finite_output(&outputs) {
-            Some(bad) => Err(format!("FMU state gives {bad}")),
-            None => Ok(()),
+        if let Some(bad) = self.non_finite_output(&outputs) {
+            return Err(format!("FMU state gives {bad}"));
         }
+        // Integer and Boolean outputs within their types (and any output's range).
+        for v in (self.table.variables.iter()).filter(|v| v.causality == Causality::Output) {
+            v.check(outputs.real(v.value_reference))
+                .map_err(|e| format!("FMU state gives an output a get could not return: {e}"))?;
+        }
+        Ok(())
     }
 
     /// What sealed FMU-state bytes restore, checked as `set` and `get`
@@ -232,8 +237,11 @@ impl<M: Model> Instance<M> {
             if tolerance.is_some_and(|t| !(lo..=hi).contains(&t)) {
                 return Err("FMU state holds a tolerance out of range".into());
             }
-            if stop_time.is_some_and(|s| !(s.is_finite() && s >= start_time)) {
-                return Err("FMU state holds a stop time before its start time".into());
+            if time < start_time {
+                return Err("FMU state holds a time before its start time".into());
+            }
+            if stop_time.is_some_and(|s| !(s.is_finite() && s >= time)) {
+                return Err("FMU state holds a stop time before its time".into());
             }
             // The values as a set would check them, before a model sees them.
             self.check_restored_values(&values)?;
@@ -246,6 +254,7 @@ impl<M: Model> Instance<M> {
                 let mut inner = StateReader::new(r.bytes()?);
                 m.load(&mut inner)?;
                 inner.finish()?;
+                m.check_restored(time)?;
                 Some(m)
             } else {
                 None
@@ -362,6 +371,9 @@ impl<M: Model> Component for Instance<M> {
         };
         self.stop_time = stop;
         self.time = start;
+        // A model built before (for outputs) was built for the old experiment.
+        self.model = None;
+        self.outputs_fresh = false;
         match (tolerance, clamped) {
             (Some(asked), Some(used)) if asked != used => Err(Failure {
                 status: Status::Warning,
@@ -417,19 +429,20 @@ impl<M: Model> Component for Instance<M> {
     }
 
     fn get(&mut self, ty: ScalarType, vrs: &[u32], sink: &mut dyn FnMut(usize, f64)) -> CallResult {
-        let flat = self.table.flatten(ty, vrs).map_err(Failure::usage)?;
-        let vrs = &flat[..];
-        for &vr in vrs.iter().filter(|&&vr| !is_time(ty, vr)) {
-            self.variable_of(ty, vr)?;
+        for vr in self.table.flatten(ty, vrs).map_err(Failure::usage)? {
+            if !is_time(ty, vr) {
+                self.variable_of(ty, vr)?;
+            }
         }
         self.refresh_outputs()?;
+        let vrs = self.table.flatten(ty, vrs).expect("checked above");
         let value = |vr| match is_time(ty, vr) {
             true => self.time,
             false => self.values.real(vr),
         };
         // Never hand out a non-finite number (an output the model cannot
         // represent with these parameters and inputs): nothing is written.
-        if let Some(&vr) = vrs.iter().find(|&&vr| !value(vr).is_finite()) {
+        if let Some(vr) = vrs.clone().find(|&vr| !value(vr).is_finite()) {
             let name = self.table.get(vr).map_or("?", |v| &v.name);
             return Err(Failure::usage(format!(
                 "{name} = {} is not a finite number: the model cannot represent it with these \
@@ -437,17 +450,16 @@ impl<M: Model> Component for Instance<M> {
                 Num(self.values.real(vr))
             )));
         }
-        for (i, &vr) in vrs.iter().enumerate() {
+        for (i, vr) in vrs.enumerate() {
             sink(i, value(vr));
         }
         Ok(Status::Ok)
     }
 
     fn set(&mut self, ty: ScalarType, vrs: &[u32], source: &dyn Fn(usize) -> f64) -> CallResult {
-        let flat = self.table.flatten(ty, vrs).map_err(Failure::usage)?;
-        let vrs = &flat[..];
+        let vrs = self.table.flatten(ty, vrs).map_err(Failure::usage)?;
         let mut retune = false;
-        for (i, &vr) in vrs.iter().enumerate() {
+        for (i, vr) in vrs.clone().enumerate() {
             let v = self.variable_of(ty, vr)?;
             let effect = settable(v, self.state).map_err(Failure::usage)?;
             v.check(source(i))
@@ -456,7 +468,7 @@ impl<M: Model> Component for Instance<M> {
         }
         // Only a retune can be refused after storing, so only then keep the old values.
         let old = retune.then(|| self.values.clone());
-        for (i, &vr) in vrs.iter().enumerate() {
+        for (i, vr) in vrs.enumerate() {
             self.values.set(vr, source(i));
         }
         self.outputs_fresh = false;
@@ -535,7 +547,6 @@ impl<M: Model> Component for Instance<M> {
             .expect("a model exists after initialization");
         match model.do_step(&self.values, t, h) {
             Ok(()) => {
-                self.time = t + h;
                 model.outputs(&mut self.values);
                 self.outputs_fresh = true;
                 // Never hand out NaN: a step that leaves the representable
@@ -547,8 +558,10 @@ impl<M: Model> Component for Instance<M> {
                         Num(t),
                         Num(t + h),
                     );
+                    // The time stays that of the last successful step.
                     return Err(self.model_error(message));
                 }
+                self.time = t + h;
                 Ok(Status::Ok)
             }
             Err(StepFailure::Discard(m)) => {

@@ -9,7 +9,11 @@
 //! (`boundary`). It never knows what a crane is.
 
 pub mod boundary;
+#[doc(hidden)]
+pub mod counting;
 pub mod ffi;
+#[doc(hidden)]
+pub mod forge;
 pub mod harness;
 pub mod header;
 pub mod instance;

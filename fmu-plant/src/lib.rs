@@ -7,6 +7,7 @@ pub mod linear;
 pub mod noise;
 pub mod nonlinear;
 pub mod parameters;
+pub mod reach;
 pub mod variables;
 
 pub use variables::vr;
@@ -147,6 +148,13 @@ impl Model for CranePlant {
         match self {
             CranePlant::Linear(p) => r.part("linear", |r| p.load(r)),
             CranePlant::Nonlinear(p) => r.part("nonlinear", |r| p.load(r)),
+        }
+    }
+
+    fn check_restored(&self, time: f64) -> Result<(), String> {
+        match self {
+            CranePlant::Linear(_) => Ok(()),
+            CranePlant::Nonlinear(p) => p.check_restored(time),
         }
     }
 }

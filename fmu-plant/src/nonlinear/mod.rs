@@ -10,6 +10,8 @@ pub mod valve;
 
 use crate::integrator::{DormandPrince, IntegrationError, System};
 use crate::noise::SensorNoise;
+use crate::reach::{self, Reach};
+use crate::variables::F_MAX;
 use crane_model::Physical;
 use fmi2::{StateReader, StateWriter};
 
@@ -24,6 +26,9 @@ pub const N: usize = 8;
 /// deflection xL − xP is a state instead of xL so the error control sees it
 /// at its own (millimetre) scale: the load acceleration (18) depends on it.
 pub type State = [f64; N];
+
+/// The states' names, for messages.
+pub const NAMES: [&str; N] = ["xP", "vP", "xL - xP", "vL", "p1", "p2", "xV", "vV"];
 
 /// Index of each state.
 pub mod ix {
@@ -144,6 +149,42 @@ impl Dynamics {
         ds[ix::VV] = ph.wv * ph.wv * (u.clamp(-1.0, 1.0) - xv) - 2.0 * ph.zv * ph.wv * vv;
     }
 
+    /// The states the plant can reach (docs/model.md §10): the largest
+    /// load force is twice the static F0 + f at |f| = F_MAX (a bounce);
+    /// pressures in [−ps, ps + that force / A2] (cavitation keeps an emptied
+    /// chamber near 0; only the load can compress the oil beyond ps); the
+    /// piston within the stroke plus the penetration that the pressures'
+    /// largest force gives against k_stop; the spring's deflection within
+    /// that force over K; the spool and its rate within their reach
+    /// (`spool_reach`, `spool_rate_reach`); the speeds of piston and load
+    /// within what that force's work over the whole travel gives.
+    pub fn reach(&self) -> Reach<N> {
+        let ph = &self.physical;
+        let load = 2.0 * (F_MAX + self.f0.abs());
+        let ps = self.valve.ps;
+        let p_max = ps + load / ph.a2.min(ph.a1);
+        let push = (ph.a1 + ph.a2) * p_max;
+        let penetration = push / self.stop.k;
+        let dl = (push + load) / ph.k;
+        let (xv, vv) = (ph.spool_reach(), ph.spool_rate_reach());
+        // The masses' speeds: the largest forces' work over the largest travel.
+        let travel = ph.l + 2.0 * (penetration + dl);
+        let (vp, vl) = (
+            reach::speed(push + load, travel, ph.m1),
+            reach::speed(push + load, travel, ph.m2),
+        );
+        let mut r = [(0.0, 0.0); N];
+        r[ix::XP] = (-penetration, ph.l + penetration);
+        r[ix::VP] = (-vp, vp);
+        r[ix::DL] = (-dl, dl);
+        r[ix::VL] = (-vl, vl);
+        r[ix::VV] = (-vv, vv);
+        r[ix::P1] = (-ps, p_max);
+        r[ix::P2] = (-ps, p_max);
+        r[ix::XV] = (-xv, xv);
+        r
+    }
+
     /// The state at rest at xP = xp0 carrying F0 + f: the spring deflected by
     /// (F0 + f)/K, and p1 + p2 = ps + pt with A1 p1 − A2 p2 = F0 + f (with
     /// the default F0 the rest point is also the leakage equilibrium).
@@ -221,6 +262,12 @@ impl NonlinearPlant {
         self.noise.retune(&p.noise);
     }
 
+    /// After a restore at time `t`: the integrator's memory fits it.
+    pub fn check_restored(&self, t: f64) -> Result<(), String> {
+        DormandPrince::<N>::check_memory(self.integrator.memory(), t)
+            .map_err(|e| format!("FMU state section nonlinear.integrator: {e}"))
+    }
+
     /// Advance over `h` with u and f held. On failure the state is that of
     /// the start of the step.
     pub fn step(&mut self, u: f64, f: f64, t: f64, h: f64) -> Result<(), IntegrationError> {
@@ -266,14 +313,18 @@ impl NonlinearPlant {
 
     pub fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
         let s: [f64; N] = r.reals("s")?;
+        reach::check("nonlinear.s", &NAMES, &s, &self.dynamics.reach())?;
         let memory: [f64; 2] = r.reals("integrator")?;
-        if !(memory[0] > 0.0 && memory[1] >= 0.0) {
+        // The time is checked with it by `check_restored`; here at t = 0.
+        DormandPrince::<N>::check_memory(memory, 0.0)
+            .map_err(|e| format!("FMU state section integrator: {e}"))?;
+        let n_steps = r.count("n_steps")?;
+        if n_steps > self.integrator.max_steps as u64 {
             return Err(format!(
-                "FMU state section integrator: next step {} must be > 0, error {} >= 0",
-                memory[0], memory[1]
+                "FMU state section n_steps: {n_steps} is more than the {} steps a step may take",
+                self.integrator.max_steps
             ));
         }
-        let n_steps = r.count("n_steps")?;
         let mut noise = self.noise.clone();
         r.part("noise", |r| noise.load(r))?;
         self.s.copy_from_slice(&s);
