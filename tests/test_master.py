@@ -46,3 +46,22 @@ def test_the_package_installs_with_master_oracles_sweep_and_demos(tmp_path):
         assert f"crane/{module}.py" in names, module
     entry_points = next(n for n in names if n.endswith("entry_points.txt"))
     assert "crane-sweep = crane.sweep:main" in zipfile.ZipFile(wheel).read(entry_points).decode()
+
+
+def test_the_direct_loop_gives_the_rows_of_fmpys_calls():
+    """The loop's signals by the direct C calls (the default record) and by
+    fmpy's calls (taken when a Boolean is recorded too), with a parameter
+    event and a reference change inside the run: the same rows, bit for bit."""
+    from crane import scenario
+
+    loop = ["controller.xr", "plant.xp", "plant.pLe", "plant.aL", "controller.u",
+            "controller.xp", "controller.pLe", "controller.aL", "plant.u"]
+    kw = dict(xr=master.reference_steps((0.5, 0.3), period=0.6), events=[(0.4, "plant.M2", 1.0e5)])
+    direct = master.run_fmpy(master.closed_loop(scenario.PLANT, scenario.CONTROLLER, **kw), 1.0)
+    calls = master.run_fmpy(master.closed_loop(scenario.PLANT, scenario.CONTROLLER, record=loop + ["controller.limited"],
+                                               **kw), 1.0)
+    assert set(direct.dtype.names) == {"time", *loop}
+    for name in ["time", *loop]:
+        assert np.array_equal(direct[name], calls[name]), name
+    # The event and the step are in the run: M2 moved the plant's response.
+    assert len(np.unique(direct["controller.xr"])) == 2

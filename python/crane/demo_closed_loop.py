@@ -14,31 +14,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from . import linear_model as lm  # noqa: E402
 from . import master  # noqa: E402
 from .closed_loop_metrics import step_metrics, step_times  # noqa: E402
+from .truth import plant_values as true_values  # noqa: E402
 
 from .scenario import CONTROLLER, SENSOR_NOISE, STOP, is_nonlinear  # noqa: E402
 from .scenario import PLANT as NONLINEAR  # noqa: E402
 from .scenario import STEP as H  # noqa: E402
-
-
-def true_values(plant_start, xp=None):
-    """The plant's values: for the nonlinear plant the nonlinear
-    oracle linearized at rest at piston position xp (crane.truth: the
-    chamber volumes and dead volumes move the resonance); otherwise the
-    numpy oracle of the linear model."""
-    if is_nonlinear(plant_start):
-        from . import nonlinear_model as nl
-        from .truth import true_values as linearized
-
-        names = nl.Parameters.__dataclass_fields__
-        return linearized(xp, nl.Parameters(**{k: v for k, v in plant_start.items() if k in names}))
-    names = lm.Parameters.__dataclass_fields__
-    p = lm.Parameters(**{k: v for k, v in plant_start.items() if k in names})
-    w0, z0 = lm.resonance(p)
-    g = lm.frequency_response([0.2], p)[0][1] / 0.2j  # pLe/U ≈ Kp1 + Kp2/s at low frequency
-    return dict(w0=w0, z0=z0, Kx=lm.velocity_gain(p), Kp1=g.real, Kp2=-(g.imag * 0.2))
 
 
 def noise_levels(plant_start, short=False):

@@ -24,6 +24,7 @@ input and output of both FMUs (several times slower through fmpy).
 from __future__ import annotations
 
 import ctypes
+import functools
 import shutil
 import tempfile
 from dataclasses import dataclass, field
@@ -44,14 +45,28 @@ CONNECTIONS = [
 ]
 
 
-def reference_steps(levels=(0.5, 0.3, 0.5, 0.3, 0.5, 0.3), period=10.0):
-    """xr(t): a staircase, level k from t = k*period (the last one holds)."""
-    levels = tuple(levels)
+class reference_steps:
+    """xr(t): a staircase, level k from t = k*period (the last one holds);
+    `sample(times)` gives it at a whole array of times at once, equal to
+    calling it at each."""
 
-    def xr(t):
-        return levels[min(int((t + 1e-9) // period), len(levels) - 1)]
+    def __init__(self, levels=(0.5, 0.3, 0.5, 0.3, 0.5, 0.3), period=10.0):
+        self.levels, self.period = tuple(levels), period
 
-    return xr
+    def __call__(self, t):
+        return self.levels[min(int((t + 1e-9) // self.period), len(self.levels) - 1)]
+
+    def sample(self, times):
+        k = np.minimum(((np.asarray(times) + 1e-9) // self.period).astype(int), len(self.levels) - 1)
+        return np.asarray(self.levels, dtype=float)[k]
+
+
+def sample(fn, times) -> np.ndarray:
+    """An external input's values at `times`: at once where it offers
+    `sample`, else one call per time."""
+    if hasattr(fn, "sample"):
+        return np.asarray(fn.sample(times), dtype=float)
+    return np.array([fn(t) for t in times], dtype=float)
 
 
 @dataclass
@@ -98,9 +113,17 @@ def _split(name):
 
 
 def _variables(path):
+    """(model description, variables by name) of an FMU, read once per
+    version of the file."""
+    p = Path(path)
+    return _read_variables(str(p), p.stat().st_mtime_ns if p.exists() else 0)
+
+
+@functools.lru_cache(maxsize=32)
+def _read_variables(path, _mtime):
     from fmpy import read_model_description
 
-    md = read_model_description(str(path))
+    md = read_model_description(path)
     return md, {v.name: v for v in md.modelVariables}
 
 
@@ -150,12 +173,13 @@ class _Fmpy:
     """One FMU through fmpy (FMU2Slave, or FMU3Slave for an FMI 3.0 FMU),
     with batched get/set by type."""
 
-    def __init__(self, name, path, start, t0, stop, workdir):
+    def __init__(self, name, path, start, t0, stop, workdir, unzipped=None):
+        """`unzipped`: the FMU already extracted there (else into workdir/name)."""
         from fmpy import extract
 
         self.md, self.vars = _variables(path)
         self.v3 = self.md.fmiVersion.startswith("3")
-        unzip = extract(str(path), unzipdir=str(Path(workdir) / name))
+        unzip = unzipped or extract(str(path), unzipdir=str(Path(workdir) / name))
         if self.v3:
             from fmpy.fmi3 import FMU3Slave as Slave
         else:
@@ -167,15 +191,19 @@ class _Fmpy:
             instanceName=name,
         )
         self.fmu.instantiate()
-        if self.v3:
-            self.fmu.enterInitializationMode(startTime=t0)
-        else:
-            self.fmu.setupExperiment(startTime=t0)
-            self.fmu.enterInitializationMode()
-        self.functions = self._functions()
-        for k, v in start.items():
-            self.set(k, v)
-        self.fmu.exitInitializationMode()
+        try:
+            if self.v3:
+                self.fmu.enterInitializationMode(startTime=t0)
+            else:
+                self.fmu.setupExperiment(startTime=t0)
+                self.fmu.enterInitializationMode()
+            self.functions = self._functions()
+            for k, v in start.items():
+                self.set(k, v)
+            self.fmu.exitInitializationMode()
+        except BaseException:
+            self.fmu.freeInstance()  # a refused start value frees what it instantiated
+            raise
         self.step = self._stepper()
 
     def _functions(self):
@@ -295,67 +323,197 @@ class _Fmpy:
 
 
 def run_fmpy(system: System, stop_time: float, step: float = 1e-3, start_time: float = 0.0) -> np.ndarray:
-    """The closed loop through fmpy, Jacobi order, fixed step."""
+    """The closed loop through fmpy, Jacobi order, fixed step. Where every
+    signal of the loop and every recorded one is a scalar Real (the loop's
+    signals, the default), the loop calls the FMUs' C functions directly
+    and they read into and set from one preallocated array (`_Direct`);
+    otherwise (record="all", Booleans, FMI 3.0 array elements) each step
+    goes through fmpy's calls. Both give the same rows."""
     workdir = tempfile.mkdtemp(prefix="crane-master-")
     fmus = {}
     try:
         for name, (path, start) in system.fmus.items():
             fmus[name] = _Fmpy(name, path, start, start_time, stop_time, workdir)
         record = _record_list(system, {n: f.vars for n, f in fmus.items()})
-        # What each FMU must give at every point: connection sources and recorded signals.
-        wanted = {n: [] for n in fmus}
-        for src, _ in system.connections:
-            wanted[_split(src)[0]].append(_split(src)[1])
-        for r in record:
-            f, v = _split(r)
-            if v not in wanted[f]:
-                wanted[f].append(v)
-        readers = {n: fmus[n].reader(vs) for n, vs in wanted.items()}
-        where = {f"{n}.{v}": (n, i) for n, vs in wanted.items() for i, v in enumerate(vs)}
-        # Inputs per FMU: connections and external inputs, set in one call.
-        targets = {n: [] for n in fmus}
-        sources = {n: [] for n in fmus}
-        for src, dst in system.connections:
-            targets[_split(dst)[0]].append(_split(dst)[1])
-            sources[_split(dst)[0]].append(where[src])
-        for dst, fn in system.inputs.items():
-            targets[_split(dst)[0]].append(_split(dst)[1])
-            sources[_split(dst)[0]].append(fn)
-        writers = {n: fmus[n].writer(vs) for n, vs in targets.items() if vs}
-        events = sorted(system.events, key=lambda e: e[0])
-
         n_steps = int(round((stop_time - start_time) / step))
-        out = np.zeros(n_steps + 1, dtype=_dtype(record))
-        rec_where = [where[r] for r in record]
-        inputs_of = {r: (n, v) for r in record for n, v in [_split(r)] if v in targets[n]}
-        order = list(fmus)
-        for k in range(n_steps + 1):
-            t = start_time + k * step
-            values = {n: readers[n]() for n in order}
-            while events and events[0][0] <= t + 0.5 * step:
-                _, name, value = events.pop(0)
-                f, v = _split(name)
-                fmus[f].set(v, value)
-            set_now = {}
-            for n, w in writers.items():
-                vals = [values[s[0]][s[1]] if isinstance(s, tuple) else s(t) for s in sources[n]]
-                set_now[n] = vals
-                w(vals)
-            row = out[k]
-            row["time"] = t
-            for r, (n, i) in zip(record, rec_where):
-                row[r] = values[n][i]
-            for r, (n, v) in inputs_of.items():
-                row[r] = set_now[n][targets[n].index(v)]
-            if k == n_steps:
-                break
-            for n in order:
-                fmus[n].step(t, step)
-        return out
+        direct = _Direct.of(system, fmus, record)
+        if direct is not None:
+            return direct.run(start_time, step, n_steps)
+        return _run_calls(system, fmus, record, start_time, step, n_steps)
     finally:
         for f in fmus.values():
             f.close()
         shutil.rmtree(workdir, ignore_errors=True)
+
+
+class _Direct:
+    """The Jacobi loop over the FMUs' C functions (crane.fmi_direct): one
+    row of a preallocated array per communication point holds each FMU's
+    inputs as one block (the external inputs, sampled beforehand, then the
+    connections' values, grouped by source FMU) and the other recorded
+    outputs; each source FMU reads its connected outputs straight into the
+    blocks they feed, each FMU is set from its block in one call."""
+
+    def __init__(self, system, fmus, record, columns, width, gets, sets, steps):
+        self.system, self.fmus, self.record = system, fmus, record
+        self.columns, self.width, self.gets, self.sets, self.steps = columns, width, gets, sets, steps
+
+    @classmethod
+    def of(cls, system, fmus, record):
+        """The loop for this system, or None where it cannot take it."""
+        from crane.fmi_direct import Direct, value_references
+
+        def real(name):
+            f, v = _split(name)
+            return f in fmus and v in fmus[f].vars and _size(fmus[f].vars[v]) == 1 and \
+                fmus[f].kind(v) == ("Float64" if fmus[f].v3 else "Real")
+
+        names = [s for c in system.connections for s in c] + list(system.inputs) + list(record)
+        sources = [src for src, _ in system.connections]
+        if not all(real(n) for n in names) or len(set(sources)) != len(sources):
+            return None
+        columns = {}  # signal -> column; a connection's source shares its target's
+        blocks = {}  # target FMU -> [(source FMU or None, [target variable])]
+        for dst in system.inputs:
+            f, v = _split(dst)
+            blocks.setdefault(f, [(None, [])])[0][1].append(v)
+        for src, dst in system.connections:
+            (sf, _), (df, dv) = _split(src), _split(dst)
+            groups = blocks.setdefault(df, [(None, [])])
+            group = next((g for g in groups if g[0] == sf), None)
+            if group is None:
+                groups.append(group := (sf, []))
+            group[1].append(dv)
+        sets, pending, width = [], [], 0
+        for df, groups in blocks.items():
+            first = width
+            for sf, variables in groups:
+                src_of = {_split(d)[1]: s for s, d in system.connections
+                          if _split(d)[0] == df and _split(s)[0] == sf}
+                if sf is not None:
+                    pending.append((sf, [_split(src_of[v])[1] for v in variables], width))
+                for v in variables:
+                    columns[f"{df}.{v}"] = width
+                    if sf is not None:
+                        columns[src_of[v]] = width
+                    width += 1
+            sets.append((df, [v for _, vs in groups for v in vs], first))
+        for r in record:
+            if r not in columns:
+                f, v = _split(r)
+                pending.append((f, [v], width))
+                columns[r] = width
+                width += 1
+        # Reads of one FMU into consecutive columns: one get.
+        gets = []
+        for f, variables, col in pending:
+            if gets and gets[-1][0] == f and gets[-1][2] + len(gets[-1][1]) == col:
+                gets[-1][1].extend(variables)
+            else:
+                gets.append((f, list(variables), col))
+        direct = {n: Direct(fmu.fmu) for n, fmu in fmus.items()}
+
+        def call(fn, f, variables, col):
+            vrs = value_references([fmus[f].vars[v].valueReference for v in variables])
+            return (fn, vrs, vrs.ctypes.data, len(variables), 8 * col)
+
+        gets = [call(direct[f].get_real, f, vs, col) for f, vs, col in gets]
+        sets = [call(direct[f].set_real, f, vs, col) for f, vs, col in sets if vs]
+        return cls(system, fmus, record, columns, width, gets, sets, [direct[n].step for n in fmus])
+
+    def run(self, start_time, step, n_steps):
+        from crane.fmi_direct import address
+
+        times = start_time + np.arange(n_steps + 1) * step
+        rec = np.zeros((n_steps + 1, self.width))
+        for dst, fn in self.system.inputs.items():
+            rec[:, self.columns[dst]] = sample(fn, times)
+        events = sorted(self.system.events, key=lambda e: e[0])
+        # Each event at the first point at or after its time (half a step's tolerance).
+        at = [int(np.searchsorted(times + 0.5 * step, te)) for te, _, _ in events]
+        base, row = address(rec), rec.strides[0]
+        gets = [(fn, vr, n, off) for fn, _, vr, n, off in self.gets]
+        sets = [(fn, vr, n, off) for fn, _, vr, n, off in self.sets]
+        steps, fmus = self.steps, self.fmus
+        next_event = at[0] if at else -1
+        for k in range(n_steps + 1):
+            a = base + k * row
+            status = 0
+            for fn, vr, n, off in gets:
+                status |= fn(vr, n, a + off)
+            while k == next_event:
+                _, name, value = events.pop(0)
+                at.pop(0)
+                f, v = _split(name)
+                fmus[f].set(v, value)
+                next_event = at[0] if at else -1
+            for fn, vr, n, off in sets:
+                status |= fn(vr, n, a + off)
+            if k < n_steps:
+                t = start_time + k * step
+                for do_step in steps:
+                    status |= do_step(t, step, 1)
+            if status > 1:
+                raise RuntimeError(f"a get, set or step at t = {times[k]} returned status {status} "
+                                   "(the FMUs' log says why)")
+        out = np.zeros(n_steps + 1, dtype=_dtype(self.record))
+        out["time"] = times
+        for r in self.record:
+            out[r] = rec[:, self.columns[r]]
+        return out
+
+
+def _run_calls(system, fmus, record, start_time, step, n_steps) -> np.ndarray:
+    """The Jacobi loop through fmpy's calls, for any system."""
+    # What each FMU must give at every point: connection sources and recorded signals.
+    wanted = {n: [] for n in fmus}
+    for src, _ in system.connections:
+        wanted[_split(src)[0]].append(_split(src)[1])
+    for r in record:
+        f, v = _split(r)
+        if v not in wanted[f]:
+            wanted[f].append(v)
+    readers = {n: fmus[n].reader(vs) for n, vs in wanted.items()}
+    where = {f"{n}.{v}": (n, i) for n, vs in wanted.items() for i, v in enumerate(vs)}
+    # Inputs per FMU: connections and external inputs, set in one call.
+    targets = {n: [] for n in fmus}
+    sources = {n: [] for n in fmus}
+    for src, dst in system.connections:
+        targets[_split(dst)[0]].append(_split(dst)[1])
+        sources[_split(dst)[0]].append(where[src])
+    for dst, fn in system.inputs.items():
+        targets[_split(dst)[0]].append(_split(dst)[1])
+        sources[_split(dst)[0]].append(fn)
+    writers = {n: fmus[n].writer(vs) for n, vs in targets.items() if vs}
+    events = sorted(system.events, key=lambda e: e[0])
+
+    out = np.zeros(n_steps + 1, dtype=_dtype(record))
+    rec_where = [where[r] for r in record]
+    inputs_of = {r: (n, v) for r in record for n, v in [_split(r)] if v in targets[n]}
+    order = list(fmus)
+    for k in range(n_steps + 1):
+        t = start_time + k * step
+        values = {n: readers[n]() for n in order}
+        while events and events[0][0] <= t + 0.5 * step:
+            _, name, value = events.pop(0)
+            f, v = _split(name)
+            fmus[f].set(v, value)
+        set_now = {}
+        for n, w in writers.items():
+            vals = [values[s[0]][s[1]] if isinstance(s, tuple) else s(t) for s in sources[n]]
+            set_now[n] = vals
+            w(vals)
+        row = out[k]
+        row["time"] = t
+        for r, (n, i) in zip(record, rec_where):
+            row[r] = values[n][i]
+        for r, (n, v) in inputs_of.items():
+            row[r] = set_now[n][targets[n].index(v)]
+        if k == n_steps:
+            break
+        for n in order:
+            fmus[n].step(t, step)
+    return out
 
 
 def run_libcosim(system: System, stop_time: float, step: float = 1e-3, start_time: float = 0.0) -> np.ndarray:

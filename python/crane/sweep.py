@@ -129,29 +129,67 @@ def closed_loop_inputs(xr, seconds: float, h: float) -> np.ndarray:
     return np.array([(ti, xr(ti), 0.0, False, False) for ti in t], dtype=dtype)
 
 
-_FMU_CACHE: dict = {}
+_LOADED: dict = {}
 
 
-def _local_fmu(fmu_bytes: bytes) -> str:
-    """The FMU, unpacked once per worker process (fmpy then loads it once)."""
+def _loaded(fmu_bytes: bytes):
+    """The FMU unpacked once per worker process: (its path, its folder)."""
     from fmpy import extract
 
     key = hashlib.sha256(fmu_bytes).hexdigest()
-    if key not in _FMU_CACHE:
-        d = tempfile.mkdtemp(prefix="crane-sweep-")
-        path = Path(d) / "CraneClosedLoop.fmu"
+    if key not in _LOADED:
+        d = Path(tempfile.mkdtemp(prefix="crane-sweep-"))
+        path = d / "CraneClosedLoop.fmu"
         path.write_bytes(fmu_bytes)
-        _FMU_CACHE[key] = extract(str(path), unzipdir=str(Path(d) / "unzipped"))
-    return _FMU_CACHE[key]
+        _LOADED[key] = (path, extract(str(path), unzipdir=str(d / "unzipped")))
+    return _LOADED[key]
+
+
+OUTPUT_INTERVAL = 0.01  # s: the closed-loop FMU steps the two FMUs at 1 ms inside
+
+
+def simulate(fmu_bytes: bytes, starts: dict, xr: np.ndarray, h: float, outputs: list[str]):
+    """The closed-loop FMU from t = 0 in len(xr) - 1 steps of h, xr[k] the
+    reference over step k (set only where it changes): (the Real outputs
+    `outputs` at every point, len(xr) x len(outputs); the Boolean `impact`
+    at every point). One get of the Reals and one of impact per step, into
+    preallocated arrays (crane.fmi_direct); an error status raises."""
+    from crane.fmi_direct import Direct, address, value_references
+
+    path, unzipped = _loaded(fmu_bytes)
+    fmu = master._Fmpy("closed_loop", path, starts, 0.0, None, None, unzipped=unzipped)
+    try:
+        d = Direct(fmu.fmu)
+        vr = lambda names: value_references([fmu.vars[n].valueReference for n in names])  # noqa: E731
+        out_vr, xr_vr, impact_vr = vr(outputs), vr(["xr"]), vr(["impact"])
+        n, m = len(xr) - 1, len(outputs)
+        y = np.empty((n + 1, m))
+        impact = np.zeros(n + 1, dtype=d.boolean_dtype)
+        xr = np.ascontiguousarray(xr, dtype=float)
+        get, get_b, set_, step = d.get_real, d.get_boolean, d.set_real, d.step
+        a_out, a_xr, a_imp = out_vr.ctypes.data, xr_vr.ctypes.data, impact_vr.ctypes.data
+        y0, x0, i0, row, isz = address(y), address(xr), address(impact), y.strides[0], impact.itemsize
+        last = np.nan
+        for k in range(n + 1):
+            status = get(a_out, m, y0 + k * row) | get_b(a_imp, 1, i0 + k * isz)
+            if k < n:
+                if xr[k] != last:
+                    last = xr[k]
+                    status |= set_(a_xr, 1, x0 + 8 * k)
+                status |= step(k * h, h, 1)
+            if status > 1:
+                raise RuntimeError(f"the closed-loop FMU returned status {status} at t = {k * h:g}")
+        return y, impact.astype(bool)
+    finally:
+        fmu.close()
 
 
 def run_point(point: dict, starts: dict, fmu_bytes: bytes, seconds: float) -> dict:
     """One closed-loop run of a point (its row's parameters) with the
     closed-loop FMU's start values `starts`; never raises: a failure is a
     row with its message."""
-    from fmpy import simulate_fmu
-
     from crane.closed_loop_metrics import step_metrics, step_times
+    from crane.truth import plant_values
 
     row = dict(point)
     row.update({m: np.nan for m in METRICS}, impact=False, t_impact=np.nan, error="", worker=_worker())
@@ -161,31 +199,29 @@ def run_point(point: dict, starts: dict, fmu_bytes: bytes, seconds: float) -> di
     # instance is freed and calls it from the next, which then crashes.)
     log = io.StringIO()
     try:
-        h = 0.01  # output interval; the container steps the FMUs at 1 ms inside
-        xr = master.reference_steps()
+        h = OUTPUT_INTERVAL
+        t = np.arange(int(round(seconds / h)) + 1) * h
+        xr = master.reference_steps().sample(t)
+        outputs = ["xp", "u"] + [e for e, _ in ESTIMATES]
         with contextlib.redirect_stdout(log):
-            r = simulate_fmu(
-                _local_fmu(fmu_bytes), stop_time=seconds, step_size=h, output_interval=h,
-                input=closed_loop_inputs(xr, seconds, h),
-                output=["xp", "u", "impact"] + [e for e, _ in ESTIMATES], start_values=starts,
-            )
-        res = {"time": r["time"], "controller.xr": np.array([xr(x) for x in r["time"]]), "plant.xp": r["xp"]}
-        ks = list(step_times(res)) + [len(r)]
+            y, impact = simulate(fmu_bytes, starts, xr, h, outputs)
+        r = dict(zip(outputs, y.T))
+        res = {"time": t, "controller.xr": xr, "plant.xp": r["xp"]}
+        ks = list(step_times(res)) + [len(t)]
         steps = [step_metrics(res, k0, k1) for k0, k1 in zip(ks[:-1], ks[1:])]
         row["settling_time"] = max(m["settling_time"] for m in steps)
         row["overshoot"] = max(m["overshoot"] for m in steps)
         row["final_error"] = steps[-1]["final_error"]
         row["max_u"] = float(np.abs(r["u"]).max())
-        hit = np.nonzero(r["impact"])[0]
+        hit = np.nonzero(impact)[0]
         if len(hit):
-            row["impact"], row["t_impact"] = True, float(r["time"][hit[0]])
-        truth = true_values(starts, float(r["xp"][-1]))
+            row["impact"], row["t_impact"] = True, float(t[hit[0]])
+        truth = plant_values(_plant_start(starts), float(r["xp"][-1]))
         for est, key in ESTIMATES:
             row[f"{est}_error"] = float(r[est][-1] / truth[key] - 1.0)
     except Exception as e:  # noqa: BLE001 - a failed point is a result, not an abort
         problems = [line.split("] ", 1)[-1] for line in log.getvalue().splitlines()
-                    if line.startswith(("[WARNING]", "[ERROR]", "[FATAL]"))
-                    and line.split("] ", 1)[-1].startswith(("plant.fmu:", "controller.fmu:"))]
+                    if line.startswith(("[WARNING]", "[ERROR]", "[FATAL]"))]
         said = f" ({'; '.join(problems)})" if problems else ""
         row["error"] = f"{type(e).__name__}: {e}{said}".replace("\n", " ")[:500]
     return row
@@ -201,17 +237,19 @@ def _worker() -> str:
         return ""
 
 
+def _plant_start(starts: dict) -> dict:
+    """The plant's start values of the closed-loop FMU's start values `starts`."""
+    plant = dict(scenario.PLANT)
+    plant.update({k.split(".", 1)[1]: v for k, v in starts.items() if k.startswith("plant.")})
+    return plant
+
+
 def true_values(starts: dict, xp: float) -> dict:
     """The plant's true values for the closed-loop FMU's start values (the
     linear model's, or the nonlinear plant's linearization at xp)."""
-    from crane.demo_closed_loop import true_values as truth
+    from crane.truth import plant_values
 
-    plant = dict(scenario.PLANT)
-    for k, v in starts.items():
-        element, name = k.split(".", 1)
-        if element == "plant":
-            plant[name] = v
-    return truth(plant, xp)
+    return plant_values(_plant_start(starts), xp)
 
 
 def grid(params: list[tuple[str, list]]) -> list[dict]:

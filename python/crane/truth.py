@@ -18,8 +18,9 @@ from dataclasses import replace
 
 import numpy as np
 
+from crane import linear_model as lm
 from crane import nonlinear_model as nl
-
+from crane.scenario import is_nonlinear
 
 
 def linearize(xp: float, p: nl.Parameters = nl.Parameters(), f: float = 0.0):
@@ -50,3 +51,17 @@ def true_values(xp: float, p: nl.Parameters = nl.Parameters(), f: float = 0.0):
     g = C @ np.linalg.solve(1j * w * np.eye(len(b)) - A, b)
     return dict(w0=abs(e), z0=-e.real / abs(e), Kx=(g[0] * 1j * w).real,
                 Kp1=g[1].imag / w, Kp2=g[1].real)
+
+
+def plant_values(plant_start: dict, xp: float | None = None) -> dict:
+    """The values the identifiers estimate for a plant's start values: for
+    the nonlinear plant `true_values` at piston position xp; for the linear
+    model its own (lm), which do not depend on xp."""
+    if is_nonlinear(plant_start):
+        names = nl.Parameters.__dataclass_fields__
+        return true_values(xp, nl.Parameters(**{k: v for k, v in plant_start.items() if k in names}))
+    names = lm.Parameters.__dataclass_fields__
+    p = lm.Parameters(**{k: v for k, v in plant_start.items() if k in names})
+    w0, z0 = lm.resonance(p)
+    g = lm.frequency_response([0.2], p)[0][1] / 0.2j  # pLe/U ≈ Kp1 + Kp2/s at low frequency
+    return dict(w0=w0, z0=z0, Kx=lm.velocity_gain(p), Kp1=g.real, Kp2=-(g.imag * 0.2))
