@@ -1,6 +1,8 @@
 """The closed loop as one system, as other FMI tools take it:
 target/fmu/CraneClosedLoop.ssp (SSP 1.0) in libcosim and in Ecos, and
-target/fmu/CraneClosedLoop.fmu (an FMU container of both FMUs) in fmpy's
+target/fmu/container/CraneClosedLoop.fmu (fmu-manipulation-toolbox's FMU container
+of both FMUs, kept as a check of that importer; the closed loop built from
+the two model crates is tests/test_closed_loop_fmu.py's) in fmpy's
 simulate_fmu. Each must reproduce the project's own Jacobi master
 (crane.master.run_fmpy) on the report's experiment.
 
@@ -24,10 +26,10 @@ from fmpy.validation import validate_fmu
 
 from crane import master, scenario, ssp
 from crane.sweep import closed_loop_inputs
-from crane.paths import CONTROLLER_FMU, FMU_DIR, PLANT_FMU
+from crane.paths import CONTAINER_FMU, CONTROLLER_FMU, FMU_DIR, PLANT_FMU
 
 SSP = FMU_DIR / "CraneClosedLoop.ssp"
-CLOSED_LOOP_FMU = FMU_DIR / "CraneClosedLoop.fmu"
+CLOSED_LOOP_FMU = CONTAINER_FMU
 SCHEMAS = Path(__file__).parent / "schemas" / "ssp-1.0"
 STOP = 30.0  # s: three of the report's reference steps
 BOUND = 1e-9

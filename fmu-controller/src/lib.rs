@@ -407,6 +407,7 @@ impl Model for CraneController {
     }
 }
 
+#[cfg(feature = "export")]
 fmi2::export_model!(CraneController);
 // The same library exports the FMI 3.0 functions over the same model.
 use fmi3 as _;

@@ -151,6 +151,7 @@ impl Model for CranePlant {
     }
 }
 
+#[cfg(feature = "export")]
 fmi2::export_model!(CranePlant);
 // The same library exports the FMI 3.0 functions over the same model.
 use fmi3 as _;

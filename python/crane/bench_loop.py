@@ -1,21 +1,32 @@
-"""Benchmark: the wall time of a 60 s closed loop (the report's experiment,
-1 ms communication step) by each path, all in this one run, and the
-parameter study's throughput with 1 and 2 workers.
+"""Benchmark: a 60 s closed loop (the report's experiment, 1 ms inside) by
+each path, as a ratio to the floor measured in the same run, and the
+parameter study's throughput as a share of what the floor allows on the
+machine's cores.
 
-    .venv/bin/python -m crane.bench_loop [--sweep-points N]
+The floor: CranePlant and CraneController (FMI 2.0, the linux64
+libraries) stepped in Jacobi order at 1 ms by a C loop (crane/jacobi.c,
+built with the C compiler), nothing recorded: the models' own cost plus
+the C calls' (the instances are made by fmpy, outside the timing).
+
+    .venv/bin/python -m crane.bench_loop [--sweep-points N] [--memory-points M] [--quick]
 """
+from __future__ import annotations
+
 import argparse
+import os
+import tempfile
 import time
 from pathlib import Path
-import tempfile
 
 import numpy as np
 
-from crane import master, scenario, sweep
+from crane import jacobi, master, scenario, sweep
 from crane.paths import CONTROLLER_FMU, FMU_DIR, PLANT_FMU
 
 
 def _timed(f, repeat=3):
+    """The best of `repeat` wall times of f() (the VM's speed swings: the
+    least disturbed run)."""
     best = np.inf
     for _ in range(repeat):
         t0 = time.perf_counter()
@@ -24,49 +35,159 @@ def _timed(f, repeat=3):
     return best
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--sweep-points", type=int, default=24)
-    a = ap.parse_args()
-    T = scenario.STOP
+def floor(seconds: float, repeat=3) -> float:
+    """The C loop over the two FMUs for `seconds` of simulated time (see the
+    module's docstring), best of `repeat`."""
+    system = master.closed_loop(scenario.PLANT, scenario.CONTROLLER)
+    workdir = tempfile.mkdtemp(prefix="crane-floor-")
+    n = int(round(seconds / scenario.STEP))
+    best = np.inf
+    for _ in range(repeat):
+        fmus = {name: master._Fmpy(name, path, start, 0.0, None, workdir) for name, (path, start) in
+                system.fmus.items()}
+        try:
+            direct = master._Direct.of(system, fmus, [])
+            rec = np.zeros((1, direct.width))
+            rec[0, direct.columns["controller.xr"]] = master.reference_steps()(0.0)
+            t0 = time.perf_counter()
+            direct.full.rows(rec, 0, n + 1, n, 0.0, scenario.STEP, one_row=True)
+            best = min(best, time.perf_counter() - t0)
+        finally:
+            for f in fmus.values():
+                f.close()
+    return best
+
+
+def _ecos(T, xr):
+    from ecospy import EcosSimulation
+
+    sim = EcosSimulation(step_size=scenario.STEP, ssp_path=str(FMU_DIR / "CraneClosedLoop.ssp"))
+    sim.init(parameter_set="demo")
+    for k in range(int(T / scenario.STEP)):
+        sim.set_real("controller::xr", xr(k * scenario.STEP))
+        sim.step()
+    sim.terminate()
+
+
+def _simulate_fmu(T):
+    """The closed-loop FMU in fmpy's simulate_fmu at 10 ms (the sweep's former path)."""
+    from fmpy import simulate_fmu
+
+    h = sweep.OUTPUT_INTERVAL
+    simulate_fmu(str(sweep.CLOSED_LOOP_FMU), stop_time=T, step_size=h, output_interval=h,
+                 input=sweep.closed_loop_inputs(master.reference_steps(), T, h), output=["xp", "u"])
+
+
+def _python_rows(f):
+    """f() with crane.jacobi's rows made from Python (no C compiler)."""
+    native = jacobi.native
+    jacobi.native = lambda: None
+    try:
+        return f()
+    finally:
+        jacobi.native = native
+
+
+def paths(T: float, quick: bool):
     fmus = {"plant": (PLANT_FMU, scenario.PLANT), "controller": (CONTROLLER_FMU, scenario.CONTROLLER)}
     xr = master.reference_steps()
-    rows = []
-    two = master.System(fmus=fmus, inputs={"controller.xr": xr}, record=["plant.xp", "controller.u"])
-    rows.append(("crane.master through fmpy, 2 variables recorded", _timed(lambda: master.run_fmpy(two, T))))
     loop = master.System(fmus=fmus, inputs={"controller.xr": xr})
-    rows.append(("crane.master through fmpy, the loop's signals (default)", _timed(lambda: master.run_fmpy(loop, T))))
     everything = master.System(fmus=fmus, inputs={"controller.xr": xr}, record="all")
-    rows.append(("crane.master through fmpy, record=\"all\"", _timed(lambda: master.run_fmpy(everything, T), 1)))
-    rows.append(("crane.master through libcosim, the loop's signals", _timed(lambda: master.run_libcosim(loop, T), 1)))
-
-    def ecos():
-        from ecospy import EcosSimulation
-
-        sim = EcosSimulation(step_size=scenario.STEP, ssp_path=str(FMU_DIR / "CraneClosedLoop.ssp"))
-        sim.init(parameter_set="demo")
-        for k in range(int(T / scenario.STEP)):
-            sim.set_real("controller::xr", xr(k * scenario.STEP))
-            sim.step()
-        sim.terminate()
-
-    rows.append(("CraneClosedLoop.ssp in Ecos, xr set every step from Python", _timed(ecos, 1)))
     fmu = sweep.CLOSED_LOOP_FMU.read_bytes()
     sweep.run_point({}, {}, fmu, 1.0)  # unpack once, as a worker does
-    rows.append(("CraneClosedLoop.fmu in simulate_fmu, 10 ms output (one sweep point)",
-                 _timed(lambda: sweep.run_point({}, {}, fmu, T))))
-    print(f"{'path':72s} wall [s]")
-    for name, t in rows:
-        print(f"{name:72s} {t:8.2f}")
-    n = a.sweep_points
-    params = [("M2", list(np.linspace(3e4, 1.2e5, n)))]
+    rows = [
+        ("crane.master, the loop's signals (C rows)", lambda: master.run_fmpy(loop, T), 3),
+        ("crane.master, the loop's signals, rows from Python (ctypes)",
+         lambda: _python_rows(lambda: master.run_fmpy(loop, T)), 1),
+        (f"{sweep.CLOSED_LOOP_FMU.name}, one sweep point (10 ms steps, C rows)",
+         lambda: sweep.run_point({}, {}, fmu, T), 3),
+        (f"{sweep.CLOSED_LOOP_FMU.name} in fmpy's simulate_fmu (10 ms)", lambda: _simulate_fmu(T), 1),
+    ]
+    if not quick:
+        rows += [
+            ("crane.master through fmpy's calls, record=\"all\"", lambda: master.run_fmpy(everything, T), 1),
+            ("crane.master through libcosim, the loop's signals", lambda: master.run_libcosim(loop, T), 1),
+            ("CraneClosedLoop.ssp in Ecos, xr set every step from Python", lambda: _ecos(T, xr), 1),
+        ]
+    return [(name, _timed(f, repeat)) for name, f, repeat in rows]
+
+
+def study(n_points: int, workers: int, T: float) -> tuple[float, float]:
+    """(points per minute from submission to the last row, the same with
+    the cluster's start) of an n-point M2 study."""
+    params = [("M2", list(np.linspace(3e4, 1.2e5, n_points)))]
+    with tempfile.TemporaryDirectory() as d:
+        t0 = time.perf_counter()
+        timing = {}
+        sweep.run(params, Path(d), T, workers=workers, progress=False, timing=timing)
+        wall = time.perf_counter() - t0
+    return 60 * n_points / timing["points"], 60 * n_points / wall
+
+
+def _rss_mib() -> float:
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
+
+
+def memory(n_points: int, T: float, every: int = 50) -> dict:
+    """Each worker's resident memory (MiB) after every `every` points of an
+    n-point study on a LocalCluster of two workers."""
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    variables = sweep.closed_loop_variables()
+    fmu_bytes = sweep.CLOSED_LOOP_FMU.read_bytes()
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        fmu = client.scatter(fmu_bytes, broadcast=True)
+        points = [{"M2": m} for m in np.linspace(3e4, 1.2e5, n_points)]
+        futures = [client.submit(sweep.run_point, p, sweep.start_values(p, variables), fmu, T, pure=False)
+                   for p in points]
+        samples = {}
+        for done, fut in enumerate(as_completed(futures), 1):
+            assert fut.result()["error"] == ""
+            if done % every == 0:
+                for w, rss in client.run(_rss_mib).items():
+                    samples.setdefault(w, []).append((done, rss))
+    return samples
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--sweep-points", type=int, default=96)
+    ap.add_argument("--memory-points", type=int, default=0, help="also a study of this many points, "
+                    "sampling each worker's memory")
+    ap.add_argument("--quick", action="store_true", help="leave out record=all, libcosim and Ecos")
+    a = ap.parse_args()
+    T = scenario.STOP
+    cores = os.cpu_count() or 1
+    t_floor = floor(T)
+    print(f"floor: {t_floor:.3f} s per {T:.0f} s run; {cores} cores x floor = "
+          f"{60 * cores / t_floor:.0f} points/min")
+    print(f"{'path':66s} {'wall [s]':>9s} {'x floor':>8s}")
+    for name, t in paths(T, a.quick):
+        print(f"{name:66s} {t:9.3f} {t / t_floor:8.2f}")
+    fmu = sweep.CLOSED_LOOP_FMU.read_bytes()
+    per_second = []
+    for seconds in (10.0, 60.0, 300.0):
+        t = _timed(lambda: sweep.run_point({}, {}, fmu, seconds), 3)
+        per_second.append(t / seconds)
+        print(f"one sweep point of {seconds:5.0f} s: {1e3 * t / seconds:.2f} ms per simulated second "
+              f"({t / seconds / (t_floor / T):.2f} x floor)")
+    print(f"cost per simulated second, largest / smallest: {max(per_second) / min(per_second):.3f}")
+    rates = {}
     for workers in (1, 2):
-        with tempfile.TemporaryDirectory() as d:
-            t0 = time.perf_counter()
-            sweep.run(params, Path(d), T, workers=workers, progress=False)
-            wall = time.perf_counter() - t0
-        print(f"sweep of {n} points of {T:.0f} s, {workers} worker(s), cluster start included: "
-              f"{wall:.1f} s, {60 * n / wall:.0f} points per minute")
+        rates[workers], with_start = study(a.sweep_points, workers, T)
+        print(f"study of {a.sweep_points} points of {T:.0f} s, {workers} worker(s): {rates[workers]:.0f} "
+              f"points/min ({with_start:.0f} with the cluster's start), "
+              f"{100 * rates[workers] / (60 * workers / t_floor):.0f} % of {workers} x floor, "
+              f"{100 * rates[workers] / (60 * cores / t_floor):.0f} % of {cores} cores x floor")
+    print(f"1 -> 2 workers: {rates[2] / rates[1]:.2f} x")
+    if a.memory_points:
+        for w, s in memory(a.memory_points, T).items():
+            after = [r for done, r in s if done >= 50]
+            print(f"worker {w}: RSS {', '.join(f'{r:.0f}' for _, r in s)} MiB; growth after the first 50 "
+                  f"points {after[-1] - after[0]:+.1f} MiB")
+    print(f"(floor re-measured at the end: {floor(T):.3f} s)")
 
 
 if __name__ == "__main__":

@@ -347,21 +347,27 @@ def run_fmpy(system: System, stop_time: float, step: float = 1e-3, start_time: f
 
 
 class _Direct:
-    """The Jacobi loop over the FMUs' C functions (crane.fmi_direct): one
-    row of a preallocated array per communication point holds each FMU's
-    inputs as one block (the external inputs, sampled beforehand, then the
-    connections' values, grouped by source FMU) and the other recorded
-    outputs; each source FMU reads its connected outputs straight into the
-    blocks they feed, each FMU is set from its block in one call."""
+    """The Jacobi loop as rows of one preallocated array (crane.jacobi: in
+    C where a compiler is at hand): a row per communication point holds each
+    FMU's inputs as one block (the external inputs, sampled beforehand,
+    then the connections' values, grouped by source FMU) and the other
+    recorded outputs; each source FMU reads its connected outputs straight
+    into the blocks they feed, each FMU is set from its block in one call.
+    At a point with parameter events the row is split: gets, the events
+    (through fmpy), sets and steps."""
 
-    def __init__(self, system, fmus, record, columns, width, gets, sets, steps):
-        self.system, self.fmus, self.record = system, fmus, record
-        self.columns, self.width, self.gets, self.sets, self.steps = columns, width, gets, sets, steps
+    def __init__(self, system, fmus, record, columns, width, gets, sets):
+        from crane.jacobi import Instance, Loop
+
+        self.system, self.fmus, self.record, self.columns, self.width = system, fmus, record, columns, width
+        instances = [Instance(f.fmu) for f in fmus.values()]
+        self.full = Loop(instances, gets, sets)
+        self.reads, self.writes = Loop(instances, gets, []), Loop(instances, [], sets)
 
     @classmethod
     def of(cls, system, fmus, record):
         """The loop for this system, or None where it cannot take it."""
-        from crane.fmi_direct import Direct, value_references
+        from crane.jacobi import Call
 
         def real(name):
             f, v = _split(name)
@@ -405,25 +411,21 @@ class _Direct:
                 columns[r] = width
                 width += 1
         # Reads of one FMU into consecutive columns: one get.
-        gets = []
+        merged = []
         for f, variables, col in pending:
-            if gets and gets[-1][0] == f and gets[-1][2] + len(gets[-1][1]) == col:
-                gets[-1][1].extend(variables)
+            if merged and merged[-1][0] == f and merged[-1][2] + len(merged[-1][1]) == col:
+                merged[-1][1].extend(variables)
             else:
-                gets.append((f, list(variables), col))
-        direct = {n: Direct(fmu.fmu) for n, fmu in fmus.items()}
+                merged.append((f, list(variables), col))
+        index = {n: i for i, n in enumerate(fmus)}
 
-        def call(fn, f, variables, col):
-            vrs = value_references([fmus[f].vars[v].valueReference for v in variables])
-            return (fn, vrs, vrs.ctypes.data, len(variables), 8 * col)
+        def call(f, variables, col):
+            return Call(index[f], [fmus[f].vars[v].valueReference for v in variables], col)
 
-        gets = [call(direct[f].get_real, f, vs, col) for f, vs, col in gets]
-        sets = [call(direct[f].set_real, f, vs, col) for f, vs, col in sets if vs]
-        return cls(system, fmus, record, columns, width, gets, sets, [direct[n].step for n in fmus])
+        return cls(system, fmus, record, columns, width, [call(*g) for g in merged],
+                   [call(*c) for c in sets if c[1]])
 
     def run(self, start_time, step, n_steps):
-        from crane.fmi_direct import address
-
         times = start_time + np.arange(n_steps + 1) * step
         rec = np.zeros((n_steps + 1, self.width))
         for dst, fn in self.system.inputs.items():
@@ -431,31 +433,18 @@ class _Direct:
         events = sorted(self.system.events, key=lambda e: e[0])
         # Each event at the first point at or after its time (half a step's tolerance).
         at = [int(np.searchsorted(times + 0.5 * step, te)) for te, _, _ in events]
-        base, row = address(rec), rec.strides[0]
-        gets = [(fn, vr, n, off) for fn, _, vr, n, off in self.gets]
-        sets = [(fn, vr, n, off) for fn, _, vr, n, off in self.sets]
-        steps, fmus = self.steps, self.fmus
-        next_event = at[0] if at else -1
-        for k in range(n_steps + 1):
-            a = base + k * row
-            status = 0
-            for fn, vr, n, off in gets:
-                status |= fn(vr, n, a + off)
-            while k == next_event:
-                _, name, value = events.pop(0)
-                at.pop(0)
-                f, v = _split(name)
-                fmus[f].set(v, value)
-                next_event = at[0] if at else -1
-            for fn, vr, n, off in sets:
-                status |= fn(vr, n, a + off)
-            if k < n_steps:
-                t = start_time + k * step
-                for do_step in steps:
-                    status |= do_step(t, step, 1)
-            if status > 1:
-                raise RuntimeError(f"a get, set or step at t = {times[k]} returned status {status} "
-                                   "(the FMUs' log says why)")
+        args = (n_steps, start_time, step)
+        k = 0
+        for ke in sorted(set(a for a in at if a <= n_steps)):
+            self.full.rows(rec, k, ke, *args)
+            self.reads.rows(rec, ke, ke + 1, ke, start_time, step)  # gets only: no step
+            for (_, name, value), a in zip(events, at):
+                if a == ke:
+                    f, v = _split(name)
+                    self.fmus[f].set(v, value)
+            self.writes.rows(rec, ke, ke + 1, *args)
+            k = ke + 1
+        self.full.rows(rec, k, n_steps + 1, *args)
         out = np.zeros(n_steps + 1, dtype=_dtype(self.record))
         out["time"] = times
         for r in self.record:

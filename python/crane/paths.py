@@ -21,3 +21,9 @@ CONTROLLER_FMU = FMU_DIR / "CraneController.fmu"
 FMI3_DIR = FMU_DIR / "fmi3"
 PLANT_FMU3 = FMI3_DIR / "CranePlant.fmu"
 CONTROLLER_FMU3 = FMI3_DIR / "CraneController.fmu"
+# The closed loop of both models as one FMU (crane-closed-loop), FMI 2.0 and 3.0.
+CLOSED_LOOP_FMU = FMU_DIR / "CraneClosedLoop.fmu"
+CLOSED_LOOP_FMU3 = FMI3_DIR / "CraneClosedLoop.fmu"
+# The same loop as fmu-manipulation-toolbox's container of the two FMUs (an
+# interoperability check: tests/test_closed_loop_artifacts.py).
+CONTAINER_FMU = FMU_DIR / "container" / "CraneClosedLoop.fmu"

@@ -46,9 +46,8 @@ from pathlib import Path
 import numpy as np
 
 from crane import master, scenario
-from crane.paths import FMU_DIR
+from crane.paths import CLOSED_LOOP_FMU
 
-CLOSED_LOOP_FMU = FMU_DIR / "CraneClosedLoop.fmu"
 ESTIMATES = [("Kx_hat", "Kx"), ("w0_hat", "w0"), ("z0_hat", "z0"), ("Kp1_hat", "Kp1")]
 METRICS = ["settling_time", "overshoot", "final_error", "max_u"] + [f"{e}_error" for e, _ in ESTIMATES]
 TITLES = {
@@ -148,38 +147,28 @@ def _loaded(fmu_bytes: bytes):
 OUTPUT_INTERVAL = 0.01  # s: the closed-loop FMU steps the two FMUs at 1 ms inside
 
 
-def simulate(fmu_bytes: bytes, starts: dict, xr: np.ndarray, h: float, outputs: list[str]):
+def simulate(fmu_bytes: bytes, starts: dict, xr: np.ndarray, h: float, outputs: list[str]) -> np.ndarray:
     """The closed-loop FMU from t = 0 in len(xr) - 1 steps of h, xr[k] the
-    reference over step k (set only where it changes): (the Real outputs
-    `outputs` at every point, len(xr) x len(outputs); the Boolean `impact`
-    at every point). One get of the Reals and one of impact per step, into
-    preallocated arrays (crane.fmi_direct); an error status raises."""
-    from crane.fmi_direct import Direct, address, value_references
+    reference over step k: a row per point of the Real outputs `outputs`,
+    then the Boolean `impact` as 0/1 (one get of each per step, into one
+    preallocated array, crane.jacobi); an error status raises."""
+    from crane.jacobi import Call, Instance, Loop
 
     path, unzipped = _loaded(fmu_bytes)
     fmu = master._Fmpy("closed_loop", path, starts, 0.0, None, None, unzipped=unzipped)
     try:
-        d = Direct(fmu.fmu)
-        vr = lambda names: value_references([fmu.vars[n].valueReference for n in names])  # noqa: E731
-        out_vr, xr_vr, impact_vr = vr(outputs), vr(["xr"]), vr(["impact"])
-        n, m = len(xr) - 1, len(outputs)
-        y = np.empty((n + 1, m))
-        impact = np.zeros(n + 1, dtype=d.boolean_dtype)
-        xr = np.ascontiguousarray(xr, dtype=float)
-        get, get_b, set_, step = d.get_real, d.get_boolean, d.set_real, d.step
-        a_out, a_xr, a_imp = out_vr.ctypes.data, xr_vr.ctypes.data, impact_vr.ctypes.data
-        y0, x0, i0, row, isz = address(y), address(xr), address(impact), y.strides[0], impact.itemsize
-        last = np.nan
-        for k in range(n + 1):
-            status = get(a_out, m, y0 + k * row) | get_b(a_imp, 1, i0 + k * isz)
-            if k < n:
-                if xr[k] != last:
-                    last = xr[k]
-                    status |= set_(a_xr, 1, x0 + 8 * k)
-                status |= step(k * h, h, 1)
-            if status > 1:
-                raise RuntimeError(f"the closed-loop FMU returned status {status} at t = {k * h:g}")
-        return y, impact.astype(bool)
+        vr = lambda names: [fmu.vars[n].valueReference for n in names]  # noqa: E731
+        m, n = len(outputs), len(xr) - 1
+        gets = [Call(0, vr(outputs), 0), Call(0, vr(["impact"]), m, boolean=True)]
+        instance = [Instance(fmu.fmu)]
+        setting, holding = Loop(instance, gets, [Call(0, vr(["xr"]), m + 1)]), Loop(instance, gets, [])
+        rec = np.zeros((n + 1, m + 2))
+        rec[:, m + 1] = xr
+        changes = [0] + list(np.nonzero(np.diff(xr[:n]))[0] + 1) + [n + 1]
+        for k0, k1 in zip(changes[:-1], changes[1:]):  # xr set where it changes, held between
+            setting.rows(rec, k0, k0 + 1, n, 0.0, h)
+            holding.rows(rec, k0 + 1, k1, n, 0.0, h)
+        return rec[:, :m + 1]
     finally:
         fmu.close()
 
@@ -204,8 +193,9 @@ def run_point(point: dict, starts: dict, fmu_bytes: bytes, seconds: float) -> di
         xr = master.reference_steps().sample(t)
         outputs = ["xp", "u"] + [e for e, _ in ESTIMATES]
         with contextlib.redirect_stdout(log):
-            y, impact = simulate(fmu_bytes, starts, xr, h, outputs)
-        r = dict(zip(outputs, y.T))
+            y = simulate(fmu_bytes, starts, xr, h, outputs)
+        r = dict(zip(outputs, y[:, :-1].T))
+        impact = y[:, -1] != 0
         res = {"time": t, "controller.xr": xr, "plant.xp": r["xp"]}
         ks = list(step_times(res)) + [len(t)]
         steps = [step_metrics(res, k0, k1) for k0, k1 in zip(ks[:-1], ks[1:])]
@@ -313,8 +303,10 @@ def closed_loop_variables() -> dict:
 
 
 def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, workers: int | None = None,
-        progress=True) -> list[dict]:
-    """Runs the study; returns the rows in grid order."""
+        progress=True, timing: dict | None = None) -> list[dict]:
+    """Runs the study; returns the rows in grid order. `timing`, if given,
+    receives the wall times [s] of the points (from submission to the last
+    row) and of the heat maps."""
     from dask.distributed import Client, LocalCluster, as_completed
     from tqdm import tqdm
 
@@ -351,7 +343,10 @@ def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, wor
         if cluster is not None:
             cluster.close()
     write_csv(rows, out_dir / "results.csv")
+    t_maps = time.perf_counter()
     heat_maps(rows, params, out_dir)
+    if timing is not None:
+        timing.update(points=wall, heat_maps=time.perf_counter() - t_maps)
     failed = [r for r in rows if r["error"]]
     print(f"wrote {out_dir / 'results.csv'} ({len(rows)} rows, {len(failed)} failed) and "
           f"{len(METRICS)} heat maps", file=sys.stderr)
