@@ -42,8 +42,9 @@ def test_the_package_installs_with_master_oracles_sweep_and_demos(tmp_path):
     (wheel,) = tmp_path.glob("crane_fmu-*.whl")
     names = set(zipfile.ZipFile(wheel).namelist())
     for module in ("master", "scenario", "linear_model", "nonlinear_model", "truth", "sweep", "ssp",
-                   "closed_loop_fmu", "demo", "demo_closed_loop", "paths"):
+                   "closed_loop_fmu", "demo", "demo_closed_loop", "paths", "jacobi"):
         assert f"crane/{module}.py" in names, module
+    assert "crane/jacobi.c" in names
     entry_points = next(n for n in names if n.endswith("entry_points.txt"))
     assert "crane-sweep = crane.sweep:main" in zipfile.ZipFile(wheel).read(entry_points).decode()
 
@@ -65,3 +66,17 @@ def test_the_direct_loop_gives_the_rows_of_fmpys_calls():
         assert np.array_equal(direct[name], calls[name]), name
     # The event and the step are in the run: M2 moved the plant's response.
     assert len(np.unique(direct["controller.xr"])) == 2
+
+
+def test_the_rows_from_python_equal_the_rows_in_c(monkeypatch):
+    """crane.jacobi without a C compiler makes the same calls from Python:
+    the same rows, bit for bit."""
+    from crane import jacobi, scenario
+
+    system = master.closed_loop(scenario.PLANT, scenario.CONTROLLER, xr=master.reference_steps((0.5, 0.3), 0.3))
+    in_c = master.run_fmpy(system, 0.6)
+    assert jacobi.native() is not None, "a C compiler is at hand on the test machines"
+    monkeypatch.setattr(jacobi, "native", lambda: None)
+    from_python = master.run_fmpy(system, 0.6)
+    for name in in_c.dtype.names:
+        assert np.array_equal(in_c[name], from_python[name]), name

@@ -12,7 +12,14 @@ import zipfile
 import pytest
 from fmpy import supported_platforms
 
+from types import SimpleNamespace
+
 from conftest import FMI3_FMUS, FMI_FMUS
+from crane.paths import CLOSED_LOOP_FMU, CLOSED_LOOP_FMU3
+
+# The models' FMUs and the closed loop of both (crane-closed-loop), as portable as they.
+FMUS = FMI_FMUS + [SimpleNamespace(id="CraneClosedLoop", path=CLOSED_LOOP_FMU, label="CraneClosedLoop")]
+FMUS3 = FMI3_FMUS + [SimpleNamespace(id="CraneClosedLoop", path=CLOSED_LOOP_FMU3, label="CraneClosedLoop-fmi3")]
 
 OLDEST_GLIBC = (2, 17)
 
@@ -43,12 +50,12 @@ def _objdump(*args):
     return subprocess.run(["objdump", *args], check=True, capture_output=True, text=True).stdout
 
 
-@pytest.mark.parametrize("case", FMI_FMUS, ids=lambda c: c.id)
+@pytest.mark.parametrize("case", FMUS, ids=lambda c: c.id)
 def test_fmpy_lists_both_platforms(case):
     assert set(supported_platforms(str(case.path))) >= {"linux64", "win64"}
 
 
-@pytest.mark.parametrize("case", FMI_FMUS, ids=lambda c: c.id)
+@pytest.mark.parametrize("case", FMUS, ids=lambda c: c.id)
 def test_linux64_needs_at_most_glibc_2_17(case, tmp_path):
     so = _binary(case, tmp_path, "linux64", "so")
     versions = {
@@ -61,7 +68,7 @@ def test_linux64_needs_at_most_glibc_2_17(case, tmp_path):
     assert newest <= OLDEST_GLIBC, f"needs GLIBC_{'.'.join(map(str, newest))}"
 
 
-@pytest.mark.parametrize("case", FMI_FMUS, ids=lambda c: c.id)
+@pytest.mark.parametrize("case", FMUS, ids=lambda c: c.id)
 def test_win64_needs_only_windows_system_dlls(case, tmp_path):
     dll = _binary(case, tmp_path, "win64", "dll")
     dump = _objdump("-p", dll)
@@ -76,7 +83,7 @@ def test_win64_needs_only_windows_system_dlls(case, tmp_path):
     assert len(exported3) == 75, sorted(exported3)  # every function of fmi3FunctionTypes.h
 
 
-@pytest.mark.parametrize("case", FMI3_FMUS, ids=lambda c: c.label)
+@pytest.mark.parametrize("case", FMUS3, ids=lambda c: c.label)
 def test_aarch64_linux_needs_at_most_glibc_2_17_and_exports_both_apis(case, tmp_path):
     so = _binary(case, tmp_path, "aarch64-linux", "so")
     # readelf reads an ELF file of any machine (objdump here knows x86 only)
@@ -90,7 +97,7 @@ def test_aarch64_linux_needs_at_most_glibc_2_17_and_exports_both_apis(case, tmp_
     assert len([f for f in exported if f.startswith("fmi2")]) == 34
 
 
-@pytest.mark.parametrize("fmu2, fmu3", list(zip(FMI_FMUS, FMI3_FMUS)), ids=[c.id for c in FMI_FMUS])
+@pytest.mark.parametrize("fmu2, fmu3", list(zip(FMUS, FMUS3)), ids=[c.id for c in FMUS])
 def test_the_fmi3_fmu_carries_the_same_binaries_under_platform_tuples(fmu2, fmu3):
     # fmpy names the FMI 3.0 platform tuples by its FMI 2.0 names
     assert set(supported_platforms(str(fmu3.path))) >= {"linux64", "win64"}
