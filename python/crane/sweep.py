@@ -247,44 +247,77 @@ def grid(params: list[tuple[str, list]]) -> list[dict]:
     return [dict(zip(names, combo)) for combo in itertools.product(*[v for _, v in params])]
 
 
+# Cells up to which each heat map writes its value in the cell (beyond,
+# the numbers would not be legible; the colour bar reads them).
+ANNOTATED_CELLS = 64
+
+
 def heat_maps(rows: list[dict], params: list[tuple[str, list]], out_dir: Path):
     """DIR/<metric>.png over the first two swept parameters (the others
-    averaged over, as the title says)."""
+    averaged over, as the title says). The means come from numpy over all
+    rows at once; one figure is drawn and each metric saved from it."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from PIL import Image
 
     (xn, xv), (yn, yv) = params[0], params[1] if len(params) > 1 else ("", [None])
+    ix = np.array([xv.index(r[xn]) for r in rows])
+    iy = np.array([yv.index(r[yn]) for r in rows]) if yn else np.zeros(len(rows), dtype=int)
+    cell = iy * len(xv) + ix
+    others = [n for n, _ in params[2:]]
+    label = lambda v: v if isinstance(v, str) else f"{v:g}"  # noqa: E731
+    fig, ax = plt.subplots(figsize=(min(2.6 + 1.1 * len(xv), 10), min(1.6 + 0.8 * len(yv), 6)))
+    im = ax.imshow(np.zeros((len(yv), len(xv))), origin="lower", aspect="auto", cmap="viridis",
+                   interpolation="nearest")
+    # At most about ten labelled ticks per axis: text is most of a figure's drawing.
+    xs, ys = range(0, len(xv), -(-len(xv) // 10)), range(0, len(yv), -(-len(yv) // 10))
+    ax.set_xticks(xs, [label(xv[j]) for j in xs])
+    ax.set_yticks(ys, [label(yv[i]) for i in ys] if yn else [""])
+    ax.set_xlabel(xn)
+    ax.set_ylabel(yn)
+    bar = fig.colorbar(im, ax=ax)
+    annotate = len(xv) * len(yv) <= ANNOTATED_CELLS
+    texts = [[ax.text(j, i, "", ha="center", va="center", fontsize=8) for j in range(len(xv))]
+             for i in range(len(yv))] if annotate else []
+    ax.set_title("\n" if others else "", fontsize=9)
+    fig.tight_layout()
+    # What all maps share (axes, ticks, labels) is drawn once; each map
+    # draws its image, numbers, title and colour bar over it.
+    changing = [im, ax.title, bar.ax] + [t for row in texts for t in row]
+    for a in changing:
+        a.set_visible(False)
+    fig.canvas.draw()
+    background = fig.canvas.copy_from_bbox(fig.bbox)
+    renderer = fig.canvas.get_renderer()
+    for a in changing:
+        a.set_visible(True)
     written = []
     for metric in METRICS:
-        z = np.full((len(yv), len(xv)), np.nan)
-        for i, y in enumerate(yv):
-            for j, x in enumerate(xv):
-                vals = [r[metric] for r in rows if r[xn] == x and (not yn or r[yn] == y)]
-                vals = [v for v in vals if np.isfinite(v)]
-                if vals:
-                    z[i, j] = np.mean(vals)
-        fig, ax = plt.subplots(figsize=(2.6 + 1.1 * len(xv), 1.6 + 0.8 * len(yv)))
-        im = ax.imshow(z, origin="lower", aspect="auto", cmap="viridis")
-        ax.set_xticks(range(len(xv)), [f"{x:g}" if not isinstance(x, str) else x for x in xv])
-        ax.set_yticks(range(len(yv)), [f"{y:g}" if not isinstance(y, str) else y for y in yv] if yn else [""])
-        ax.set_xlabel(xn)
-        ax.set_ylabel(yn)
-        for i in range(len(yv)):
-            for j in range(len(xv)):
-                if np.isfinite(z[i, j]):
-                    bright = im.norm(z[i, j]) > 0.6  # viridis runs from dark to bright
-                    ax.text(j, i, f"{z[i, j]:.3g}", ha="center", va="center", fontsize=8,
-                            color="k" if bright else "w")
-        others = [n for n, _ in params[2:]]
+        values = np.array([r[metric] for r in rows], dtype=float)
+        ok = np.isfinite(values)
+        total = np.bincount(cell[ok], values[ok], minlength=len(xv) * len(yv))
+        count = np.bincount(cell[ok], minlength=len(xv) * len(yv))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            z = np.where(count > 0, total / np.maximum(count, 1), np.nan).reshape(len(yv), len(xv))
+        im.set_data(z)
+        finite = z[np.isfinite(z)]
+        im.set_clim(*(finite.min(), finite.max()) if finite.size else (0, 1))
+        bar.update_normal(im)
+        for i, row in enumerate(texts):
+            for j, t in enumerate(row):
+                bright = np.isfinite(z[i, j]) and im.norm(z[i, j]) > 0.6  # viridis runs from dark to bright
+                t.set_text(f"{z[i, j]:.3g}" if np.isfinite(z[i, j]) else "")
+                t.set_color("k" if bright else "w")
         ax.set_title(TITLES[metric] + (f"\n(mean over {', '.join(others)})" if others else ""), fontsize=9)
-        fig.colorbar(im, ax=ax)
-        fig.tight_layout()
+        fig.canvas.restore_region(background)
+        for a in changing:
+            a.draw(renderer)
         path = out_dir / f"{metric}.png"
-        fig.savefig(path, dpi=100)
-        plt.close(fig)
+        Image.fromarray(np.asarray(fig.canvas.buffer_rgba())).save(path, compress_level=1)
         written.append(path)
+    plt.close(fig)
     return written
 
 

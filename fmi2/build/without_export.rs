@@ -1,0 +1,13 @@
+//! The build script of a model crate (fmu-plant, fmu-controller): without
+//! its `export` feature the crate's FMI functions serve no model of its own
+//! (crane-closed-loop embeds it and exports the closed loop), yet Cargo
+//! still links the crate's own shared library, which then lacks the model
+//! hook of `fmi2::export_model!`. That library is never used (it stays among
+//! the dependencies' artifacts, never packaged); it links with the hook's
+//! name given to another function of the library, as the Windows linker,
+//! unlike the Linux one, requires every symbol resolved within reach.
+fn main() {
+    if std::env::var_os("CARGO_FEATURE_EXPORT").is_none() {
+        println!("cargo:rustc-cdylib-link-arg=-Wl,--defsym,crane_fmi2_model_type=fmi2GetVersion");
+    }
+}
