@@ -1,8 +1,10 @@
 """Parameter studies of the closed loop on Dask: the report's experiment
 (crane.scenario: reference steps every 10 s, adaptive control) run once per
 point of a full grid of plant and controller parameters, each run in a Dask
-worker through the closed-loop FMU (CraneClosedLoop.fmu in fmpy's
-simulate_fmu, the fastest path: ~0.3 s per 60 s run).
+worker through the closed-loop FMU (CraneClosedLoop.fmu, loaded once per
+worker and stepped at 10 ms by crane.jacobi's loop: xr set where it
+changes, the outputs read into one preallocated array; about 1.1 x the
+models' own cost, docs/benchmarks.md).
 
     scripts/sweep [--scheduler ADDRESS] [--out DIR] [--seconds T] [--workers N]
                   --param NAME=V1,V2,... [--param ...]
