@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from crane import jacobi, master, scenario, sweep
-from crane.paths import CONTROLLER_FMU, FMU_DIR, PLANT_FMU
+from crane.paths import CONTAINER_FMU, CONTROLLER_FMU, FMU_DIR, PLANT_FMU
 
 
 def _timed(f, repeat=3):
@@ -93,15 +93,17 @@ def paths(T: float, quick: bool):
     xr = master.reference_steps()
     loop = master.System(fmus=fmus, inputs={"controller.xr": xr})
     everything = master.System(fmus=fmus, inputs={"controller.xr": xr}, record="all")
-    fmu = sweep.CLOSED_LOOP_FMU.read_bytes()
-    sweep.run_point({}, {}, fmu, 1.0)  # unpack once, as a worker does
+    fmu, container = sweep.CLOSED_LOOP_FMU.read_bytes(), CONTAINER_FMU.read_bytes()
+    for f in (fmu, container):
+        sweep.run_point({}, {}, f, 1.0)  # unpack once, as a worker does
     rows = [
         ("crane.master, the loop's signals (C rows)", lambda: master.run_fmpy(loop, T), 3),
         ("crane.master, the loop's signals, rows from Python (ctypes)",
          lambda: _python_rows(lambda: master.run_fmpy(loop, T)), 1),
-        (f"{sweep.CLOSED_LOOP_FMU.name}, one sweep point (10 ms steps, C rows)",
+        ("CraneClosedLoop.fmu (crane-closed-loop), one sweep point (10 ms, C rows)",
          lambda: sweep.run_point({}, {}, fmu, T), 3),
-        (f"{sweep.CLOSED_LOOP_FMU.name} in fmpy's simulate_fmu (10 ms)", lambda: _simulate_fmu(T), 1),
+        ("container/CraneClosedLoop.fmu (fmucontainer), the same point", lambda: sweep.run_point({}, {}, container, T), 3),
+        ("CraneClosedLoop.fmu in fmpy's simulate_fmu (10 ms)", lambda: _simulate_fmu(T), 1),
     ]
     if not quick:
         rows += [
@@ -112,16 +114,17 @@ def paths(T: float, quick: bool):
     return [(name, _timed(f, repeat)) for name, f, repeat in rows]
 
 
-def study(n_points: int, workers: int, T: float) -> tuple[float, float]:
+def study(params, workers: int, T: float) -> tuple[float, float, float]:
     """(points per minute from submission to the last row, the same with
-    the cluster's start) of an n-point M2 study."""
-    params = [("M2", list(np.linspace(3e4, 1.2e5, n_points)))]
+    the cluster's start and the heat maps, the heat maps' share of the
+    whole study's wall time) of a study over `params`."""
+    n_points = len(sweep.grid(params))
     with tempfile.TemporaryDirectory() as d:
         t0 = time.perf_counter()
         timing = {}
         sweep.run(params, Path(d), T, workers=workers, progress=False, timing=timing)
         wall = time.perf_counter() - t0
-    return 60 * n_points / timing["points"], 60 * n_points / wall
+    return 60 * n_points / timing["points"], 60 * n_points / wall, timing["heat_maps"] / wall
 
 
 def _rss_mib() -> float:
@@ -163,9 +166,9 @@ def main():
     t_floor = floor(T)
     print(f"floor: {t_floor:.3f} s per {T:.0f} s run; {cores} cores x floor = "
           f"{60 * cores / t_floor:.0f} points/min")
-    print(f"{'path':66s} {'wall [s]':>9s} {'x floor':>8s}")
+    print(f"{'path':72s} {'wall [s]':>9s} {'x floor':>8s}")
     for name, t in paths(T, a.quick):
-        print(f"{name:66s} {t:9.3f} {t / t_floor:8.2f}")
+        print(f"{name:72s} {t:9.3f} {t / t_floor:8.2f}")
     fmu = sweep.CLOSED_LOOP_FMU.read_bytes()
     per_second = []
     for seconds in (10.0, 60.0, 300.0):
@@ -175,13 +178,18 @@ def main():
               f"({t / seconds / (t_floor / T):.2f} x floor)")
     print(f"cost per simulated second, largest / smallest: {max(per_second) / min(per_second):.3f}")
     rates = {}
+    m2 = [("M2", list(np.linspace(3e4, 1.2e5, a.sweep_points)))]
     for workers in (1, 2):
-        rates[workers], with_start = study(a.sweep_points, workers, T)
+        rates[workers], with_start, _ = study(m2, workers, T)
         print(f"study of {a.sweep_points} points of {T:.0f} s, {workers} worker(s): {rates[workers]:.0f} "
               f"points/min ({with_start:.0f} with the cluster's start), "
               f"{100 * rates[workers] / (60 * workers / t_floor):.0f} % of {workers} x floor, "
               f"{100 * rates[workers] / (60 * cores / t_floor):.0f} % of {cores} cores x floor")
     print(f"1 -> 2 workers: {rates[2] / rates[1]:.2f} x")
+    grid = [("M2", list(np.linspace(3e4, 1.2e5, 20))), ("K", list(np.linspace(3e7, 8e7, 15)))]
+    rate, with_start, maps = study(grid, 2, T)
+    print(f"study of 300 points (20 x 15 grid), 2 workers: {rate:.0f} points/min, the heat maps "
+          f"{100 * maps:.1f} % of its wall time (cluster start included)")
     if a.memory_points:
         for w, s in memory(a.memory_points, T).items():
             after = [r for done, r in s if done >= 50]
