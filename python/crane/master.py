@@ -169,27 +169,32 @@ def write_csv(result: np.ndarray, path: Path):
     np.savetxt(path, data, delimiter=",", header=",".join(names), comments="", fmt="%.10g")
 
 
+def slave_of(path, unzipped, name):
+    """fmpy's FMU2Slave or FMU3Slave of the FMU at `path`, extracted in
+    `unzipped`: its library loaded and its functions bound (~15 ms, so a
+    process running many instances makes it once)."""
+    md, _ = _variables(path)
+    if md.fmiVersion.startswith("3"):
+        from fmpy.fmi3 import FMU3Slave as Slave
+    else:
+        from fmpy.fmi2 import FMU2Slave as Slave
+    return Slave(guid=md.instantiationToken if md.fmiVersion.startswith("3") else md.guid,
+                 unzipDirectory=unzipped, modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+
+
 class _Fmpy:
     """One FMU through fmpy (FMU2Slave, or FMU3Slave for an FMI 3.0 FMU),
     with batched get/set by type."""
 
-    def __init__(self, name, path, start, t0, stop, workdir, unzipped=None):
-        """`unzipped`: the FMU already extracted there (else into workdir/name)."""
+    def __init__(self, name, path, start, t0, stop, workdir, unzipped=None, slave=None):
+        """`unzipped`: the FMU already extracted there (else into workdir/name);
+        `slave`: an fmpy slave of it to instantiate again (`slave_of`)."""
         from fmpy import extract
 
         self.md, self.vars = _variables(path)
         self.v3 = self.md.fmiVersion.startswith("3")
-        unzip = unzipped or extract(str(path), unzipdir=str(Path(workdir) / name))
-        if self.v3:
-            from fmpy.fmi3 import FMU3Slave as Slave
-        else:
-            from fmpy.fmi2 import FMU2Slave as Slave
-        self.fmu = Slave(
-            guid=self.md.instantiationToken if self.v3 else self.md.guid,
-            unzipDirectory=unzip,
-            modelIdentifier=self.md.coSimulation.modelIdentifier,
-            instanceName=name,
-        )
+        self.fmu = slave or slave_of(path, unzipped or extract(str(path), unzipdir=str(Path(workdir) / name)), name)
+        self.owns_library = slave is None
         self.fmu.instantiate()
         try:
             if self.v3:
@@ -202,7 +207,7 @@ class _Fmpy:
                 self.set(k, v)
             self.fmu.exitInitializationMode()
         except BaseException:
-            self.fmu.freeInstance()  # a refused start value frees what it instantiated
+            self._free()  # a refused start value frees what it instantiated
             raise
         self.step = self._stepper()
 
@@ -317,9 +322,18 @@ class _Fmpy:
 
         return step
 
+    def _free(self):
+        """Free the instance; unload the library too unless the slave is
+        someone else's, who will instantiate it again (fmpy's freeInstance
+        unloads it)."""
+        if self.owns_library:
+            self.fmu.freeInstance()
+        else:
+            (self.fmu.fmi3FreeInstance if self.v3 else self.fmu.fmi2FreeInstance)(self.fmu.component)
+
     def close(self):
         self.fmu.terminate()
-        self.fmu.freeInstance()
+        self._free()
 
 
 def run_fmpy(system: System, stop_time: float, step: float = 1e-3, start_time: float = 0.0) -> np.ndarray:

@@ -134,7 +134,8 @@ _LOADED: dict = {}
 
 
 def _loaded(fmu_bytes: bytes):
-    """The FMU unpacked once per worker process: (its path, its folder)."""
+    """The FMU unpacked and loaded once per worker process: (its path, its
+    fmpy slave, instantiated anew for each point)."""
     from fmpy import extract
 
     key = hashlib.sha256(fmu_bytes).hexdigest()
@@ -142,7 +143,7 @@ def _loaded(fmu_bytes: bytes):
         d = Path(tempfile.mkdtemp(prefix="crane-sweep-"))
         path = d / "CraneClosedLoop.fmu"
         path.write_bytes(fmu_bytes)
-        _LOADED[key] = (path, extract(str(path), unzipdir=str(d / "unzipped")))
+        _LOADED[key] = (path, master.slave_of(path, extract(str(path), unzipdir=str(d / "unzipped")), "closed_loop"))
     return _LOADED[key]
 
 
@@ -156,8 +157,8 @@ def simulate(fmu_bytes: bytes, starts: dict, xr: np.ndarray, h: float, outputs: 
     preallocated array, crane.jacobi); an error status raises."""
     from crane.jacobi import Call, Instance, Loop
 
-    path, unzipped = _loaded(fmu_bytes)
-    fmu = master._Fmpy("closed_loop", path, starts, 0.0, None, None, unzipped=unzipped)
+    path, slave = _loaded(fmu_bytes)
+    fmu = master._Fmpy("closed_loop", path, starts, 0.0, None, None, slave=slave)
     try:
         vr = lambda names: [fmu.vars[n].valueReference for n in names]  # noqa: E731
         m, n = len(outputs), len(xr) - 1
