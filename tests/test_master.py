@@ -42,7 +42,41 @@ def test_the_package_installs_with_master_oracles_sweep_and_demos(tmp_path):
     (wheel,) = tmp_path.glob("crane_fmu-*.whl")
     names = set(zipfile.ZipFile(wheel).namelist())
     for module in ("master", "scenario", "linear_model", "nonlinear_model", "truth", "sweep", "ssp",
-                   "closed_loop_fmu", "demo", "demo_closed_loop", "paths"):
+                   "closed_loop_fmu", "demo", "demo_closed_loop", "paths", "jacobi"):
         assert f"crane/{module}.py" in names, module
+    assert "crane/jacobi.c" in names
     entry_points = next(n for n in names if n.endswith("entry_points.txt"))
     assert "crane-sweep = crane.sweep:main" in zipfile.ZipFile(wheel).read(entry_points).decode()
+
+
+def test_the_direct_loop_gives_the_rows_of_fmpys_calls():
+    """The loop's signals by the direct C calls (the default record) and by
+    fmpy's calls (taken when a Boolean is recorded too), with a parameter
+    event and a reference change inside the run: the same rows, bit for bit."""
+    from crane import scenario
+
+    loop = ["controller.xr", "plant.xp", "plant.pLe", "plant.aL", "controller.u",
+            "controller.xp", "controller.pLe", "controller.aL", "plant.u"]
+    kw = dict(xr=master.reference_steps((0.5, 0.3), period=0.6), events=[(0.4, "plant.M2", 1.0e5)])
+    direct = master.run_fmpy(master.closed_loop(scenario.PLANT, scenario.CONTROLLER, **kw), 1.0)
+    calls = master.run_fmpy(master.closed_loop(scenario.PLANT, scenario.CONTROLLER, record=loop + ["controller.limited"],
+                                               **kw), 1.0)
+    assert set(direct.dtype.names) == {"time", *loop}
+    for name in ["time", *loop]:
+        assert np.array_equal(direct[name], calls[name]), name
+    # The event and the step are in the run: M2 moved the plant's response.
+    assert len(np.unique(direct["controller.xr"])) == 2
+
+
+def test_the_rows_from_python_equal_the_rows_in_c(monkeypatch):
+    """crane.jacobi without a C compiler makes the same calls from Python:
+    the same rows, bit for bit."""
+    from crane import jacobi, scenario
+
+    system = master.closed_loop(scenario.PLANT, scenario.CONTROLLER, xr=master.reference_steps((0.5, 0.3), 0.3))
+    in_c = master.run_fmpy(system, 0.6)
+    assert jacobi.native() is not None, "a C compiler is at hand on the test machines"
+    monkeypatch.setattr(jacobi, "native", lambda: None)
+    from_python = master.run_fmpy(system, 0.6)
+    for name in in_c.dtype.names:
+        assert np.array_equal(in_c[name], from_python[name]), name

@@ -1,8 +1,10 @@
 """Parameter studies of the closed loop on Dask: the report's experiment
 (crane.scenario: reference steps every 10 s, adaptive control) run once per
 point of a full grid of plant and controller parameters, each run in a Dask
-worker through the closed-loop FMU (CraneClosedLoop.fmu in fmpy's
-simulate_fmu, the fastest path: ~0.3 s per 60 s run).
+worker through the closed-loop FMU (CraneClosedLoop.fmu, loaded once per
+worker and stepped at 10 ms by crane.jacobi's loop: xr set where it
+changes, the outputs read into one preallocated array; about 1.1 x the
+models' own cost, docs/benchmarks.md).
 
     scripts/sweep [--scheduler ADDRESS] [--out DIR] [--seconds T] [--workers N]
                   --param NAME=V1,V2,... [--param ...]
@@ -46,9 +48,8 @@ from pathlib import Path
 import numpy as np
 
 from crane import master, scenario
-from crane.paths import FMU_DIR
+from crane.paths import CLOSED_LOOP_FMU
 
-CLOSED_LOOP_FMU = FMU_DIR / "CraneClosedLoop.fmu"
 ESTIMATES = [("Kx_hat", "Kx"), ("w0_hat", "w0"), ("z0_hat", "z0"), ("Kp1_hat", "Kp1")]
 METRICS = ["settling_time", "overshoot", "final_error", "max_u"] + [f"{e}_error" for e, _ in ESTIMATES]
 TITLES = {
@@ -129,29 +130,58 @@ def closed_loop_inputs(xr, seconds: float, h: float) -> np.ndarray:
     return np.array([(ti, xr(ti), 0.0, False, False) for ti in t], dtype=dtype)
 
 
-_FMU_CACHE: dict = {}
+_LOADED: dict = {}
 
 
-def _local_fmu(fmu_bytes: bytes) -> str:
-    """The FMU, unpacked once per worker process (fmpy then loads it once)."""
+def _loaded(fmu_bytes: bytes):
+    """The FMU unpacked and loaded once per worker process: (its path, its
+    fmpy slave, instantiated anew for each point)."""
     from fmpy import extract
 
     key = hashlib.sha256(fmu_bytes).hexdigest()
-    if key not in _FMU_CACHE:
-        d = tempfile.mkdtemp(prefix="crane-sweep-")
-        path = Path(d) / "CraneClosedLoop.fmu"
+    if key not in _LOADED:
+        d = Path(tempfile.mkdtemp(prefix="crane-sweep-"))
+        path = d / "CraneClosedLoop.fmu"
         path.write_bytes(fmu_bytes)
-        _FMU_CACHE[key] = extract(str(path), unzipdir=str(Path(d) / "unzipped"))
-    return _FMU_CACHE[key]
+        _LOADED[key] = (path, master.slave_of(path, extract(str(path), unzipdir=str(d / "unzipped")), "closed_loop"))
+    return _LOADED[key]
+
+
+OUTPUT_INTERVAL = 0.01  # s: the closed-loop FMU steps the two FMUs at 1 ms inside
+
+
+def simulate(fmu_bytes: bytes, starts: dict, xr: np.ndarray, h: float, outputs: list[str]) -> np.ndarray:
+    """The closed-loop FMU from t = 0 in len(xr) - 1 steps of h, xr[k] the
+    reference over step k: a row per point of the Real outputs `outputs`,
+    then the Boolean `impact` as 0/1 (one get of each per step, into one
+    preallocated array, crane.jacobi); an error status raises."""
+    from crane.jacobi import Call, Instance, Loop
+
+    path, slave = _loaded(fmu_bytes)
+    fmu = master._Fmpy("closed_loop", path, starts, 0.0, None, None, slave=slave)
+    try:
+        vr = lambda names: [fmu.vars[n].valueReference for n in names]  # noqa: E731
+        m, n = len(outputs), len(xr) - 1
+        gets = [Call(0, vr(outputs), 0), Call(0, vr(["impact"]), m, boolean=True)]
+        instance = [Instance(fmu.fmu)]
+        setting, holding = Loop(instance, gets, [Call(0, vr(["xr"]), m + 1)]), Loop(instance, gets, [])
+        rec = np.zeros((n + 1, m + 2))
+        rec[:, m + 1] = xr
+        changes = [0] + list(np.nonzero(np.diff(xr[:n]))[0] + 1) + [n + 1]
+        for k0, k1 in zip(changes[:-1], changes[1:]):  # xr set where it changes, held between
+            setting.rows(rec, k0, k0 + 1, n, 0.0, h)
+            holding.rows(rec, k0 + 1, k1, n, 0.0, h)
+        return rec[:, :m + 1]
+    finally:
+        fmu.close()
 
 
 def run_point(point: dict, starts: dict, fmu_bytes: bytes, seconds: float) -> dict:
     """One closed-loop run of a point (its row's parameters) with the
     closed-loop FMU's start values `starts`; never raises: a failure is a
     row with its message."""
-    from fmpy import simulate_fmu
-
     from crane.closed_loop_metrics import step_metrics, step_times
+    from crane.truth import plant_values
 
     row = dict(point)
     row.update({m: np.nan for m in METRICS}, impact=False, t_impact=np.nan, error="", worker=_worker())
@@ -161,31 +191,30 @@ def run_point(point: dict, starts: dict, fmu_bytes: bytes, seconds: float) -> di
     # instance is freed and calls it from the next, which then crashes.)
     log = io.StringIO()
     try:
-        h = 0.01  # output interval; the container steps the FMUs at 1 ms inside
-        xr = master.reference_steps()
+        h = OUTPUT_INTERVAL
+        t = np.arange(int(round(seconds / h)) + 1) * h
+        xr = master.reference_steps().sample(t)
+        outputs = ["xp", "u"] + [e for e, _ in ESTIMATES]
         with contextlib.redirect_stdout(log):
-            r = simulate_fmu(
-                _local_fmu(fmu_bytes), stop_time=seconds, step_size=h, output_interval=h,
-                input=closed_loop_inputs(xr, seconds, h),
-                output=["xp", "u", "impact"] + [e for e, _ in ESTIMATES], start_values=starts,
-            )
-        res = {"time": r["time"], "controller.xr": np.array([xr(x) for x in r["time"]]), "plant.xp": r["xp"]}
-        ks = list(step_times(res)) + [len(r)]
+            y = simulate(fmu_bytes, starts, xr, h, outputs)
+        r = dict(zip(outputs, y[:, :-1].T))
+        impact = y[:, -1] != 0
+        res = {"time": t, "controller.xr": xr, "plant.xp": r["xp"]}
+        ks = list(step_times(res)) + [len(t)]
         steps = [step_metrics(res, k0, k1) for k0, k1 in zip(ks[:-1], ks[1:])]
         row["settling_time"] = max(m["settling_time"] for m in steps)
         row["overshoot"] = max(m["overshoot"] for m in steps)
         row["final_error"] = steps[-1]["final_error"]
         row["max_u"] = float(np.abs(r["u"]).max())
-        hit = np.nonzero(r["impact"])[0]
+        hit = np.nonzero(impact)[0]
         if len(hit):
-            row["impact"], row["t_impact"] = True, float(r["time"][hit[0]])
-        truth = true_values(starts, float(r["xp"][-1]))
+            row["impact"], row["t_impact"] = True, float(t[hit[0]])
+        truth = plant_values(_plant_start(starts), float(r["xp"][-1]))
         for est, key in ESTIMATES:
             row[f"{est}_error"] = float(r[est][-1] / truth[key] - 1.0)
     except Exception as e:  # noqa: BLE001 - a failed point is a result, not an abort
         problems = [line.split("] ", 1)[-1] for line in log.getvalue().splitlines()
-                    if line.startswith(("[WARNING]", "[ERROR]", "[FATAL]"))
-                    and line.split("] ", 1)[-1].startswith(("plant.fmu:", "controller.fmu:"))]
+                    if line.startswith(("[WARNING]", "[ERROR]", "[FATAL]"))]
         said = f" ({'; '.join(problems)})" if problems else ""
         row["error"] = f"{type(e).__name__}: {e}{said}".replace("\n", " ")[:500]
     return row
@@ -201,17 +230,19 @@ def _worker() -> str:
         return ""
 
 
+def _plant_start(starts: dict) -> dict:
+    """The plant's start values of the closed-loop FMU's start values `starts`."""
+    plant = dict(scenario.PLANT)
+    plant.update({k.split(".", 1)[1]: v for k, v in starts.items() if k.startswith("plant.")})
+    return plant
+
+
 def true_values(starts: dict, xp: float) -> dict:
     """The plant's true values for the closed-loop FMU's start values (the
     linear model's, or the nonlinear plant's linearization at xp)."""
-    from crane.demo_closed_loop import true_values as truth
+    from crane.truth import plant_values
 
-    plant = dict(scenario.PLANT)
-    for k, v in starts.items():
-        element, name = k.split(".", 1)
-        if element == "plant":
-            plant[name] = v
-    return truth(plant, xp)
+    return plant_values(_plant_start(starts), xp)
 
 
 def grid(params: list[tuple[str, list]]) -> list[dict]:
@@ -219,44 +250,77 @@ def grid(params: list[tuple[str, list]]) -> list[dict]:
     return [dict(zip(names, combo)) for combo in itertools.product(*[v for _, v in params])]
 
 
+# Cells up to which each heat map writes its value in the cell (beyond,
+# the numbers would not be legible; the colour bar reads them).
+ANNOTATED_CELLS = 64
+
+
 def heat_maps(rows: list[dict], params: list[tuple[str, list]], out_dir: Path):
     """DIR/<metric>.png over the first two swept parameters (the others
-    averaged over, as the title says)."""
+    averaged over, as the title says). The means come from numpy over all
+    rows at once; one figure is drawn and each metric saved from it."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from PIL import Image
 
     (xn, xv), (yn, yv) = params[0], params[1] if len(params) > 1 else ("", [None])
+    ix = np.array([xv.index(r[xn]) for r in rows])
+    iy = np.array([yv.index(r[yn]) for r in rows]) if yn else np.zeros(len(rows), dtype=int)
+    cell = iy * len(xv) + ix
+    others = [n for n, _ in params[2:]]
+    label = lambda v: v if isinstance(v, str) else f"{v:g}"  # noqa: E731
+    fig, ax = plt.subplots(figsize=(min(2.6 + 1.1 * len(xv), 10), min(1.6 + 0.8 * len(yv), 6)))
+    im = ax.imshow(np.zeros((len(yv), len(xv))), origin="lower", aspect="auto", cmap="viridis",
+                   interpolation="nearest")
+    # At most about ten labelled ticks per axis: text is most of a figure's drawing.
+    xs, ys = range(0, len(xv), -(-len(xv) // 10)), range(0, len(yv), -(-len(yv) // 10))
+    ax.set_xticks(xs, [label(xv[j]) for j in xs])
+    ax.set_yticks(ys, [label(yv[i]) for i in ys] if yn else [""])
+    ax.set_xlabel(xn)
+    ax.set_ylabel(yn)
+    bar = fig.colorbar(im, ax=ax)
+    annotate = len(xv) * len(yv) <= ANNOTATED_CELLS
+    texts = [[ax.text(j, i, "", ha="center", va="center", fontsize=8) for j in range(len(xv))]
+             for i in range(len(yv))] if annotate else []
+    ax.set_title("\n" if others else "", fontsize=9)
+    fig.tight_layout()
+    # What all maps share (axes, ticks, labels) is drawn once; each map
+    # draws its image, numbers, title and colour bar over it.
+    changing = [im, ax.title, bar.ax] + [t for row in texts for t in row]
+    for a in changing:
+        a.set_visible(False)
+    fig.canvas.draw()
+    background = fig.canvas.copy_from_bbox(fig.bbox)
+    renderer = fig.canvas.get_renderer()
+    for a in changing:
+        a.set_visible(True)
     written = []
     for metric in METRICS:
-        z = np.full((len(yv), len(xv)), np.nan)
-        for i, y in enumerate(yv):
-            for j, x in enumerate(xv):
-                vals = [r[metric] for r in rows if r[xn] == x and (not yn or r[yn] == y)]
-                vals = [v for v in vals if np.isfinite(v)]
-                if vals:
-                    z[i, j] = np.mean(vals)
-        fig, ax = plt.subplots(figsize=(2.6 + 1.1 * len(xv), 1.6 + 0.8 * len(yv)))
-        im = ax.imshow(z, origin="lower", aspect="auto", cmap="viridis")
-        ax.set_xticks(range(len(xv)), [f"{x:g}" if not isinstance(x, str) else x for x in xv])
-        ax.set_yticks(range(len(yv)), [f"{y:g}" if not isinstance(y, str) else y for y in yv] if yn else [""])
-        ax.set_xlabel(xn)
-        ax.set_ylabel(yn)
-        for i in range(len(yv)):
-            for j in range(len(xv)):
-                if np.isfinite(z[i, j]):
-                    bright = im.norm(z[i, j]) > 0.6  # viridis runs from dark to bright
-                    ax.text(j, i, f"{z[i, j]:.3g}", ha="center", va="center", fontsize=8,
-                            color="k" if bright else "w")
-        others = [n for n, _ in params[2:]]
+        values = np.array([r[metric] for r in rows], dtype=float)
+        ok = np.isfinite(values)
+        total = np.bincount(cell[ok], values[ok], minlength=len(xv) * len(yv))
+        count = np.bincount(cell[ok], minlength=len(xv) * len(yv))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            z = np.where(count > 0, total / np.maximum(count, 1), np.nan).reshape(len(yv), len(xv))
+        im.set_data(z)
+        finite = z[np.isfinite(z)]
+        im.set_clim(*(finite.min(), finite.max()) if finite.size else (0, 1))
+        bar.update_normal(im)
+        for i, row in enumerate(texts):
+            for j, t in enumerate(row):
+                bright = np.isfinite(z[i, j]) and im.norm(z[i, j]) > 0.6  # viridis runs from dark to bright
+                t.set_text(f"{z[i, j]:.3g}" if np.isfinite(z[i, j]) else "")
+                t.set_color("k" if bright else "w")
         ax.set_title(TITLES[metric] + (f"\n(mean over {', '.join(others)})" if others else ""), fontsize=9)
-        fig.colorbar(im, ax=ax)
-        fig.tight_layout()
+        fig.canvas.restore_region(background)
+        for a in changing:
+            a.draw(renderer)
         path = out_dir / f"{metric}.png"
-        fig.savefig(path, dpi=100)
-        plt.close(fig)
+        Image.fromarray(np.asarray(fig.canvas.buffer_rgba())).save(path, compress_level=1)
         written.append(path)
+    plt.close(fig)
     return written
 
 
@@ -275,8 +339,10 @@ def closed_loop_variables() -> dict:
 
 
 def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, workers: int | None = None,
-        progress=True) -> list[dict]:
-    """Runs the study; returns the rows in grid order."""
+        progress=True, timing: dict | None = None) -> list[dict]:
+    """Runs the study; returns the rows in grid order. `timing`, if given,
+    receives the wall times [s] of the points (from submission to the last
+    row) and of the heat maps."""
     from dask.distributed import Client, LocalCluster, as_completed
     from tqdm import tqdm
 
@@ -313,7 +379,10 @@ def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, wor
         if cluster is not None:
             cluster.close()
     write_csv(rows, out_dir / "results.csv")
+    t_maps = time.perf_counter()
     heat_maps(rows, params, out_dir)
+    if timing is not None:
+        timing.update(points=wall, heat_maps=time.perf_counter() - t_maps)
     failed = [r for r in rows if r["error"]]
     print(f"wrote {out_dir / 'results.csv'} ({len(rows)} rows, {len(failed)} failed) and "
           f"{len(METRICS)} heat maps", file=sys.stderr)
