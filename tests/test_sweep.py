@@ -37,13 +37,13 @@ def test_a_row_agrees_with_the_master():
     crane.master (fmpy, Jacobi) and evaluated by crane.closed_loop_metrics:
     the runs are bit-identical (tests/test_closed_loop_artifacts.py), the
     sweep samples at 10 ms, so the settling time may round up by one sample."""
-    point = {"M2": 1.2e5, "plant.K": 3e7}  # M2 for both, K for the plant alone
+    point = {"M2": 1.2e5, "plant.K": 3e7}  # a bare name sets the plant's: the controller is told nothing
     starts = sweep.start_values(point, sweep.closed_loop_variables())
-    assert starts == {"plant.M2": 1.2e5, "controller.M2": 1.2e5, "plant.K": 3e7}
+    assert starts == {"plant.M2": 1.2e5, "plant.K": 3e7}
     row = sweep.run_point(point, starts, sweep.CLOSED_LOOP_FMU.read_bytes(), SECONDS)
     assert row["error"] == ""
     plant = dict(scenario.PLANT, M2=1.2e5, K=3e7)
-    controller = dict(scenario.CONTROLLER, M2=1.2e5)
+    controller = dict(scenario.CONTROLLER)
     r = master.run_fmpy(master.System(
         fmus={"plant": (PLANT_FMU, plant), "controller": (CONTROLLER_FMU, controller)},
         inputs={"controller.xr": master.reference_steps()},
@@ -73,8 +73,8 @@ def test_grid_rows_heat_maps_and_failures(tmp_path):
         (m, c) for m in ("30000.0", "120000.0") for c in ("adaptive", "lqg")}
     assert all(r["error"] == "" for r in rows), [r["error"] for r in rows]
     assert all(float(r["max_u"]) > 0 for r in rows)
-    # The controller is told M2 (a name both FMUs have sets both): no load
-    # is taken for a contact.
+    # The controller is not told M2 (a bare name sets the plant's): it learns
+    # the load and takes none for a contact.
     assert all(r["impact"] == "False" for r in rows), [r["t_impact"] for r in rows]
     for metric in sweep.METRICS:
         assert (tmp_path / f"{metric}.png").stat().st_size > 1000, metric

@@ -25,17 +25,15 @@ pub const CONTROLLER_OFFSET: u32 = 1000;
 const HIDDEN: &[&str] = &["Lbar_", "Kbar_", "l0"];
 
 /// The report's experiment (§5) where it differs from the models' own
-/// start values: the nonlinear plant with the sensors' noise, the
-/// controller's dead-band compensation and identification hold. The same
-/// values as crane.scenario (tested).
+/// start values: the nonlinear plant with the sensors' noise and the
+/// controller's dead-band compensation. The same values as crane.scenario
+/// (tested).
 pub const SCENARIO: &[(&str, f64)] = &[
     ("plant.model", 2.0),
     ("plant.sigma_xp", 1e-4),
     ("plant.sigma_pLe", 5e4),
     ("plant.sigma_aL", 0.05),
     ("controller.u_db", 0.05),
-    ("controller.u_id", 0.3),
-    ("controller.t_id_hold", 1.0),
 ];
 
 impl Side {

@@ -61,7 +61,7 @@ def load_change(model: str, m2_before: float, m2_after: float, when: str, seed: 
     (the last sample before the next step, and the run's end), against the
     plant's truth for the new load at the held position (the nonlinear
     plant's linearization there)."""
-    from crane.demo_closed_loop import true_values
+    from crane.truth import plant_values
 
     plant, controller = starts(model, m2_before, seed)
     t_change = CHANGE_AT[when]
@@ -75,7 +75,7 @@ def load_change(model: str, m2_before: float, m2_after: float, when: str, seed: 
     at_rest = [k - 1 for k in ks[1:] if t[k - 1] >= t_change + AFTER]
     errors = {"w0": 0.0, "Kx": 0.0, "M2": 0.0}
     for k in at_rest:
-        truth = true_values(dict(plant, M2=m2_after), float(r["plant.xp"][k]))
+        truth = plant_values(dict(plant, M2=m2_after), float(r["plant.xp"][k]))
         for name, true in (("w0", truth["w0"]), ("Kx", truth["Kx"]), ("M2", m2_after)):
             errors[name] = max(errors[name], abs(float(r[f"controller.{name}_hat"][k]) / true - 1.0))
     return {

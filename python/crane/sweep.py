@@ -11,13 +11,12 @@ models' own cost, docs/benchmarks.md).
 
 NAME is a parameter of the plant or the controller, as in their FMUs (M2,
 K, seed, sigma_pLe, mode, ...). A name both have (the plant's physical
-parameters, which the controller also holds for its LQG design and its
-contact-force estimate) sets both: the controller is told, as a crane's
-operator enters the load; the adaptive controller still identifies its
-model from the measurements. Prefix `plant.` or `controller.` to set one
-alone (e.g. `plant.M2`: a load the controller does not know; beyond
-±55 % of the controller's M2 its force criterion takes that for a
-contact). Enumerations take their names (mode=adaptive,lqg).
+parameters, which the controller also holds as the prior of its load
+estimate, for its LQG design and its deformation estimate) sets the
+plant's: the world, which the controller learns and is not told. To tell
+the controller too, sweep `controller.<name>` beside it, or alone.
+Prefix `plant.` or `controller.` to name one explicitly. Enumerations
+take their names (mode=adaptive,lqg).
 
 Without --scheduler a dask.distributed LocalCluster with one worker per core
 runs the points; with --scheduler tcp://host:port they go to that cluster,
@@ -63,12 +62,13 @@ TITLES = {
 
 def targets(name: str, variables: dict) -> list[str]:
     """The closed-loop FMU's parameters a swept name sets: `plant.M2` itself;
-    a bare name, each of plant.<name> and controller.<name> that exists."""
+    a bare name, plant.<name> if the plant has it (the controller is told
+    nothing), else controller.<name>."""
     candidates = [name] if "." in name else [f"plant.{name}", f"controller.{name}"]
     found = [c for c in candidates if c in variables and variables[c].causality == "parameter"]
     if not found:
         raise ValueError(f"--param {name}: no such parameter of the plant or the controller")
-    return found
+    return found[:1]
 
 
 def parse_param(text: str, variables: dict) -> tuple[str, list]:
