@@ -19,7 +19,10 @@ Results: a numpy structured array with `time` and one field per recorded
 signal, named "<fmu>.<variable>"; `write_csv` writes it with that header.
 By default the signals of the loop are recorded (the connections and the
 external inputs); `record=[...]` names others, `record="all"` takes every
-input and output of both FMUs (several times slower through fmpy).
+input and output of both FMUs. Where all recorded signals and the loop's
+are scalar Reals, the steps run in C (crane.jacobi, about the models' own
+cost); otherwise (record="all": Booleans and Integers) through fmpy's
+calls, tens of times slower.
 """
 from __future__ import annotations
 
