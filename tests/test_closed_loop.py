@@ -309,10 +309,9 @@ def test_load_change_is_followed(z0e):
     (24) absorbs the valve's lag and ω0_hat settled ~6 % high at z0e = 0.5;
     with it -1.3 % (z0e 0.5), -0.4 % (0.3)."""
     levels = tuple(0.4 + 0.05 * ((-1) ** i) for i in range(40))
-    # The load doubles unknown to the controller: beyond the +-55 % of M2
-    # that the impact detector's force criterion allows (docs/model.md §9),
-    # so that criterion is off here.
-    r = run({}, {"z0e": z0e, "impact_force_threshold": 0.0}, stop=40.0, xr=master.reference_steps(levels, period=1.0),
+    # The load doubles unknown to the controller, every default on: the
+    # impact detection learns the load and takes no contact (docs/model.md §9).
+    r = run({}, {"z0e": z0e}, stop=40.0, xr=master.reference_steps(levels, period=1.0),
             events=[(20.0, "plant.M2", 1.2e5)])
     new = lm.resonance(lm.Parameters(M2=1.2e5))[0]
     old = lm.resonance()[0]
