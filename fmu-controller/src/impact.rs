@@ -239,6 +239,21 @@ impl ImpactDetector {
         self.threshold
     }
 
+    /// The load-range test of `step` on one sample's own cylinder force
+    /// y_now and aL (no filter delay, one sample's noise), for the report's
+    /// criterion: whether no load in [M2_min, M2_max] explains them.
+    fn no_load_explains(&self, s: &ImpactSettings, p: &Physical, y_now: f64, al: f64) -> bool {
+        let f_now = self.f_static - y_now;
+        let beyond = |side: f64| {
+            [s.load.min, s.load.max].iter().all(|&m| {
+                let noise = (p.a1 * s.sigma[1]).hypot(m * s.sigma[2]);
+                side * (f_now + m * al)
+                    > s.force_threshold + NOISE_SIGMAS * noise + self.piston + self.uncertain_static
+            })
+        };
+        beyond(1.0) || beyond(-1.0)
+    }
+
     /// The detectability floor F_min (N) with the present load estimate.
     pub fn detectable_force(&self, s: &ImpactSettings) -> f64 {
         s.detectable_force(&self.noise, &self.load)
@@ -329,17 +344,6 @@ impl ImpactDetector {
             .iter()
             .map(|&(m, d)| self.noise.floor(s, m) + shrink - side * d)
             .fold(0.0, f64::max);
-        // The same test on this sample's own pLe and aL, for the report's
-        // criterion: no filter delay, the noise of one sample.
-        let f_now = self.f_static - (p.a1 * ple - p.bp * x[1] - p.m1 * x[2]);
-        let unexplained = |side: f64| {
-            [s.load.min, s.load.max].iter().all(|&m| {
-                let noise = (p.a1 * s.sigma[1]).hypot(m * s.sigma[2]);
-                side * (f_now + m * al)
-                    > s.force_threshold + NOISE_SIGMAS * noise + self.piston + self.uncertain_static
-            })
-        };
-        let no_load = unexplained(1.0) || unexplained(-1.0);
         if !self.started {
             self.f_static = self.f_total;
             self.started = true;
@@ -362,7 +366,10 @@ impl ImpactDetector {
             // range explains in the sample itself: a load picked or dropped,
             // and its ring, keep (2) with the new load, a contact does not
             // (docs/model.md §9).
-            let jump = self.hp_out.abs() > s.threshold && no_load;
+            let jump = self.hp_out.abs() > s.threshold && {
+                let y_now = p.a1 * ple - p.bp * x[1] - p.m1 * x[2];
+                self.no_load_explains(s, p, y_now, al)
+            };
             if jump {
                 self.impact = true;
                 self.cause = Cause::Acceleration;
