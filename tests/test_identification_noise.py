@@ -167,6 +167,26 @@ def test_nonlinear_plant_estimates_under_noise_over_seeds(level):
 LARGE_COMMAND_FREEZE = {"u_id": 0.3, "t_id_hold": 1.0}  # an option, off by default
 
 
+_freeze_errors = {}
+
+
+def freeze_errors(m2):
+    if m2 not in _freeze_errors:
+        _freeze_errors[m2] = nonlinear_errors(m2, scenario.CONTROLLER | LARGE_COMMAND_FREEZE)
+    return _freeze_errors[m2]
+
+
+# Measured worst of 5 seeds with the freeze: w0 -36.8 %, Kp1 +45.8 % at 3e4;
+# w0 +13.9 %, Kp1 -17.8 % at 1.2e5; Kx within 2.4 %. Ceilings 1.5 times that.
+FREEZE_CEILING = {3e4: {"w0": 0.55, "Kx": 0.07, "Kp1": 0.69}, 1.2e5: {"w0": 0.21, "Kx": 0.07, "Kp1": 0.27}}
+
+
+@pytest.mark.parametrize("m2", [3e4, 1.2e5])
+def test_nonlinear_plant_off_nominal_loads_with_the_large_command_freeze_ceiling(m2):
+    """Beside the strict xfail below: no worse than measured, times 1.5."""
+    assert_worst_seed(freeze_errors(m2), FREEZE_CEILING[m2])
+
+
 @pytest.mark.xfail(strict=True, reason="known limitation of the option (docs/findings.md, Light loads on "
                    "the nonlinear plant): the large-command freeze (u_id 0.3, t_id_hold 1 s) discards most of a "
                    "step's excitation away from the nominal load; measured worst w0 -36.8 % at 3e4, +13.9 % at "
@@ -175,7 +195,7 @@ LARGE_COMMAND_FREEZE = {"u_id": 0.3, "t_id_hold": 1.0}  # an option, off by defa
 def test_nonlinear_plant_off_nominal_loads_with_the_large_command_freeze(m2):
     """The option u_id = 0.3, t_id_hold = 1 s at a light and a heavy load,
     full noise: the nonlinear plant's 7 % (module notes), worst of 5 seeds."""
-    errors = nonlinear_errors(m2, scenario.CONTROLLER | LARGE_COMMAND_FREEZE)
+    errors = freeze_errors(m2)
     print(f"\nnonlinear plant, M2 = {m2:.0e}, the large-command freeze: {distribution(errors)}", end="")
     assert_worst_seed(errors, {"w0": 0.07, "Kx": 0.07, "Kp1": 0.07})
 

@@ -205,6 +205,33 @@ def test_piston_holds_still_under_sensor_noise(case):
     assert worst < HOLD_SPEED
 
 
+def test_noisy_hold_and_force_ceilings():
+    """Where the requirement is not met under noise (the strict xfails
+    around): no worse than measured, times CEILING. Measured worst over the
+    seeds: max |vp| from +0.3 s 2.88 mm/s (steel at 150 mm/s); the force
+    bound's ratio 1.53 on the bouncing steel."""
+    hold = max(figures(lower_onto(*c, noise_seed=s))["v_hold"] for c in NOISY_HOLD_FAILS for s in SEEDS)
+    assert 1e3 * hold < CEILING * 2.88, hold
+    for case in NOISY_FORCE_FAILS:
+        ratio = noisy_force_ratio(case)
+        assert ratio < CEILING * 1.53, (case, ratio)
+
+
+def noisy_force_ratio(case):
+    """The worst |f_hat - f_c| / (0.15 f_c + 6 sigma_f) from +0.5 s over the
+    seeds (test_force_estimate_under_sensor_noise says why)."""
+    worst = 0.0
+    for seed in SEEDS:
+        r = lower_onto(*case, noise_seed=seed)
+        f, t = figures(r), r["time"]
+        free = (t >= 1.0) & (np.arange(len(t)) < f["k_contact"] - int(0.05 / H))
+        sigma = r["controller.f_impact_hat"][free].std()
+        late = t >= t[f["k_detect"]] + FORCE_AFTER
+        fc, fh = r["plant.f_contact"][late], r["controller.f_impact_hat"][late]
+        worst = max(worst, (np.abs(fh - fc) / (FORCE_ERROR * fc + SIGMAS * sigma)).max())
+    return worst
+
+
 # The bouncing steel: the estimate's filter lags the bounces.
 NOISY_FORCE_FAILS = BOUNCES
 
@@ -220,15 +247,7 @@ def test_force_estimate_under_sensor_noise(case):
     from +0.5 s: the six standard deviations of the detection floor (the
     ~120 independent values of the 150 rad/s estimate in 2.5 s pass them
     with a probability of 2e-7)."""
-    worst = 0.0
-    for seed in SEEDS:
-        r = lower_onto(*case, noise_seed=seed)
-        f, t = figures(r), r["time"]
-        free = (t >= 1.0) & (np.arange(len(t)) < f["k_contact"] - int(0.05 / H))
-        sigma = r["controller.f_impact_hat"][free].std()
-        late = t >= t[f["k_detect"]] + FORCE_AFTER
-        fc, fh = r["plant.f_contact"][late], r["controller.f_impact_hat"][late]
-        worst = max(worst, (np.abs(fh - fc) / (FORCE_ERROR * fc + SIGMAS * sigma)).max())
+    worst = noisy_force_ratio(case)
     print(f"{case_id(case)}: worst |f_hat - f_c| / (0.15 f_c + 6 sigma_f) over seeds {SEEDS}: {worst:.2f}")
     assert worst < 1.0
 
