@@ -42,14 +42,14 @@ asserted. All the runs go to a Dask LocalCluster at once (crane.cluster).
 import numpy as np
 import pytest
 
-from crane import cluster, master
-from crane.impact_grid import CASES, FORCE_AFTER, H, HOLD_SPEED, M2, RECORD, SENSOR_NOISE, figures, table
+from crane import cluster, impact_grid, master
+from crane.impact_grid import (CASES, FORCE_ERROR, H, HOLD_SPEED, LATENCY, M2, RECORD, SENSOR_NOISE, SIGMAS,
+                               figures, table)
 from crane.impact_grid import lower_onto as run_case
 
-LATENCY = 0.030  # s
-FORCE_ERROR = 0.15  # relative, from 0.5 s after detection; the hold: below HOLD_SPEED from 0.3 s
+# FORCE_ERROR: relative, from 0.5 s after detection; the hold: below HOLD_SPEED from 0.3 s;
+# SIGMAS: the detection floor's standard deviations (docs/model.md §9)
 SEEDS = (1, 2, 3)  # the sensor noise's seeds
-SIGMAS = 6.0  # the detection floor's standard deviations (docs/model.md §9)
 UNKNOWN_LOADS = (0.5, 2.5)  # the plant's M2 over the controller's prior, for detection
 OFF_LOADS = (0.5, 1.5)  # the same, for the hold and the force estimate
 
@@ -223,12 +223,9 @@ def noisy_force_ratio(case):
     worst = 0.0
     for seed in SEEDS:
         r = lower_onto(*case, noise_seed=seed)
-        f, t = figures(r), r["time"]
-        free = (t >= 1.0) & (np.arange(len(t)) < f["k_contact"] - int(0.05 / H))
-        sigma = r["controller.f_impact_hat"][free].std()
-        late = t >= t[f["k_detect"]] + FORCE_AFTER
-        fc, fh = r["plant.f_contact"][late], r["controller.f_impact_hat"][late]
-        worst = max(worst, (np.abs(fh - fc) / (FORCE_ERROR * fc + SIGMAS * sigma)).max())
+        f = figures(r)
+        sigma = impact_grid.force_noise(r, f["k_contact"], start=1.0)  # from the descent's start
+        worst = max(worst, impact_grid.noisy_force_ratio(r, f, sigma))
     return worst
 
 

@@ -8,6 +8,8 @@ Used by tests/test_impact_grid.py and the demo (python/crane/demo_impact.py).
 
     lower_onto(k, zeta, v, after=3.0, record=RECORD, m2_factor=1.0, noise_seed=None) -> run
     figures(run) -> dict
+    force_noise(run, k_contact, start, end=inf) -> sigma_f
+    noisy_force_ratio(run, figures, sigma_f) -> float
     table(cases, run=lower_onto) -> markdown lines
 """
 import numpy as np
@@ -19,6 +21,11 @@ M2 = 6e4  # the plant's default load
 X0, X_OBSTACLE = 0.4, 0.3  # the plant's start xp0 and default x_obstacle
 HOLD_SPEED, HOLD_AFTER = 1e-3, 0.3  # m/s, s
 FORCE_AFTER = 0.5  # s
+LATENCY = 0.030  # s: detection from the contact force first exceeding F_min
+FORCE_ERROR = 0.15  # relative, from FORCE_AFTER after detection
+SIGMAS = 6.0  # standard deviations: the detection floor's, and the noisy force bound's
+U_MAX = 1.0  # the controller's command limit: the valve reaches 150 mm/s
+X_END = 0.1  # m: where the lowering reference ends, below every obstacle
 
 # Both ends of each range (stiffness, damping ratio, approach speed) and four
 # points inside: 12 cases.
@@ -48,8 +55,8 @@ def lower_onto(k, zeta, v, after=3.0, record=RECORD, m2_factor=1.0, noise_seed=N
     plant = {**obstacle(k, zeta), "M2": m2_factor * M2}
     if noise_seed is not None:
         plant.update(SENSOR_NOISE, seed=noise_seed)
-    s = master.closed_loop(plant, {"u_db": 0.05, "t_adapt": 0.0, "u_max": 1.0},
-                           xr=lambda t: X0 if t < 1.0 else max(0.1, X0 - v * (t - 1.0)))
+    s = master.closed_loop(plant, {"u_db": 0.05, "t_adapt": 0.0, "u_max": U_MAX},
+                           xr=lambda t: X0 if t < 1.0 else max(X_END, X0 - v * (t - 1.0)))
     s.record = list(record)
     return master.run_fmpy(s, t_contact + after, H)
 
@@ -89,6 +96,26 @@ def figures(r):
         "force_error": err.max(),
         "lifts_off": bool(fc[late].min() <= 0.0),
     }
+
+
+def force_noise(r, k_contact, start, end=np.inf):
+    """sigma_f, the force estimate's noise: the standard deviation of
+    f_impact_hat from `start` to 50 ms before the contact (sample
+    k_contact), or to `end` where that is earlier, where the estimate of a
+    free load is noise alone ((1)+(2) are exact on the plant)."""
+    t = r["time"]
+    free = (t >= start) & (t < end) & (np.arange(len(t)) < k_contact - int(0.05 / H))
+    return r["controller.f_impact_hat"][free].std()
+
+
+def noisy_force_ratio(r, f, sigma_f):
+    """The force bound under noise as a ratio, passed below 1: the largest
+    |f_hat - f_c| / (FORCE_ERROR f_c + SIGMAS sigma_f) from FORCE_AFTER
+    after detection (f: the run's figures). The relative bound is reachable
+    only where the contact force exceeds SIGMAS sigma_f / FORCE_ERROR."""
+    late = r["time"] >= r["time"][f["k_detect"]] + FORCE_AFTER
+    fc, fh = r["plant.f_contact"][late], r["controller.f_impact_hat"][late]
+    return (np.abs(fh - fc) / (FORCE_ERROR * fc + SIGMAS * sigma_f)).max()
 
 
 HEADER = ["| k (N/m) | zeta | v (mm/s) set (at contact) | F_min (kN) | criterion | latency from contact (ms) | "
