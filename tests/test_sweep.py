@@ -161,3 +161,43 @@ def test_a_point_leaves_the_process_fit_for_the_next_simulation():
     )
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert run.returncode == 0 and "fine" in run.stdout, (run.returncode, run.stderr[-2000:])
+
+
+def test_an_instance_reset_between_points_gives_what_a_new_one_gives():
+    """A worker keeps one instance and resets it (fmi2Reset) between points:
+    a point after others, a refused start value among them, gives the
+    same outputs, bit for bit, as on a new instance."""
+    fmu = sweep.CLOSED_LOOP_FMU.read_bytes()
+    h = sweep.OUTPUT_INTERVAL
+    xr = np.where(np.arange(501) * h < 2.0, 0.5, 0.3)  # a step at 2 s
+    outputs = ["xp", "u", "w0_hat", "Kx_hat"]
+    loaded = sweep._loaded(fmu)
+    loaded.discard()
+    fresh = sweep.simulate(fmu, {}, xr, h, outputs)
+    assert loaded.instance is not None  # kept for the next point
+    other = sweep.start_values({"M2": 1.2e5, "seed": 7, "mode": "lqg"}, sweep.closed_loop_variables())
+    assert not np.array_equal(sweep.simulate(fmu, other, xr, h, outputs), fresh)  # left with other values
+    assert np.array_equal(sweep.simulate(fmu, {}, xr, h, outputs), fresh)
+    with pytest.raises(Exception, match="fmi2SetReal"):
+        sweep.simulate(fmu, {"plant.M2": -1.0}, xr, h, outputs)
+    assert loaded.instance is None  # a failed point's instance is freed, not reset
+    sweep.simulate(fmu, other, xr, h, outputs)
+    assert np.array_equal(sweep.simulate(fmu, {}, xr, h, outputs), fresh)
+    assert np.ptp(fresh[:, 0]) > 0.1  # the run does something
+
+
+def test_points_in_threads_of_one_worker_each_have_their_own_instance():
+    """A Dask worker may run tasks in several threads: each thread gets its
+    own instance, so points run side by side give what they give alone."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    fmu = sweep.CLOSED_LOOP_FMU.read_bytes()
+    h = sweep.OUTPUT_INTERVAL
+    xr = np.where(np.arange(301) * h < 1.0, 0.5, 0.3)
+    v = sweep.closed_loop_variables()
+    starts = [sweep.start_values({"M2": m}, v) for m in (3e4, 6e4, 9e4, 1.2e5)] * 2
+    alone = [sweep.simulate(fmu, s, xr, h, ["xp", "u"]) for s in starts]
+    with ThreadPoolExecutor(2) as pool:
+        side_by_side = list(pool.map(lambda s: sweep.simulate(fmu, s, xr, h, ["xp", "u"]), starts))
+    assert all(np.array_equal(a, b) for a, b in zip(alone, side_by_side))
+    assert not np.array_equal(alone[0], alone[3])

@@ -199,20 +199,37 @@ class _Fmpy:
         self.fmu = slave or slave_of(path, unzipped or extract(str(path), unzipdir=str(Path(workdir) / name)), name)
         self.owns_library = slave is None
         self.fmu.instantiate()
+        self.functions = self._functions()
+        self._initialize(start, t0)
+        self.step = self._stepper()
+
+    def _initialize(self, start, t0):
+        """Set up the experiment from t0 with the start values `start` and
+        initialize; a refused start value frees the instance."""
         try:
             if self.v3:
                 self.fmu.enterInitializationMode(startTime=t0)
             else:
                 self.fmu.setupExperiment(startTime=t0)
                 self.fmu.enterInitializationMode()
-            self.functions = self._functions()
             for k, v in start.items():
                 self.set(k, v)
             self.fmu.exitInitializationMode()
         except BaseException:
-            self._free()  # a refused start value frees what it instantiated
+            self._free()
             raise
-        self.step = self._stepper()
+
+    def restart(self, start, t0):
+        """The same instance, terminated, from the start again (fmi2Reset,
+        fmi3Reset) with the start values `start`: what a new instance would
+        give, without instantiating one. A refused start value frees the
+        instance, as in __init__."""
+        try:
+            self.fmu.reset()
+        except BaseException:
+            self._free()
+            raise
+        self._initialize(start, t0)
 
     def _functions(self):
         """Per type of the get/set functions: (value type, conversion, get, set)."""

@@ -41,6 +41,7 @@ import itertools
 import os
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -130,21 +131,80 @@ def closed_loop_inputs(xr, seconds: float, h: float) -> np.ndarray:
     return np.array([(ti, xr(ti), 0.0, False, False) for ti in t], dtype=dtype)
 
 
-_LOADED: dict = {}
+class _Loaded:
+    """The closed-loop FMU as a worker process holds it: unpacked at `path`
+    and its library loaded once (`slave`, fmpy's), one instance kept from
+    point to point (reset between them) and the loops over it per list of
+    outputs."""
+
+    def __init__(self, path: Path, slave):
+        self.path, self.slave = path, slave
+        self.instance = None  # master._Fmpy, terminated after each point
+        self.loops = {}
+
+    def start(self, starts: dict):
+        """The instance initialized with the start values `starts`: made at
+        the first point, reset (fmi2Reset) for each one after, which gives
+        what a new instance gives (tests/test_sweep.py) without the ~0.6 ms
+        of instantiating one."""
+        if self.instance is None:
+            self.instance = master._Fmpy("closed_loop", self.path, starts, 0.0, None, None, slave=self.slave)
+        else:
+            try:
+                self.instance.restart(starts, 0.0)
+            except BaseException:
+                self._forget()  # restart freed it
+                raise
+        return self.instance
+
+    def discard(self):
+        """Free the instance (after a failure: it may not be reset)."""
+        if self.instance is not None:
+            self.instance._free()
+            self._forget()
+
+    def _forget(self):
+        self.instance, self.loops = None, {}
+
+    def loops_of(self, outputs: tuple):
+        """(setting xr, holding it) Jacobi loops over the instance reading the
+        Real `outputs` into columns 0.., `impact` after them, xr from the
+        last column."""
+        if outputs not in self.loops:
+            from crane.jacobi import Call, Instance, Loop
+
+            fmu = self.instance
+            vr = lambda names: [fmu.vars[n].valueReference for n in names]  # noqa: E731
+            m = len(outputs)
+            gets = [Call(0, vr(outputs), 0), Call(0, vr(["impact"]), m, boolean=True)]
+            instance = [Instance(fmu.fmu)]
+            self.loops[outputs] = (Loop(instance, gets, [Call(0, vr(["xr"]), m + 1)]), Loop(instance, gets, []))
+        return self.loops[outputs]
 
 
-def _loaded(fmu_bytes: bytes):
-    """The FMU unpacked and loaded once per worker process: (its path, its
-    fmpy slave, instantiated anew for each point)."""
+# Per thread of a worker process (a Dask worker may run tasks in several
+# threads, and an instance is used by one at a time): the FMUs it loaded, by
+# content, and the bytes it was last given with their key (a worker is given
+# the same object for every point, so they are hashed once).
+_THREAD = threading.local()
+
+
+def _loaded(fmu_bytes: bytes) -> _Loaded:
+    """The FMU unpacked and loaded once per worker thread, by its content."""
     from fmpy import extract
 
-    key = hashlib.sha256(fmu_bytes).hexdigest()
-    if key not in _LOADED:
+    if not hasattr(_THREAD, "loaded"):
+        _THREAD.loaded, _THREAD.last = {}, (None, None)
+    if _THREAD.last[0] is not fmu_bytes:
+        _THREAD.last = fmu_bytes, hashlib.sha256(fmu_bytes).hexdigest()
+    key = _THREAD.last[1]
+    if key not in _THREAD.loaded:
         d = Path(tempfile.mkdtemp(prefix="crane-sweep-"))
         path = d / "CraneClosedLoop.fmu"
         path.write_bytes(fmu_bytes)
-        _LOADED[key] = (path, master.slave_of(path, extract(str(path), unzipdir=str(d / "unzipped")), "closed_loop"))
-    return _LOADED[key]
+        _THREAD.loaded[key] = _Loaded(path, master.slave_of(path, extract(str(path), unzipdir=str(d / "unzipped")),
+                                                            "closed_loop"))
+    return _THREAD.loaded[key]
 
 
 OUTPUT_INTERVAL = 0.01  # s: the closed-loop FMU steps the two FMUs at 1 ms inside
@@ -155,25 +215,22 @@ def simulate(fmu_bytes: bytes, starts: dict, xr: np.ndarray, h: float, outputs: 
     reference over step k: a row per point of the Real outputs `outputs`,
     then the Boolean `impact` as 0/1 (one get of each per step, into one
     preallocated array, crane.jacobi); an error status raises."""
-    from crane.jacobi import Call, Instance, Loop
-
-    path, slave = _loaded(fmu_bytes)
-    fmu = master._Fmpy("closed_loop", path, starts, 0.0, None, None, slave=slave)
+    loaded = _loaded(fmu_bytes)
+    fmu = loaded.start(starts)
     try:
-        vr = lambda names: [fmu.vars[n].valueReference for n in names]  # noqa: E731
+        setting, holding = loaded.loops_of(tuple(outputs))
         m, n = len(outputs), len(xr) - 1
-        gets = [Call(0, vr(outputs), 0), Call(0, vr(["impact"]), m, boolean=True)]
-        instance = [Instance(fmu.fmu)]
-        setting, holding = Loop(instance, gets, [Call(0, vr(["xr"]), m + 1)]), Loop(instance, gets, [])
         rec = np.zeros((n + 1, m + 2))
         rec[:, m + 1] = xr
         changes = [0] + list(np.nonzero(np.diff(xr[:n]))[0] + 1) + [n + 1]
         for k0, k1 in zip(changes[:-1], changes[1:]):  # xr set where it changes, held between
             setting.rows(rec, k0, k0 + 1, n, 0.0, h)
             holding.rows(rec, k0 + 1, k1, n, 0.0, h)
-        return rec[:, :m + 1]
-    finally:
-        fmu.close()
+        fmu.fmu.terminate()
+    except BaseException:
+        loaded.discard()
+        raise
+    return rec[:, :m + 1]
 
 
 def run_point(point: dict, starts: dict, fmu_bytes: bytes, seconds: float) -> dict:
