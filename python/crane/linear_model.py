@@ -9,7 +9,6 @@ outputs y = (xP, pLe, aL).
 from dataclasses import dataclass, asdict
 
 import numpy as np
-from scipy.linalg import expm
 
 @dataclass(frozen=True)
 class Parameters:
@@ -79,6 +78,8 @@ def zoh(A, B, h, scale):
     expm([[A, B], [0, 0]] h), computed in the states' units divided by
     `scale` (a diagonal similarity: in SI units the matrix spans
     ~1e-2..1e10, which costs expm digits)."""
+    from scipy.linalg import expm  # imported here: a sweep point's truth needs no scipy (~0.2 s to import)
+
     n, m = B.shape
     s = np.r_[scale, np.ones(m)]
     M = np.zeros((n + m, n + m))

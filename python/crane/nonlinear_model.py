@@ -9,7 +9,6 @@ inputs (u, f) held piecewise constant; outputs as the FMU names them.
 from dataclasses import asdict, dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from crane.linear_model import Parameters as LinearParameters
 
@@ -137,12 +136,16 @@ JACOBIAN_DU = 1e-6
 
 
 def jacobian(x, u, f, p: Parameters, cv):
-    """(A, b): d(rhs)/dx and d(rhs)/du at (x, u, f), central differences."""
+    """(A, b): d(rhs)/dx and d(rhs)/du at (x, u, f), central differences.
+    rhs is given the states as Python floats: the same arithmetic, bit for
+    bit, in ~60 % of the time of numpy's scalars."""
     A = np.empty((8, 8))
+    x = np.asarray(x, dtype=float)
     for j in range(8):
         d = np.zeros(8)
         d[j] = JACOBIAN_STEPS[j]
-        A[:, j] = (rhs(0, x + d, u, f, p, cv) - rhs(0, x - d, u, f, p, cv)) / (2 * d[j])
+        A[:, j] = (rhs(0, (x + d).tolist(), u, f, p, cv) - rhs(0, (x - d).tolist(), u, f, p, cv)) / (2 * d[j])
+    x = x.tolist()
     b = (rhs(0, x, u + JACOBIAN_DU, f, p, cv) - rhs(0, x, u - JACOBIAN_DU, f, p, cv)) / (2 * JACOBIAN_DU)
     return A, b
 
@@ -175,6 +178,8 @@ def trajectory(u, f, h, p: Parameters = Parameters(), rtol=1e-10, x0=None):
     held over [k h, (k+1) h), from the state x0 (default: at rest carrying
     F0 + f[0]). Integrates each run of constant input with Radau;
     trajectory.stats counts the right-hand sides and the runs."""
+    from scipy.integrate import solve_ivp  # imported here: a sweep point's truth needs no scipy
+
     u, f = np.asarray(u, float), np.asarray(f, float)
     n = len(u)
     cv = orifice_coefficient(p)
