@@ -186,6 +186,14 @@ def test_an_instance_reset_between_points_gives_what_a_new_one_gives():
     assert np.ptp(fresh[:, 0]) > 0.1  # the run does something
 
 
+@pytest.mark.parametrize("n_points, n_workers", [(1, 1), (7, 2), (96, 1), (96, 2), (300, 2), (1000, 3)])
+def test_batches_cover_every_point_once_in_order(n_points, n_workers):
+    b = sweep.batches(n_points, n_workers)
+    assert [i for r in b for i in r] == list(range(n_points))
+    assert all(len(r) > 0 for r in b)
+    assert len(b) >= min(n_points, sweep.TASKS_PER_WORKER * n_workers)  # enough to keep every worker busy
+
+
 def test_points_in_threads_of_one_worker_each_have_their_own_instance():
     """A Dask worker may run tasks in several threads: each thread gets its
     own instance, so points run side by side give what they give alone."""

@@ -21,7 +21,9 @@ take their names (mode=adaptive,lqg).
 Without --scheduler a dask.distributed LocalCluster with one worker per core
 runs the points; with --scheduler tcp://host:port they go to that cluster,
 so the same study scales out unchanged. The FMU travels to the workers with
-the tasks, so they need nothing but the Python environment.
+the tasks, so they need nothing but the Python environment; each worker is
+prepared (the FMU unpacked and loaded) before the points start, and the
+points go to the workers in batches (`batches`).
 
 Writes DIR/results.csv (one row per point: the parameters, the worst
 settling time and overshoot over the reference steps, the final error, max
@@ -395,11 +397,48 @@ def closed_loop_variables() -> dict:
     return {v.name: v for v in read_model_description(str(CLOSED_LOOP_FMU)).modelVariables}
 
 
+def run_points(points: list[dict], starts: list[dict], fmu_bytes: bytes, seconds: float) -> list[dict]:
+    """`run_point` for each of a batch of points: one Dask task."""
+    return [run_point(p, s, fmu_bytes, seconds) for p, s in zip(points, starts)]
+
+
+# Tasks per worker a study is cut into. Fewer tasks spare the client and the
+# scheduler (on a LocalCluster they share the cores with the workers) a
+# message, a state change and a result's round trip per point; more keep the
+# workers equally busy up to the last point.
+TASKS_PER_WORKER = 16
+
+
+def batches(n_points: int, n_workers: int) -> list[range]:
+    """The points' indices cut into about TASKS_PER_WORKER batches per worker."""
+    size = max(1, n_points // (TASKS_PER_WORKER * max(1, n_workers)))
+    return [range(i, min(i + size, n_points)) for i in range(0, n_points, size)]
+
+
+def prepare(fmu_bytes: bytes) -> None:
+    """Makes a worker ready for points: the modules a point imports, and the
+    FMU unpacked and its library loaded (otherwise its first point's work)."""
+    import crane.closed_loop_metrics  # noqa: F401
+    import crane.truth  # noqa: F401
+
+    _loaded(fmu_bytes)
+
+
+def _prepare_workers(client, fmu) -> int:
+    """`prepare` on every worker of the cluster at once; their number."""
+    workers = list(client.scheduler_info()["workers"])
+    client.gather([client.submit(prepare, fmu, workers=[w], allow_other_workers=False, pure=False)
+                   for w in workers])
+    return len(workers)
+
+
 def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, workers: int | None = None,
         progress=True, timing: dict | None = None) -> list[dict]:
     """Runs the study; returns the rows in grid order. `timing`, if given,
-    receives the wall times [s] of the points (from submission to the last
-    row) and of the heat maps."""
+    receives the wall times [s] of the workers' preparation (`prepare`), of
+    the points (from submission to the last row) and of the heat maps, and
+    the CPU time [s] this process (client, and a LocalCluster's scheduler)
+    spent during the points."""
     from dask.distributed import Client, LocalCluster, as_completed
     from tqdm import tqdm
 
@@ -407,6 +446,7 @@ def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, wor
     out_dir.mkdir(parents=True, exist_ok=True)
     points = grid(params)
     variables = closed_loop_variables()
+    starts = [start_values(p, variables) for p in points]
     fmu_bytes = CLOSED_LOOP_FMU.read_bytes()
     cluster = None
     if scheduler:
@@ -416,19 +456,23 @@ def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, wor
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
         client = Client(cluster)
     try:
-        where = scheduler or f"a LocalCluster of {len(client.scheduler_info()['workers'])} workers"
-        print(f"{len(points)} points of {seconds:g} s on {where}", file=sys.stderr)
+        t_prepare = time.perf_counter()
         fmu = client.scatter(fmu_bytes, broadcast=True)
-        futures = {client.submit(run_point, p, start_values(p, variables), fmu, seconds, pure=False): i
-                   for i, p in enumerate(points)}
-        rows = [None] * len(points)
+        n_workers = _prepare_workers(client, fmu)
         t0 = time.perf_counter()
+        where = scheduler or f"a LocalCluster of {n_workers} workers"
+        print(f"{len(points)} points of {seconds:g} s on {where}", file=sys.stderr)
+        cpu0 = time.process_time()
+        futures = {client.submit(run_points, [points[i] for i in b], [starts[i] for i in b], fmu, seconds,
+                                 pure=False): b for b in batches(len(points), n_workers)}
+        rows = [None] * len(points)
         bar = tqdm(total=len(points), unit="point", disable=not progress, file=sys.stderr)
         for fut in as_completed(futures):
-            rows[futures[fut]] = fut.result()
-            bar.update(1)
+            for i, row in zip(futures[fut], fut.result()):
+                rows[i] = row
+            bar.update(len(futures[fut]))
         bar.close()
-        wall = time.perf_counter() - t0
+        wall, cpu = time.perf_counter() - t0, time.process_time() - cpu0
         print(f"{len(points)} points in {wall:.1f} s: {60 * len(points) / wall:.0f} points per minute",
               file=sys.stderr)
     finally:
@@ -439,7 +483,7 @@ def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, wor
     t_maps = time.perf_counter()
     heat_maps(rows, params, out_dir)
     if timing is not None:
-        timing.update(points=wall, heat_maps=time.perf_counter() - t_maps)
+        timing.update(prepare=t0 - t_prepare, points=wall, client_cpu=cpu, heat_maps=time.perf_counter() - t_maps)
     failed = [r for r in rows if r["error"]]
     print(f"wrote {out_dir / 'results.csv'} ({len(rows)} rows, {len(failed)} failed) and "
           f"{len(METRICS)} heat maps", file=sys.stderr)
