@@ -9,6 +9,7 @@ built with the C compiler), nothing recorded: the models' own cost plus
 the C calls' (the instances are made by fmpy, outside the timing).
 
     .venv/bin/python -m crane.bench_loop [--sweep-points N] [--memory-points M] [--quick]
+                                         [--repeat R] [--scaling]
 """
 from __future__ import annotations
 
@@ -114,17 +115,63 @@ def paths(T: float, quick: bool):
     return [(name, _timed(f, repeat)) for name, f, repeat in rows]
 
 
-def study(params, workers: int, T: float) -> tuple[float, float, float]:
-    """(points per minute from submission to the last row, the same with
-    the cluster's start and the heat maps, the heat maps' share of the
-    whole study's wall time) of a study over `params`."""
+def study(params, workers: int, T: float) -> dict:
+    """A study over `params` on a LocalCluster of `workers`: points per
+    minute from submission to the last row (`rate`), the same with the
+    cluster's start, the workers' preparation and the heat maps
+    (`with_start`), the heat maps' share of that whole wall time (`maps`)
+    and the CPU time this process (client and scheduler) spent per point
+    during the points (`client_cpu`, s)."""
     n_points = len(sweep.grid(params))
     with tempfile.TemporaryDirectory() as d:
         t0 = time.perf_counter()
         timing = {}
         sweep.run(params, Path(d), T, workers=workers, progress=False, timing=timing)
         wall = time.perf_counter() - t0
-    return 60 * n_points / timing["points"], 60 * n_points / wall, timing["heat_maps"] / wall
+    return dict(rate=60 * n_points / timing["points"], with_start=60 * n_points / wall,
+                maps=timing["heat_maps"] / wall, client_cpu=timing["client_cpu"] / n_points)
+
+
+def scaling(n_points: int, T: float, repeat: int, t_floor: float, cores: int) -> list[float]:
+    """1 -> 2 workers on a study of `n_points` points of T s: the two
+    studies in turn, `repeat` times (a burst of load elsewhere hits both
+    alike); prints each and the ratio of each pair, returns the ratios."""
+    m2 = [("M2", list(np.linspace(3e4, 1.2e5, n_points)))]
+    ratios = []
+    for _ in range(repeat):
+        rates = {}
+        for workers in (1, 2):
+            r = study(m2, workers, T)
+            rates[workers] = r["rate"]
+            print(f"study of {n_points} points of {T:.0f} s, {workers} worker(s): {r['rate']:.0f} "
+                  f"points/min ({r['with_start']:.0f} with the cluster's start), "
+                  f"{100 * r['rate'] / (60 * workers / t_floor):.0f} % of {workers} x floor, "
+                  f"{100 * r['rate'] / (60 * cores / t_floor):.0f} % of {cores} cores x floor; "
+                  f"client and scheduler {1e3 * r['client_cpu']:.1f} ms CPU per point")
+        ratios.append(rates[2] / rates[1])
+        print(f"1 -> 2 workers: {ratios[-1]:.2f} x (load average {os.getloadavg()[0]:.1f})")
+    if repeat > 1:
+        print(f"1 -> 2 workers, median of {repeat}: {np.median(ratios):.2f} x")
+    return ratios
+
+
+def fixed_cost(fmu: bytes, t_floor: float, T: float, repeat: int = 5) -> None:
+    """The cost per simulated second of one sweep point at 10, 60 and 300 s
+    (best of `repeat`, the lengths in turn) and the fixed part of a point:
+    the intercept of the cost through the 10 s and the 60 s point."""
+    lengths = (10.0, 60.0, 300.0)
+    best = dict.fromkeys(lengths, np.inf)
+    for _ in range(repeat):
+        for seconds in lengths:
+            t0 = time.perf_counter()
+            sweep.run_point({}, {}, fmu, seconds)
+            best[seconds] = min(best[seconds], time.perf_counter() - t0)
+    for seconds, t in best.items():
+        print(f"one sweep point of {seconds:5.0f} s: {1e3 * t / seconds:.2f} ms per simulated second "
+              f"({t / seconds / (t_floor / T):.2f} x floor)")
+    per_second = [t / s for s, t in best.items()]
+    print(f"cost per simulated second, largest / smallest: {max(per_second) / min(per_second):.3f}; "
+          f"fixed cost of a point {1e3 * (60 * best[10.0] - 10 * best[60.0]) / 50:.2f} ms")
 
 
 def _rss_mib() -> float:
@@ -160,36 +207,28 @@ def main():
     ap.add_argument("--memory-points", type=int, default=0, help="also a study of this many points, "
                     "sampling each worker's memory")
     ap.add_argument("--quick", action="store_true", help="leave out record=all, libcosim and Ecos")
+    ap.add_argument("--repeat", type=int, default=1, help="pairs of 1- and 2-worker studies (default 1)")
+    ap.add_argument("--scaling", action="store_true", help="only the floor and the 1 -> 2 workers studies")
     a = ap.parse_args()
     T = scenario.STOP
     cores = os.cpu_count() or 1
+    print(f"load average at the start: {', '.join(f'{x:.1f}' for x in os.getloadavg())}")
     t_floor = floor(T)
     print(f"floor: {t_floor:.3f} s per {T:.0f} s run; {cores} cores x floor = "
           f"{60 * cores / t_floor:.0f} points/min")
+    if a.scaling:
+        scaling(a.sweep_points, T, a.repeat, t_floor, cores)
+        print(f"(floor re-measured at the end: {floor(T):.3f} s)")
+        return
     print(f"{'path':72s} {'wall [s]':>9s} {'x floor':>8s}")
     for name, t in paths(T, a.quick):
         print(f"{name:72s} {t:9.3f} {t / t_floor:8.2f}")
-    fmu = sweep.CLOSED_LOOP_FMU.read_bytes()
-    per_second = []
-    for seconds in (10.0, 60.0, 300.0):
-        t = _timed(lambda: sweep.run_point({}, {}, fmu, seconds), 3)
-        per_second.append(t / seconds)
-        print(f"one sweep point of {seconds:5.0f} s: {1e3 * t / seconds:.2f} ms per simulated second "
-              f"({t / seconds / (t_floor / T):.2f} x floor)")
-    print(f"cost per simulated second, largest / smallest: {max(per_second) / min(per_second):.3f}")
-    rates = {}
-    m2 = [("M2", list(np.linspace(3e4, 1.2e5, a.sweep_points)))]
-    for workers in (1, 2):
-        rates[workers], with_start, _ = study(m2, workers, T)
-        print(f"study of {a.sweep_points} points of {T:.0f} s, {workers} worker(s): {rates[workers]:.0f} "
-              f"points/min ({with_start:.0f} with the cluster's start), "
-              f"{100 * rates[workers] / (60 * workers / t_floor):.0f} % of {workers} x floor, "
-              f"{100 * rates[workers] / (60 * cores / t_floor):.0f} % of {cores} cores x floor")
-    print(f"1 -> 2 workers: {rates[2] / rates[1]:.2f} x")
+    fixed_cost(sweep.CLOSED_LOOP_FMU.read_bytes(), t_floor, T)
+    scaling(a.sweep_points, T, a.repeat, t_floor, cores)
     grid = [("M2", list(np.linspace(3e4, 1.2e5, 20))), ("K", list(np.linspace(3e7, 8e7, 15)))]
-    rate, with_start, maps = study(grid, 2, T)
-    print(f"study of 300 points (20 x 15 grid), 2 workers: {rate:.0f} points/min, the heat maps "
-          f"{100 * maps:.1f} % of its wall time (cluster start included)")
+    r = study(grid, 2, T)
+    print(f"study of 300 points (20 x 15 grid), 2 workers: {r['rate']:.0f} points/min, the heat maps "
+          f"{100 * r['maps']:.1f} % of its wall time (cluster start included)")
     if a.memory_points:
         for w, s in memory(a.memory_points, T).items():
             after = [r for done, r in s if done >= 50]
