@@ -442,6 +442,11 @@ def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, wor
     from dask.distributed import Client, LocalCluster, as_completed
     from tqdm import tqdm
 
+    # The tasks' functions from the module as imported, also when this file
+    # runs as __main__ (scripts/sweep): __main__'s would travel by value with
+    # their globals, so a worker's loaded FMU would not outlive a task.
+    from crane.sweep import _prepare_workers, run_points
+
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     points = grid(params)
