@@ -158,20 +158,23 @@ def scaling(n_points: int, T: float, repeat: int, t_floor: float, cores: int) ->
 def fixed_cost(fmu: bytes, t_floor: float, T: float, repeat: int = 5) -> None:
     """The cost per simulated second of one sweep point at 10, 60 and 300 s
     (best of `repeat`, the lengths in turn) and the fixed part of a point:
-    the intercept of the cost through the 10 s and the 60 s point."""
+    the intercept of the cost through the 10 s and the 60 s point. Wall
+    time, and the process's CPU time, which load elsewhere inflates less."""
     lengths = (10.0, 60.0, 300.0)
-    best = dict.fromkeys(lengths, np.inf)
+    wall, cpu = dict.fromkeys(lengths, np.inf), dict.fromkeys(lengths, np.inf)
     for _ in range(repeat):
         for seconds in lengths:
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             sweep.run_point({}, {}, fmu, seconds)
-            best[seconds] = min(best[seconds], time.perf_counter() - t0)
-    for seconds, t in best.items():
+            wall[seconds] = min(wall[seconds], time.perf_counter() - t0)
+            cpu[seconds] = min(cpu[seconds], time.process_time() - c0)
+    for seconds, t in wall.items():
         print(f"one sweep point of {seconds:5.0f} s: {1e3 * t / seconds:.2f} ms per simulated second "
-              f"({t / seconds / (t_floor / T):.2f} x floor)")
-    per_second = [t / s for s, t in best.items()]
-    print(f"cost per simulated second, largest / smallest: {max(per_second) / min(per_second):.3f}; "
-          f"fixed cost of a point {1e3 * (60 * best[10.0] - 10 * best[60.0]) / 50:.2f} ms")
+              f"({t / seconds / (t_floor / T):.2f} x floor; CPU {1e3 * cpu[seconds] / seconds:.2f} ms)")
+    for name, best in (("wall", wall), ("CPU", cpu)):
+        per_second = [t / s for s, t in best.items()]
+        print(f"{name}: cost per simulated second, largest / smallest: {max(per_second) / min(per_second):.3f}; "
+              f"fixed cost of a point {1e3 * (60 * best[10.0] - 10 * best[60.0]) / 50:.2f} ms")
 
 
 def _rss_mib() -> float:
