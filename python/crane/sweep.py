@@ -2,7 +2,8 @@
 (crane.scenario: reference steps every 10 s, adaptive control) run once per
 point of a full grid of plant and controller parameters, each run in a Dask
 worker through the closed-loop FMU (CraneClosedLoop.fmu, loaded once per
-worker and stepped at 10 ms by crane.jacobi's loop: xr set where it
+worker, its instance reset between points, and stepped at 10 ms by
+crane.jacobi's loop: xr set where it
 changes, the outputs read into one preallocated array; about 1.1 x the
 models' own cost, docs/benchmarks.md).
 
