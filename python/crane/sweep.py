@@ -2,7 +2,8 @@
 (crane.scenario: reference steps every 10 s, adaptive control) run once per
 point of a full grid of plant and controller parameters, each run in a Dask
 worker through the closed-loop FMU (CraneClosedLoop.fmu, loaded once per
-worker and stepped at 10 ms by crane.jacobi's loop: xr set where it
+worker, its instance reset between points, and stepped at 10 ms by
+crane.jacobi's loop: xr set where it
 changes, the outputs read into one preallocated array; about 1.1 x the
 models' own cost, docs/benchmarks.md).
 
@@ -21,7 +22,9 @@ take their names (mode=adaptive,lqg).
 Without --scheduler a dask.distributed LocalCluster with one worker per core
 runs the points; with --scheduler tcp://host:port they go to that cluster,
 so the same study scales out unchanged. The FMU travels to the workers with
-the tasks, so they need nothing but the Python environment.
+the tasks, so they need nothing but the Python environment; each worker is
+prepared (the FMU unpacked and loaded) before the points start, and the
+points go to the workers in batches (`batches`).
 
 Writes DIR/results.csv (one row per point: the parameters, the worst
 settling time and overshoot over the reference steps, the final error, max
@@ -41,6 +44,7 @@ import itertools
 import os
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -130,21 +134,80 @@ def closed_loop_inputs(xr, seconds: float, h: float) -> np.ndarray:
     return np.array([(ti, xr(ti), 0.0, False, False) for ti in t], dtype=dtype)
 
 
-_LOADED: dict = {}
+class _Loaded:
+    """The closed-loop FMU as a worker process holds it: unpacked at `path`
+    and its library loaded once (`slave`, fmpy's), one instance kept from
+    point to point (reset between them) and the loops over it per list of
+    outputs."""
+
+    def __init__(self, path: Path, slave):
+        self.path, self.slave = path, slave
+        self.instance = None  # master._Fmpy, terminated after each point
+        self.loops = {}
+
+    def start(self, starts: dict):
+        """The instance initialized with the start values `starts`: made at
+        the first point, reset (fmi2Reset) for each one after, which gives
+        what a new instance gives (tests/test_sweep.py) without the ~0.6 ms
+        of instantiating one."""
+        if self.instance is None:
+            self.instance = master._Fmpy("closed_loop", self.path, starts, 0.0, None, None, slave=self.slave)
+        else:
+            try:
+                self.instance.restart(starts, 0.0)
+            except BaseException:
+                self._forget()  # restart freed it
+                raise
+        return self.instance
+
+    def discard(self):
+        """Free the instance (after a failure: it may not be reset)."""
+        if self.instance is not None:
+            self.instance._free()
+            self._forget()
+
+    def _forget(self):
+        self.instance, self.loops = None, {}
+
+    def loops_of(self, outputs: tuple):
+        """(setting xr, holding it) Jacobi loops over the instance reading the
+        Real `outputs` into columns 0.., `impact` after them, xr from the
+        last column."""
+        if outputs not in self.loops:
+            from crane.jacobi import Call, Instance, Loop
+
+            fmu = self.instance
+            vr = lambda names: [fmu.vars[n].valueReference for n in names]  # noqa: E731
+            m = len(outputs)
+            gets = [Call(0, vr(outputs), 0), Call(0, vr(["impact"]), m, boolean=True)]
+            instance = [Instance(fmu.fmu)]
+            self.loops[outputs] = (Loop(instance, gets, [Call(0, vr(["xr"]), m + 1)]), Loop(instance, gets, []))
+        return self.loops[outputs]
 
 
-def _loaded(fmu_bytes: bytes):
-    """The FMU unpacked and loaded once per worker process: (its path, its
-    fmpy slave, instantiated anew for each point)."""
+# Per thread of a worker process (a Dask worker may run tasks in several
+# threads, and an instance is used by one at a time): the FMUs it loaded, by
+# content, and the bytes it was last given with their key (a worker is given
+# the same object for every point, so they are hashed once).
+_THREAD = threading.local()
+
+
+def _loaded(fmu_bytes: bytes) -> _Loaded:
+    """The FMU unpacked and loaded once per worker thread, by its content."""
     from fmpy import extract
 
-    key = hashlib.sha256(fmu_bytes).hexdigest()
-    if key not in _LOADED:
+    if not hasattr(_THREAD, "loaded"):
+        _THREAD.loaded, _THREAD.last = {}, (None, None)
+    if _THREAD.last[0] is not fmu_bytes:
+        _THREAD.last = fmu_bytes, hashlib.sha256(fmu_bytes).hexdigest()
+    key = _THREAD.last[1]
+    if key not in _THREAD.loaded:
         d = Path(tempfile.mkdtemp(prefix="crane-sweep-"))
         path = d / "CraneClosedLoop.fmu"
         path.write_bytes(fmu_bytes)
-        _LOADED[key] = (path, master.slave_of(path, extract(str(path), unzipdir=str(d / "unzipped")), "closed_loop"))
-    return _LOADED[key]
+        _THREAD.loaded[key] = _Loaded(path, master.slave_of(path, extract(str(path), unzipdir=str(d / "unzipped")),
+                                                            "closed_loop"))
+    return _THREAD.loaded[key]
 
 
 OUTPUT_INTERVAL = 0.01  # s: the closed-loop FMU steps the two FMUs at 1 ms inside
@@ -155,25 +218,22 @@ def simulate(fmu_bytes: bytes, starts: dict, xr: np.ndarray, h: float, outputs: 
     reference over step k: a row per point of the Real outputs `outputs`,
     then the Boolean `impact` as 0/1 (one get of each per step, into one
     preallocated array, crane.jacobi); an error status raises."""
-    from crane.jacobi import Call, Instance, Loop
-
-    path, slave = _loaded(fmu_bytes)
-    fmu = master._Fmpy("closed_loop", path, starts, 0.0, None, None, slave=slave)
+    loaded = _loaded(fmu_bytes)
+    fmu = loaded.start(starts)
     try:
-        vr = lambda names: [fmu.vars[n].valueReference for n in names]  # noqa: E731
+        setting, holding = loaded.loops_of(tuple(outputs))
         m, n = len(outputs), len(xr) - 1
-        gets = [Call(0, vr(outputs), 0), Call(0, vr(["impact"]), m, boolean=True)]
-        instance = [Instance(fmu.fmu)]
-        setting, holding = Loop(instance, gets, [Call(0, vr(["xr"]), m + 1)]), Loop(instance, gets, [])
         rec = np.zeros((n + 1, m + 2))
         rec[:, m + 1] = xr
         changes = [0] + list(np.nonzero(np.diff(xr[:n]))[0] + 1) + [n + 1]
         for k0, k1 in zip(changes[:-1], changes[1:]):  # xr set where it changes, held between
             setting.rows(rec, k0, k0 + 1, n, 0.0, h)
             holding.rows(rec, k0 + 1, k1, n, 0.0, h)
-        return rec[:, :m + 1]
-    finally:
-        fmu.close()
+        fmu.fmu.terminate()
+    except BaseException:
+        loaded.discard()
+        raise
+    return rec[:, :m + 1]
 
 
 def run_point(point: dict, starts: dict, fmu_bytes: bytes, seconds: float) -> dict:
@@ -338,18 +398,61 @@ def closed_loop_variables() -> dict:
     return {v.name: v for v in read_model_description(str(CLOSED_LOOP_FMU)).modelVariables}
 
 
+def run_points(points: list[dict], starts: list[dict], fmu_bytes: bytes, seconds: float) -> list[dict]:
+    """`run_point` for each of a batch of points: one Dask task."""
+    return [run_point(p, s, fmu_bytes, seconds) for p, s in zip(points, starts)]
+
+
+# Tasks per worker a study is cut into. Fewer tasks spare the client and the
+# scheduler (on a LocalCluster they share the cores with the workers) a
+# message, a state change and a result's round trip per point; more keep the
+# workers equally busy up to the last point.
+TASKS_PER_WORKER = 16
+
+
+def batches(n_points: int, n_workers: int) -> list[range]:
+    """The points' indices cut into about TASKS_PER_WORKER batches per worker."""
+    size = max(1, n_points // (TASKS_PER_WORKER * max(1, n_workers)))
+    return [range(i, min(i + size, n_points)) for i in range(0, n_points, size)]
+
+
+def prepare(fmu_bytes: bytes) -> None:
+    """Makes a worker ready for points: the modules a point imports, and the
+    FMU unpacked and its library loaded (otherwise its first point's work)."""
+    import crane.closed_loop_metrics  # noqa: F401
+    import crane.truth  # noqa: F401
+
+    _loaded(fmu_bytes)
+
+
+def _prepare_workers(client, fmu) -> int:
+    """`prepare` on every worker of the cluster at once; their number."""
+    workers = list(client.scheduler_info()["workers"])
+    client.gather([client.submit(prepare, fmu, workers=[w], allow_other_workers=False, pure=False)
+                   for w in workers])
+    return len(workers)
+
+
 def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, workers: int | None = None,
         progress=True, timing: dict | None = None) -> list[dict]:
     """Runs the study; returns the rows in grid order. `timing`, if given,
-    receives the wall times [s] of the points (from submission to the last
-    row) and of the heat maps."""
+    receives the wall times [s] of the workers' preparation (`prepare`), of
+    the points (from submission to the last row) and of the heat maps, and
+    the CPU time [s] this process (client, and a LocalCluster's scheduler)
+    spent during the points."""
     from dask.distributed import Client, LocalCluster, as_completed
     from tqdm import tqdm
+
+    # The tasks' functions from the module as imported, also when this file
+    # runs as __main__ (scripts/sweep): __main__'s would travel by value with
+    # their globals, so a worker's loaded FMU would not outlive a task.
+    from crane.sweep import _prepare_workers, run_points
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     points = grid(params)
     variables = closed_loop_variables()
+    starts = [start_values(p, variables) for p in points]
     fmu_bytes = CLOSED_LOOP_FMU.read_bytes()
     cluster = None
     if scheduler:
@@ -359,19 +462,23 @@ def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, wor
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
         client = Client(cluster)
     try:
-        where = scheduler or f"a LocalCluster of {len(client.scheduler_info()['workers'])} workers"
-        print(f"{len(points)} points of {seconds:g} s on {where}", file=sys.stderr)
+        t_prepare = time.perf_counter()
         fmu = client.scatter(fmu_bytes, broadcast=True)
-        futures = {client.submit(run_point, p, start_values(p, variables), fmu, seconds, pure=False): i
-                   for i, p in enumerate(points)}
-        rows = [None] * len(points)
+        n_workers = _prepare_workers(client, fmu)
         t0 = time.perf_counter()
+        where = scheduler or f"a LocalCluster of {n_workers} workers"
+        print(f"{len(points)} points of {seconds:g} s on {where}", file=sys.stderr)
+        cpu0 = time.process_time()
+        futures = {client.submit(run_points, [points[i] for i in b], [starts[i] for i in b], fmu, seconds,
+                                 pure=False): b for b in batches(len(points), n_workers)}
+        rows = [None] * len(points)
         bar = tqdm(total=len(points), unit="point", disable=not progress, file=sys.stderr)
         for fut in as_completed(futures):
-            rows[futures[fut]] = fut.result()
-            bar.update(1)
+            for i, row in zip(futures[fut], fut.result()):
+                rows[i] = row
+            bar.update(len(futures[fut]))
         bar.close()
-        wall = time.perf_counter() - t0
+        wall, cpu = time.perf_counter() - t0, time.process_time() - cpu0
         print(f"{len(points)} points in {wall:.1f} s: {60 * len(points) / wall:.0f} points per minute",
               file=sys.stderr)
     finally:
@@ -382,7 +489,7 @@ def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, wor
     t_maps = time.perf_counter()
     heat_maps(rows, params, out_dir)
     if timing is not None:
-        timing.update(points=wall, heat_maps=time.perf_counter() - t_maps)
+        timing.update(prepare=t0 - t_prepare, points=wall, client_cpu=cpu, heat_maps=time.perf_counter() - t_maps)
     failed = [r for r in rows if r["error"]]
     print(f"wrote {out_dir / 'results.csv'} ({len(rows)} rows, {len(failed)} failed) and "
           f"{len(METRICS)} heat maps", file=sys.stderr)
