@@ -1,6 +1,7 @@
 """The stop action after an impact (docs/model.md §9, "The stop"): the hold
 xi' = -beta aL, beta = 2 sigma_h/w0^2, u = xi'/Kx + K1 (xi - xP),
-K1 = w_h/Kx, is stable on the crane in contact with every obstacle of the
+K1 = w_h/Kx, with xP and aL the hold's estimates under the controller's
+default sensor noise (and the samples without noise), is stable on the crane in contact with every obstacle of the
 grid (tests/test_impact_grid.py) and after the load has bounced off (no
 contact), for the controller's given model and for the plant's true
 low-frequency model, and with the load M2 +-50 % unknown to it; and it
@@ -30,29 +31,70 @@ DECAY, W_HOLD = 10.0, 25.0  # sigma_h (1/s) and w_h (rad/s), docs/model.md §9
 MODELS = {"given": (0.15, 20.0), "true": (0.1556, 20.55)}
 
 
-def closed_loop_eigenvalues(model, k, d, m2_factor=1.0):
+# The hold's estimates under noise (docs/model.md §9, "The hold under
+# noise"): the error rate of the velocity predicted from the command and
+# the corner of the low-pass on aL; the controller's default sensor noise.
+V_PREDICTION, W_ACCELERATION = 2.5e-3, 200.0  # m/s, rad/s
+DAMPER_INSIDE = 0.6  # the damper's gain within its dead zone
+NOISE = {"none": (0.0, 0.0), "default": (1e-4, 0.05)}  # sigma_xp (m), sigma_aL (m/s^2)
+
+
+def position_gain(sigma_xp):
+    """The steady-state Kalman gain of a random walk of V_PREDICTION h per
+    step seen through noise sigma_xp, from the scalar Riccati recursion
+    itself (iterated to its fixed point), not from the closed form."""
+    if sigma_xp == 0.0:
+        return 1.0
+    q, r, p = (V_PREDICTION * H) ** 2, sigma_xp**2, 0.0
+    for _ in range(100000):
+        prior = p + q
+        gain = prior / (prior + r)
+        p_next = (1 - gain) * prior
+        if abs(p_next - p) <= 1e-15 * p_next:
+            break
+        p = p_next
+    return gain
+
+
+def closed_loop_eigenvalues(model, k, d, m2_factor=1.0, noise="none", damper=True):
     """Eigenvalues of the sampled closed loop: plant (8 states) with the
-    obstacle (k, d) on the load, xi, and the command held one step."""
+    obstacle (k, d) on the load, xi, the commands of the last two steps
+    (one step of computation delay: u_k acts over the step after it), and
+    the hold's estimates: x_hat (predicted from the command applied over
+    the step that ends, corrected by the gain g) and aL low-passed
+    (critically damped at W_ACCELERATION; the sample itself without aL
+    noise). The damper's dead zone on the low-passed aL makes its gain
+    DAMPER_INSIDE within it and 1 beyond: `damper` False is the inside."""
     kx, w0 = model
+    sigma_xp, sigma_al = NOISE[noise]
     p = lm.Parameters(M2=m2_factor * lm.Parameters().M2)
     A, B, C, _ = lm.state_space(p)
     A = A.copy()
     A[3, 2] -= k / p.M2
     A[3, 3] -= d / p.M2
     Ad, Bd = lm.zoh(A, B, H, lm.PRESSURE_SCALE)
-    beta = 2 * DECAY / w0**2
-    # xi_k = xi_{k-1} - beta h aL_k;  u_k = (-beta aL_k + W_HOLD (xi_k - xP_k))/Kx,
-    # applied over the next step: state (z, xi_{k-1}, u_applied).
-    aL = C[2]
+    beta, g, w = 2 * DECAY / w0**2, position_gain(sigma_xp), W_ACCELERATION
     n = 8
-    Z = np.zeros((n + 2, n + 2))
+    # State at sample k: z_k, xi_{k-1}, u_{k-1}, u_{k-2}, x_hat_{k-1}, a_{k-1}, da_{k-1}.
+    XI, U1, U2, XH, A0, DA = range(n, n + 6)
+    N = n + 6
+    e = np.eye(N)
+    zrow = lambda row: np.concatenate([row, np.zeros(N - n)])  # noqa: E731
+    xp_k, al_k = zrow(np.eye(n)[0]), zrow(C[2])
+    x_prior = e[XH] + H * kx * e[U2]
+    x_hat = (1 - g) * x_prior + g * xp_k
+    if sigma_al > 0.0:
+        da = e[DA] + H * (w * w * (al_k - e[A0]) - 2 * w * e[DA])
+        a = e[A0] + H * da
+    else:
+        da, a = np.zeros(N), al_k
+    rate = -beta * a * (1.0 if damper else DAMPER_INSIDE)
+    xi = e[XI] + H * rate
+    u = (rate + W_HOLD * (xi - x_hat)) / kx
+    Z = np.zeros((N, N))
     Z[:n, :n] = Ad
-    Z[:n, n + 1] = Bd[:, 0]
-    Z[n, :n] = -beta * H * aL  # xi_k from z_k (aL_k), below from xi_{k-1}
-    Z[n, n] = 1.0
-    # u_k = (-beta aL_k + W_HOLD (xi_{k-1} - beta h aL_k - xP_k)) / Kx
-    Z[n + 1, :n] = (-beta * aL * (1 + W_HOLD * H) - W_HOLD * np.eye(n)[0]) / kx
-    Z[n + 1, n] = W_HOLD / kx
+    Z[:n, U1] = Bd[:, 0]
+    Z[XI], Z[U1], Z[U2], Z[XH], Z[A0], Z[DA] = xi, u, e[U1], x_hat, a, da
     return np.linalg.eigvals(Z)
 
 
@@ -64,28 +106,45 @@ def decaying(ev):
 CONTACTS = sorted({(k, z) for k, z, _ in CASES}) + [(0.0, 0.0)]
 
 
+@pytest.mark.parametrize("noise, damper", [("none", True), ("default", True), ("default", False)])
 @pytest.mark.parametrize("model", list(MODELS))
-@pytest.mark.parametrize("m2_factor", [0.5, 1.0, 1.5])
-def test_hold_is_stable_on_every_contact(model, m2_factor):
+@pytest.mark.parametrize("m2_factor", [0.5, 1.0, 1.5, 2.5])
+def test_hold_is_stable_on_every_contact(model, m2_factor, noise, damper):
     radii = {}
     for k, zeta in CONTACTS:
         d = 2 * zeta * np.sqrt(k * m2_factor * lm.Parameters().M2)
-        radii[(k, zeta)] = np.abs(decaying(closed_loop_eigenvalues(MODELS[model], k, d, m2_factor))).max()
-    print(f"\n{model} model, M2 x {m2_factor}: largest |eigenvalue| per (k, zeta): "
+        ev = closed_loop_eigenvalues(MODELS[model], k, d, m2_factor, noise, damper)
+        radii[(k, zeta)] = np.abs(decaying(ev)).max()
+    print(f"\n{model} model, M2 x {m2_factor}, {noise} noise, damper {'on' if damper else 'off'}: largest |eigenvalue| per (k, zeta): "
           + ", ".join(f"({k:.0e}, {z}) {r:.6f}" for (k, z), r in radii.items()))
     assert max(radii.values()) < 1.0
 
 
-def test_hold_damps_the_free_resonance():
+@pytest.mark.parametrize("noise", list(NOISE))
+def test_hold_damps_the_free_resonance(noise):
     """After a bounce (no contact) the load rings at the free resonance:
     the hold decays it at near sigma_h (the ideal of a piston on xi: the
     force -2 sigma_h M2 vL through the stiffness M2 w0^2; the position
     loop's finite bandwidth and the valve's lag take some of it: asserted
     at least half), where a closed valve leaves the plant's own
     zeta_0 w0 = 1.4 1/s."""
-    ev = closed_loop_eigenvalues(MODELS["true"], 0.0, 0.0)
+    ev = closed_loop_eigenvalues(MODELS["true"], 0.0, 0.0, noise=noise)
     s = np.log(decaying(ev)[np.abs(decaying(ev)) > 1e-9].astype(complex)) / H
     pair = [e for e in s if e.imag > 0 and 10 < abs(e) < 40]
     decay = min(-e.real for e in pair)
-    print(f"free resonance with the hold: decay rate {decay:.2f} 1/s (design {DECAY})")
+    print(f"free resonance with the hold, {noise} noise: decay rate {decay:.2f} 1/s (design {DECAY})")
     assert decay > 0.5 * DECAY
+
+
+def test_without_the_damper_the_position_loop_alone_is_unstable():
+    """Why the damper keeps a gain within its dead zone: with none, the
+    position loop around xi alone lets the free resonance grow (the
+    sampled loop's largest eigenvalue beyond 1), so a hold that dropped the
+    damper at rest would ring at the size of the dead zone."""
+    old = globals()["DAMPER_INSIDE"]
+    try:
+        globals()["DAMPER_INSIDE"] = 0.0
+        ev = closed_loop_eigenvalues(MODELS["true"], 0.0, 0.0, noise="default", damper=False)
+    finally:
+        globals()["DAMPER_INSIDE"] = old
+    assert np.abs(decaying(ev)).max() > 1.0

@@ -39,6 +39,14 @@
 //! 0.6 |f_static|, and the hold lets the load settle lightly on, or just
 //! above, the obstacle. It holds until `impact_reset`, with or without
 //! the plant's load-holding valves.
+//!
+//! Under sensor noise the hold reads estimates instead of the samples
+//! (docs/model.md §9, "The hold under noise"): the piston position
+//! predicted from the command (23), x̂P' = Kx u, corrected towards xP by a
+//! steady-state Kalman gain, and aL through a critically damped low-pass
+//! at ω_a, at a lower gain within three standard deviations of its noise.
+//! Without them the position loop passes the xP noise at ω_h and the
+//! damper the aL noise at β, both white, straight to the valve.
 
 use fmi2::{StateReader, StateWriter};
 
@@ -65,6 +73,24 @@ pub const BOUNCE_FLOOR: f64 = 0.2;
 /// The force limit after a bounce, in units of |f_static|.
 pub const BOUNCE_LIMIT: f64 = 0.6;
 
+/// The error rate (m/s) of the piston velocity predicted from the command,
+/// Kx u (23), against the true one: the oil's compression and the valve's
+/// lag. With the xP noise σ_x it sets the correction's bandwidth
+/// ω_x ≈ V_PREDICTION/σ_x (25 rad/s at σ_x = 0.1 mm).
+pub const V_PREDICTION: f64 = 2.5e-3;
+
+/// ω_a (rad/s): the corner of the low-pass on aL under noise.
+pub const W_ACCELERATION: f64 = 200.0;
+
+/// Within this many standard deviations of its noise, σ_a √(ω_a h/4) (the
+/// critically damped low-pass's noise bandwidth), the low-passed aL is
+/// mostly noise: the damper takes it at the gain DAMPER_INSIDE only.
+pub const DAMPER_DEAD_ZONE: f64 = 3.0;
+
+/// The damper's gain within the dead zone: without any damper the position
+/// loop alone leaves the free resonance unstable (tests/test_impact_hold.py).
+pub const DAMPER_INSIDE: f64 = 0.6;
+
 /// What the hold reads in a step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Sample {
@@ -76,6 +102,66 @@ pub struct Sample {
     pub contact: f64,
     /// The static load f_static (N).
     pub static_load: f64,
+    /// The sensor noise on xP and aL.
+    pub noise: Noise,
+}
+
+/// The sensor noise the hold filters: standard deviations per sample of
+/// xP (m) and aL (m/s²); 0 reads the sample itself.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Noise {
+    pub xp: f64,
+    pub al: f64,
+}
+
+impl Noise {
+    /// The Kalman gain that corrects the predicted xP each step: the
+    /// steady state of a random walk of σ = V_PREDICTION h per step seen
+    /// through noise σ_x, g = (√(λ² + 4λ) − λ)/2, λ = (V_PREDICTION h/σ_x)².
+    pub fn position_gain(&self, h: f64) -> f64 {
+        if self.xp <= 0.0 {
+            return 1.0;
+        }
+        let lambda = (V_PREDICTION * h / self.xp).powi(2);
+        ((lambda * lambda + 4.0 * lambda).sqrt() - lambda) / 2.0
+    }
+}
+
+/// The hold's estimates: x̂P and the low-passed aL with its rate.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Estimate {
+    /// x̂P (m).
+    pub xp: f64,
+    /// The low-passed aL (m/s²) and its rate (m/s³).
+    pub al: [f64; 2],
+    /// The limited commands of the last two steps, the newest first: the
+    /// older is the one applied over the step that ends at this sample.
+    pub commands: [f64; 2],
+}
+
+impl Estimate {
+    fn start(x: &Sample) -> Self {
+        Estimate {
+            xp: x.xp,
+            al: [x.al, 0.0],
+            commands: [0.0; 2],
+        }
+    }
+
+    /// One step to the sample `x`.
+    fn update(&mut self, x: &Sample, kx: f64, h: f64) {
+        let noise = &x.noise;
+        self.xp += h * kx * self.commands[1];
+        self.xp += noise.position_gain(h) * (x.xp - self.xp);
+        if noise.al > 0.0 {
+            let [a, da] = self.al;
+            let w = W_ACCELERATION;
+            let da = da + h * (w * w * (x.al - a) - 2.0 * w * da);
+            self.al = [a + h * da, da];
+        } else {
+            self.al = [x.al, 0.0];
+        }
+    }
 }
 
 /// The hold's state.
@@ -83,6 +169,8 @@ pub struct Sample {
 pub struct Hold {
     /// The reference ξ (m); `None` while not holding.
     pub xi: Option<f64>,
+    /// The estimates the hold reads, while holding.
+    pub estimate: Estimate,
     /// The contact has carried the static load since detection.
     pub rested: bool,
     /// The load has left the obstacle after resting on it.
@@ -91,7 +179,8 @@ pub struct Hold {
 
 impl Hold {
     /// The command for the sample `x`: the hold while `impact`, from
-    /// ξ = xP at its first step; `impact` false ends it. With the model
+    /// ξ = xP at its first step; `impact` false ends it. The estimates
+    /// filter the samples' sensor noise. With the model
     /// `m` (identified or given; frozen while latched, as the
     /// identification is held) and the controller's load M2 `m2`. Without
     /// a valid model (Kx, ω0 > 0) the valve is closed.
@@ -122,10 +211,19 @@ impl Hold {
                 FORCE_LIMIT
             };
         let excess = x.contact - x.contact.clamp(-limit, limit);
-        let rate = -2.0 * DECAY_HOLD / (m.w0 * m.w0) * x.al + W_RELIEF * excess / stiffness;
-        let xi = self.xi.get_or_insert(x.xp);
+        match self.xi {
+            None => self.estimate = Estimate::start(x),
+            Some(_) => self.estimate.update(x, m.kx, h),
+        }
+        let e = &mut self.estimate;
+        let dead = DAMPER_DEAD_ZONE * x.noise.al * (W_ACCELERATION * h / 4.0).sqrt();
+        let al = e.al[0] - (1.0 - DAMPER_INSIDE) * e.al[0].clamp(-dead, dead);
+        let rate = -2.0 * DECAY_HOLD / (m.w0 * m.w0) * al + W_RELIEF * excess / stiffness;
+        let xi = self.xi.get_or_insert(e.xp);
         *xi += rate * h;
-        Command::limit((rate + W_HOLD * (*xi - x.xp)) / m.kx, u_max)
+        let command = Command::limit((rate + W_HOLD * (*xi - e.xp)) / m.kx, u_max);
+        e.commands = [command.limited, e.commands[0]];
+        command
     }
 
     /// The dynamic state (FMU state): ξ and the contact's history, if holding.
@@ -134,6 +232,11 @@ impl Hold {
             w.real("xi", x);
             w.flag("rested", self.rested);
             w.flag("bounced", self.bounced);
+            let e = &self.estimate;
+            w.reals(
+                "estimate",
+                &[e.xp, e.al[0], e.al[1], e.commands[0], e.commands[1]],
+            );
         }
     }
 
@@ -143,6 +246,17 @@ impl Hold {
             self.xi = Some(r.real("xi")?);
             self.rested = r.flag("rested")?;
             self.bounced = r.flag("bounced")?;
+            let [xp, a, da, c0, c1] = r.reals("estimate")?;
+            if c0.abs() > 1.0 || c1.abs() > 1.0 {
+                return Err(format!(
+                    "FMU state section estimate: the commands {c0}, {c1} are beyond the valve's range 1"
+                ));
+            }
+            self.estimate = Estimate {
+                xp,
+                al: [a, da],
+                commands: [c0, c1],
+            };
         }
         Ok(())
     }
@@ -162,7 +276,12 @@ mod tests {
             al,
             contact: 0.0,
             static_load: 5e4,
+            noise: Noise::default(),
         }
+    }
+
+    fn noisy(x: Sample, noise: Noise) -> Sample {
+        Sample { noise, ..x }
     }
 
     /// Without acceleration the hold is the P loop K1 (ξ − xP), K1 =
@@ -257,6 +376,63 @@ mod tests {
         hold.step(false, &with(0.0), &MODEL, M2, 1.0, H);
         hold.step(true, &with(0.7 * 5e4), &MODEL, M2, 1.0, H);
         assert!(!hold.bounced, "a new hold starts without the history");
+    }
+
+    /// The closed-form gain is the fixed point of the scalar Riccati
+    /// recursion P⁻ = P + q, g = P⁻/(P⁻ + r), P = (1 − g) P⁻.
+    #[test]
+    fn the_position_gain_is_the_steady_kalman_gain() {
+        let noise = Noise { xp: 1e-4, al: 0.05 };
+        let (q, r) = ((V_PREDICTION * H).powi(2), 1e-8);
+        let (mut p, mut g) = (0.0, 0.0);
+        for _ in 0..100_000 {
+            let prior = p + q;
+            g = prior / (prior + r);
+            p = (1.0 - g) * prior;
+        }
+        assert!((noise.position_gain(H) - g).abs() < 1e-12 * g, "{g}");
+        assert_eq!(Noise::default().position_gain(H), 1.0);
+    }
+
+    /// Under noise x̂P moves by h Kx u of the command two steps back (the
+    /// one applied over the step that ends at the sample), and a sample off
+    /// x̂P pulls it by the gain only.
+    #[test]
+    fn the_piston_position_is_predicted_from_the_command() {
+        let noise = Noise { xp: 1e-4, al: 0.0 };
+        let mut hold = Hold::default();
+        hold.step(true, &noisy(at(0.3, 0.0), noise), &MODEL, M2, 1.0, H);
+        hold.estimate.commands = [0.0, 0.5];
+        hold.step(true, &noisy(at(0.3, 0.0), noise), &MODEL, M2, 1.0, H);
+        let predicted = 0.3 + H * MODEL.kx * 0.5;
+        let g = noise.position_gain(H);
+        let expect = predicted + g * (0.3 - predicted);
+        assert!((hold.estimate.xp - expect).abs() < 1e-15);
+        assert!(g > 0.01 && g < 0.1, "{g}");
+    }
+
+    /// Under aL noise, an acceleration within the dead zone moves ξ at
+    /// DAMPER_INSIDE of the damper's rate; without noise, at the full rate.
+    #[test]
+    fn within_the_dead_zone_the_damper_is_weaker() {
+        let dead = DAMPER_DEAD_ZONE * 0.05 * (W_ACCELERATION * H / 4.0).sqrt();
+        let a = 0.5 * dead;
+        let beta = 2.0 * DECAY_HOLD / (MODEL.w0 * MODEL.w0);
+        for (noise, gain) in [
+            (Noise { xp: 0.0, al: 0.05 }, DAMPER_INSIDE),
+            (Noise::default(), 1.0),
+        ] {
+            let mut hold = Hold::default();
+            hold.step(true, &noisy(at(0.3, a), noise), &MODEL, M2, 1.0, H);
+            hold.estimate.al = [a, 0.0];
+            let xi = hold.xi.unwrap();
+            hold.step(true, &noisy(at(0.3, a), noise), &MODEL, M2, 1.0, H);
+            let moved = hold.xi.unwrap() - xi;
+            assert!(
+                (moved + gain * beta * a * H).abs() < 1e-9 * beta * a * H,
+                "{moved}"
+            );
+        }
     }
 
     #[test]

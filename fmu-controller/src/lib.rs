@@ -297,6 +297,10 @@ impl Model for CraneController {
             al,
             contact: self.impact.contact_force(),
             static_load: self.impact.f_static,
+            noise: hold::Noise {
+                xp: self.settings.impact.sigma[0],
+                al: self.settings.impact.sigma[2],
+            },
         };
         let (model, m2) = (self.control_model(), self.impact.load.m2);
         let held = self

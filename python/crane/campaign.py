@@ -207,9 +207,8 @@ def simulate(starts: dict, xr: np.ndarray, done) -> tuple[np.ndarray, int]:
     from crane.jacobi import Call, Instance, Loop
     from crane.sweep import _loaded
 
-    fmu_bytes = _fmu_bytes(str(CLOSED_LOOP_FMU), CLOSED_LOOP_FMU.stat().st_mtime_ns)
-    path, slave = _loaded(fmu_bytes)
-    fmu = master._Fmpy("closed_loop", path, starts, 0.0, None, None, slave=slave)
+    loaded = _loaded(_fmu_bytes(str(CLOSED_LOOP_FMU), CLOSED_LOOP_FMU.stat().st_mtime_ns))
+    fmu = loaded.start(starts)
     try:
         vr = lambda names: [fmu.vars[n].valueReference for n in names]  # noqa: E731
         m, n = len(OUTPUTS), len(xr) - 1
@@ -223,9 +222,11 @@ def simulate(starts: dict, xr: np.ndarray, done) -> tuple[np.ndarray, int]:
             loop.rows(rec, k, k1, n, 0.0, H)
             k = k1
         cause = int(fmu.reader(["impact_cause"])()[0])  # latched with the impact
-        return rec[:k], cause
-    finally:
-        fmu.close()
+        fmu.fmu.terminate()
+    except BaseException:
+        loaded.discard()
+        raise
+    return rec[:k], cause
 
 
 def _stop_test(s: dict):
