@@ -1,6 +1,6 @@
 //! CraneClosedLoop: CranePlant and CraneController in the report's closed
 //! loop (Fig. 12) as one co-simulation model, for FMI 2.0 and 3.0 alike.
-//! Each model runs in an `fmi2::Instance` of its own, called as an
+//! Each model runs in an `fmu_core::Instance` of its own, called as an
 //! importer calls its FMU, in the order of crane.master's Jacobi loop: at
 //! every inner step of 1 ms both models' outputs are read, both are set,
 //! both step. So the closed loop gives the two FMUs' results bit for bit,
@@ -10,10 +10,12 @@ pub mod variables;
 
 use std::cell::RefCell;
 
-use fmi2::instance::{CallResult, Failure, Instance};
-use fmi2::values::ScalarType;
-use fmi2::{Component, Experiment, Logger, Model, StateReader, StateWriter, StepFailure, Values};
 use fmu_controller::CraneController;
+use fmu_core::values::ScalarType;
+use fmu_core::{CallResult, Failure, Instance};
+use fmu_core::{
+    Component, Experiment, Logger, Model, StateReader, StateWriter, StepFailure, Values,
+};
 use fmu_plant::CranePlant;
 use modeldesc::{Causality, DefaultExperiment, Kind, ModelDescription, Num, Variability};
 
@@ -109,7 +111,7 @@ impl CraneClosedLoop {
         let failed = |side: Side, e: Failure| {
             let m = format!("{} at t = {}: {}", side.prefix(), Num(t), e.message);
             match e.status {
-                fmi2::types::Status::Discard => StepFailure::Discard(m),
+                fmu_core::Status::Discard => StepFailure::Discard(m),
                 _ => StepFailure::Error(m),
             }
         };
@@ -129,7 +131,7 @@ impl Model for CraneClosedLoop {
                           (LiTH-ISY-R-1961, Fig. 12), stepped in Jacobi order at 1 ms inside",
             version: env!("CARGO_PKG_VERSION"),
             variables: exposed().into_iter().map(|e| e.outer).collect(),
-            log_categories: fmi2::LOG_CATEGORIES,
+            log_categories: fmu_core::LOG_CATEGORIES,
             default_experiment: DefaultExperiment {
                 start_time: 0.0,
                 stop_time: 60.0,
@@ -271,9 +273,7 @@ impl Model for CraneClosedLoop {
     }
 }
 
-fmi2::export_model!(CraneClosedLoop);
-// The same library exports the FMI 3.0 functions over the same model.
-use fmi3 as _;
+fmu_core::export_model!(CraneClosedLoop);
 
 #[cfg(test)]
 mod tests;

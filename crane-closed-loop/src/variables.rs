@@ -63,7 +63,7 @@ impl Side {
     }
 
     fn variables(self) -> Vec<Variable> {
-        use fmi2::Model;
+        use fmu_core::Model;
         match self {
             Side::Plant => CranePlant::description().variables,
             Side::Controller => CraneController::description().variables,

@@ -1,20 +1,28 @@
 //! The 34 functions of the FMI 2.0 co-simulation API as plain `extern "C"`
 //! items (so cbindgen sees them). Each one checks its pointers, turns them
-//! into slices and calls the instance through `boundary` (shared with the
-//! FMI 3.0 functions), which enforces the FMI 2.0 state table, logs
-//! failures and stops panics at the border.
+//! into slices and calls the instance through `fmu_core::boundary` (shared
+//! with the FMI 3.0 functions), which enforces the FMI 2.0 state table,
+//! logs failures and stops panics at the border.
 #![allow(non_snake_case)]
 
 use std::ffi::{c_char, c_int};
 use std::panic::catch_unwind;
 use std::ptr;
 
-use crate::boundary::{self, Api, not_supported, out, slice, slice_mut, text};
-use crate::instance::{CallResult, Component, Failure};
-use crate::logger::Logger;
+use fmu_core::boundary::{self, Api, not_supported};
+use fmu_core::fmu_state;
+use fmu_core::pointers::{self, out, slice, slice_mut, text};
+use fmu_core::values::ScalarType;
+use fmu_core::{CallResult, Component, Failure, Status};
+
+use crate::logger::logger;
 use crate::state_machine::Call;
 use crate::types::*;
-use crate::values::ScalarType;
+
+const FMI2: Api = Api {
+    prefix: "fmi2",
+    token: "GUID",
+};
 
 /// Run `f` on the instance `c` as `function` under the FMI 2.0 state table.
 ///
@@ -28,7 +36,7 @@ unsafe fn boundary(
     f: impl FnOnce(&mut dyn Component) -> CallResult,
 ) -> fmi2Status {
     // SAFETY: per this function's contract.
-    unsafe { boundary::boundary(Api::Fmi2, c, function, call, f) }
+    unsafe { boundary::boundary(FMI2, c, function, call, f) }
 }
 
 // ----- Inquire platform and version ---------------------------------------
@@ -63,7 +71,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let functions = unsafe { functions.as_ref() }?;
         // SAFETY: per this function's contract.
         let name = unsafe { text(instanceName, "instanceName") };
-        let logger = Logger::new(
+        let logger = logger(
             functions.logger,
             functions.componentEnvironment,
             name.as_deref().unwrap_or("?"),
@@ -81,7 +89,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             }
         });
         Some(boundary::instantiate(
-            Api::Fmi2,
+            FMI2,
             "fmi2Instantiate",
             logger,
             checked,
@@ -110,7 +118,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
 ) -> fmi2Status {
     unsafe {
         boundary(c, "fmi2SetDebugLogging", Call::SetDebugLogging, |i| {
-            let names = boundary::categories(categories, nCategories)?;
+            let names = pointers::categories(categories, nCategories)?;
             i.set_debug_logging(loggingOn != 0, &names)
         })
     }
@@ -400,7 +408,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
 ) -> fmi2Status {
     unsafe {
         boundary(c, "fmi2GetFMUstate", Call::FmuState, |i| {
-            boundary::get_fmu_state(c, i, FMUstate)
+            fmu_state::get_fmu_state(c, i, FMUstate)
         })
     }
 }
@@ -411,7 +419,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
     unsafe {
         boundary(c, "fmi2SetFMUstate", Call::FmuState, |i| {
-            boundary::set_fmu_state(i, FMUstate)
+            fmu_state::set_fmu_state(i, FMUstate)
         })
     }
 }
@@ -425,7 +433,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
 ) -> fmi2Status {
     unsafe {
         boundary(c, "fmi2FreeFMUstate", Call::FmuState, |_| {
-            boundary::free_fmu_state(FMUstate)
+            fmu_state::free_fmu_state(FMUstate)
         })
     }
 }
@@ -440,7 +448,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
 ) -> fmi2Status {
     unsafe {
         boundary(c, "fmi2SerializedFMUstateSize", Call::FmuState, |_| {
-            boundary::fmu_state_size(FMUstate, size)
+            fmu_state::fmu_state_size(FMUstate, size)
         })
     }
 }
@@ -456,7 +464,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
 ) -> fmi2Status {
     unsafe {
         boundary(c, "fmi2SerializeFMUstate", Call::FmuState, |_| {
-            boundary::serialize_fmu_state(FMUstate, serializedState.cast(), size)
+            fmu_state::serialize_fmu_state(FMUstate, serializedState.cast(), size)
         })
     }
 }
@@ -472,7 +480,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 ) -> fmi2Status {
     unsafe {
         boundary(c, "fmi2DeSerializeFMUstate", Call::FmuState, |i| {
-            boundary::deserialize_fmu_state(c, i, serializedState.cast(), size, FMUstate)
+            fmu_state::deserialize_fmu_state(c, i, serializedState.cast(), size, FMUstate)
         })
     }
 }

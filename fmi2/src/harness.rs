@@ -9,9 +9,9 @@
 use std::ffi::{CStr, CString};
 use std::ptr;
 
-use crate::Model;
 use crate::ffi::*;
 use crate::types::*;
+use fmu_core::Model;
 
 const OK: fmi2Status = 0;
 

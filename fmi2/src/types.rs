@@ -51,30 +51,3 @@ pub const FMI2_DO_STEP_STATUS: fmi2StatusKind = 0;
 pub const FMI2_PENDING_STATUS: fmi2StatusKind = 1;
 pub const FMI2_LAST_SUCCESSFUL_TIME: fmi2StatusKind = 2;
 pub const FMI2_TERMINATED: fmi2StatusKind = 3;
-
-/// The status a function returns.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Status {
-    Ok = 0,
-    Warning = 1,
-    Discard = 2,
-    Error = 3,
-    Fatal = 4,
-}
-
-impl Status {
-    pub fn code(self) -> fmi2Status {
-        self as fmi2Status
-    }
-
-    /// The log category a message of this status goes to.
-    pub fn category(self) -> &'static str {
-        match self {
-            Status::Ok => "logAll",
-            Status::Warning => "logStatusWarning",
-            Status::Discard => "logStatusDiscard",
-            Status::Error => "logStatusError",
-            Status::Fatal => "logStatusFatal",
-        }
-    }
-}

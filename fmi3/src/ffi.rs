@@ -1,24 +1,65 @@
 //! Every function of the FMI 3.0 API (`fmi3Functions.h`) as a plain
 //! `extern "C"` item (so cbindgen sees them). The co-simulation functions
 //! check their pointers, turn them into slices and call the instance core
-//! shared with FMI 2.0 through `fmi2::boundary` (live-handle registry, state
+//! of `fmu-core` through `fmu_core::boundary` (live-handle registry, state
 //! table, logging, panics), with the FMI 3.0 state table of
 //! `state_machine`. Model Exchange, Scheduled Execution, Event Mode, clock
-//! and configuration functions exist and return fmi3Error with the reason.
+//! and configuration functions exist and return fmi3Error with the reason
+//! (`refuse!`), as do the get and set functions of the types no variable
+//! has (`no_variable!`).
 #![allow(non_snake_case, clippy::too_many_arguments)]
 
 use std::ffi::c_char;
 use std::panic::catch_unwind;
 use std::ptr;
 
-use fmi2::boundary::{self, Api, not_supported, out, slice, slice_mut, text};
-use fmi2::instance::{CallResult, Component, Failure};
-use fmi2::logger::{Environment, Logger, Sink};
-use fmi2::types::Status;
-use fmi2::values::ScalarType;
+use fmu_core::boundary::{self, Api, not_supported};
+use fmu_core::fmu_state;
+use fmu_core::pointers::{self, out, slice, slice_mut, text};
+use fmu_core::values::ScalarType;
+use fmu_core::{CallResult, Component, Failure, Status};
 
+use crate::logger::logger;
 use crate::state_machine::Call;
 use crate::types::*;
+
+const FMI3: Api = Api {
+    prefix: "fmi3",
+    token: "instantiationToken",
+};
+
+/// The name of the enclosing function (`fmi3SetTime`), for its messages.
+macro_rules! here {
+    () => {{
+        fn f() {}
+        let path = std::any::type_name_of_val(&f);
+        let path = path.strip_suffix("::f").unwrap_or(path);
+        path.rsplit("::").next().unwrap_or(path)
+    }};
+}
+
+/// The body of a function of an interface or capability this FMU does not
+/// offer: an error naming why, in the states of `call`; the other
+/// arguments are not used.
+macro_rules! refuse {
+    ($instance:ident, $call:expr, $why:expr $(; $($unused:ident),*)?) => {{
+        $(let _ = ($($unused),*);)?
+        // SAFETY: `boundary` checks the instance against the live ones.
+        unsafe { boundary($instance, here!(), $call, |_| not_supported($why)) }
+    }};
+}
+
+/// The body of a get or set function of a type no variable has: every
+/// value reference is refused, so the values are never read nor written
+/// (taken as bytes, whatever their type).
+macro_rules! no_variable {
+    ($get_or_set:ident, $instance:ident, $vrs:expr, ($values:ident, $n:ident)) => {{
+        let ty = ScalarType::Other(&here!()["fmi3Get".len()..]);
+        let values = ($values.cast::<u8>(), $n);
+        // SAFETY: as for `get` and `set`; the values are never accessed.
+        unsafe { $get_or_set($instance, here!(), ty, $vrs, values, |_| unreachable!()) }
+    }};
+}
 
 /// Run `f` on the instance `c` as `function` under the FMI 3.0 state table.
 ///
@@ -32,43 +73,12 @@ unsafe fn boundary(
     f: impl FnOnce(&mut dyn Component) -> CallResult,
 ) -> fmi3Status {
     // SAFETY: per this function's contract.
-    unsafe { boundary::boundary(Api::Fmi3, c, function, call, f) }
-}
-
-/// A function of an interface or capability this FMU does not offer: an
-/// error naming why, in any state.
-///
-/// # Safety
-/// As for `boundary`.
-unsafe fn refused(c: fmi3Instance, function: &str, call: Call, why: &str) -> fmi3Status {
-    // SAFETY: per this function's contract.
-    unsafe { boundary(c, function, call, |_| not_supported(why)) }
+    unsafe { boundary::boundary(FMI3, c, function, call, f) }
 }
 
 const CO_SIMULATION_ONLY: &str =
     "this FMU is co-simulation only (hasEventMode=false, no Model Exchange or Scheduled Execution)";
 const NO_CLOCKS: &str = "clocks: this FMU has none";
-
-/// The sink of an FMI 3.0 `fmi3LogMessageCallback`.
-fn fmi3_sink(callback: LogMessage, environment: fmi3InstanceEnvironment) -> Sink {
-    let env = Environment(environment);
-    Box::new(move |status, _name, category, message| {
-        let env = env;
-        // SAFETY: the callback is the importer's; the strings are
-        // NUL-terminated and outlive the call.
-        unsafe { callback(env.0, status.code(), category.as_ptr(), message.as_ptr()) }
-    })
-}
-
-fn logger(
-    name: &Result<&str, String>,
-    environment: fmi3InstanceEnvironment,
-    logMessage: fmi3LogMessageCallback,
-    loggingOn: bool,
-) -> Logger {
-    let sink = logMessage.map(|cb| fmi3_sink(cb, environment));
-    Logger::with_sink(sink, name.as_deref().unwrap_or("?"), loggingOn)
-}
 
 // ----- Inquire version and set debug logging ------------------------------
 
@@ -92,7 +102,7 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
             "fmi3SetDebugLogging",
             Call::SetDebugLogging,
             |i| {
-                let names = boundary::categories(categories, nCategories)?;
+                let names = pointers::categories(categories, nCategories)?;
                 i.set_debug_logging(loggingOn, &names)
             },
         )
@@ -149,7 +159,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
                 Ok(token)
             }
         });
-        boundary::instantiate(Api::Fmi3, "fmi3InstantiateCoSimulation", logger, checked)
+        boundary::instantiate(FMI3, "fmi3InstantiateCoSimulation", logger, checked)
     });
     made.unwrap_or(ptr::null_mut())
 }
@@ -521,9 +531,12 @@ pub unsafe extern "C" fn fmi3GetFloat32(
     values: *mut fmi3Float32,
     nValues: usize,
 ) -> fmi3Status {
-    let (vrs, out) = ((valueReferences, nValueReferences), (values, nValues));
-    let ty = ScalarType::Other("Float32");
-    unsafe { get(instance, "fmi3GetFloat32", ty, vrs, out, none) }
+    no_variable!(
+        get,
+        instance,
+        (valueReferences, nValueReferences),
+        (values, nValues)
+    )
 }
 
 /// No variable has this type: any value reference is refused.
@@ -538,17 +551,12 @@ pub unsafe extern "C" fn fmi3GetInt8(
     values: *mut fmi3Int8,
     nValues: usize,
 ) -> fmi3Status {
-    let (vrs, out) = ((valueReferences, nValueReferences), (values, nValues));
-    unsafe {
-        get(
-            instance,
-            "fmi3GetInt8",
-            ScalarType::Other("Int8"),
-            vrs,
-            out,
-            none,
-        )
-    }
+    no_variable!(
+        get,
+        instance,
+        (valueReferences, nValueReferences),
+        (values, nValues)
+    )
 }
 
 /// No variable has this type: any value reference is refused.
@@ -563,17 +571,12 @@ pub unsafe extern "C" fn fmi3GetUInt8(
     values: *mut fmi3UInt8,
     nValues: usize,
 ) -> fmi3Status {
-    let (vrs, out) = ((valueReferences, nValueReferences), (values, nValues));
-    unsafe {
-        get(
-            instance,
-            "fmi3GetUInt8",
-            ScalarType::Other("UInt8"),
-            vrs,
-            out,
-            none,
-        )
-    }
+    no_variable!(
+        get,
+        instance,
+        (valueReferences, nValueReferences),
+        (values, nValues)
+    )
 }
 
 /// No variable has this type: any value reference is refused.
@@ -588,17 +591,12 @@ pub unsafe extern "C" fn fmi3GetInt16(
     values: *mut fmi3Int16,
     nValues: usize,
 ) -> fmi3Status {
-    let (vrs, out) = ((valueReferences, nValueReferences), (values, nValues));
-    unsafe {
-        get(
-            instance,
-            "fmi3GetInt16",
-            ScalarType::Other("Int16"),
-            vrs,
-            out,
-            none,
-        )
-    }
+    no_variable!(
+        get,
+        instance,
+        (valueReferences, nValueReferences),
+        (values, nValues)
+    )
 }
 
 /// No variable has this type: any value reference is refused.
@@ -613,17 +611,12 @@ pub unsafe extern "C" fn fmi3GetUInt16(
     values: *mut fmi3UInt16,
     nValues: usize,
 ) -> fmi3Status {
-    let (vrs, out) = ((valueReferences, nValueReferences), (values, nValues));
-    unsafe {
-        get(
-            instance,
-            "fmi3GetUInt16",
-            ScalarType::Other("UInt16"),
-            vrs,
-            out,
-            none,
-        )
-    }
+    no_variable!(
+        get,
+        instance,
+        (valueReferences, nValueReferences),
+        (values, nValues)
+    )
 }
 
 /// No variable has this type: any value reference is refused.
@@ -638,17 +631,12 @@ pub unsafe extern "C" fn fmi3GetUInt32(
     values: *mut fmi3UInt32,
     nValues: usize,
 ) -> fmi3Status {
-    let (vrs, out) = ((valueReferences, nValueReferences), (values, nValues));
-    unsafe {
-        get(
-            instance,
-            "fmi3GetUInt32",
-            ScalarType::Other("UInt32"),
-            vrs,
-            out,
-            none,
-        )
-    }
+    no_variable!(
+        get,
+        instance,
+        (valueReferences, nValueReferences),
+        (values, nValues)
+    )
 }
 
 /// No variable has this type: any value reference is refused.
@@ -663,17 +651,12 @@ pub unsafe extern "C" fn fmi3GetUInt64(
     values: *mut fmi3UInt64,
     nValues: usize,
 ) -> fmi3Status {
-    let (vrs, out) = ((valueReferences, nValueReferences), (values, nValues));
-    unsafe {
-        get(
-            instance,
-            "fmi3GetUInt64",
-            ScalarType::Other("UInt64"),
-            vrs,
-            out,
-            none,
-        )
-    }
+    no_variable!(
+        get,
+        instance,
+        (valueReferences, nValueReferences),
+        (values, nValues)
+    )
 }
 
 /// No variable has this type: any value reference is refused.
@@ -690,17 +673,12 @@ pub unsafe extern "C" fn fmi3GetBinary(
     nValues: usize,
 ) -> fmi3Status {
     let _ = valueSizes;
-    let (vrs, out) = ((valueReferences, nValueReferences), (values, nValues));
-    unsafe {
-        get(
-            instance,
-            "fmi3GetBinary",
-            ScalarType::Other("Binary"),
-            vrs,
-            out,
-            none,
-        )
-    }
+    no_variable!(
+        get,
+        instance,
+        (valueReferences, nValueReferences),
+        (values, nValues)
+    )
 }
 
 /// No clocks: any value reference is refused.
@@ -714,20 +692,12 @@ pub unsafe extern "C" fn fmi3GetClock(
     nValueReferences: usize,
     values: *mut fmi3Clock,
 ) -> fmi3Status {
-    let (vrs, out) = (
+    no_variable!(
+        get,
+        instance,
         (valueReferences, nValueReferences),
-        (values, nValueReferences),
-    );
-    unsafe {
-        get(
-            instance,
-            "fmi3GetClock",
-            ScalarType::Other("Clock"),
-            vrs,
-            out,
-            none,
-        )
-    }
+        (values, nValueReferences)
+    )
 }
 
 /// # Safety
@@ -859,9 +829,12 @@ pub unsafe extern "C" fn fmi3SetFloat32(
     values: *const fmi3Float32,
     nValues: usize,
 ) -> fmi3Status {
-    let (vrs, input) = ((valueReferences, nValueReferences), (values, nValues));
-    let ty = ScalarType::Other("Float32");
-    unsafe { set(instance, "fmi3SetFloat32", ty, vrs, input, f64::from) }
+    no_variable!(
+        set,
+        instance,
+        (valueReferences, nValueReferences),
+        (values, nValues)
+    )
 }
 
 /// No variable has this type: any value reference is refused.
@@ -876,9 +849,12 @@ pub unsafe extern "C" fn fmi3SetInt8(
     values: *const fmi3Int8,
     nValues: usize,
 ) -> fmi3Status {
-    let (vrs, input) = ((valueReferences, nValueReferences), (values, nValues));
-    let ty = ScalarType::Other("Int8");
-    unsafe { set(instance, "fmi3SetInt8", ty, vrs, input, f64::from) }
+    no_variable!(
+        set,
+        instance,
+        (valueReferences, nValueReferences),
+        (values, nValues)
+    )
 }
 
 /// No variable has this type: any value reference is refused.
@@ -893,9 +869,12 @@ pub unsafe extern "C" fn fmi3SetUInt8(
     values: *const fmi3UInt8,
     nValues: usize,
 ) -> fmi3Status {
-    let (vrs, input) = ((valueReferences, nValueReferences), (values, nValues));
-    let ty = ScalarType::Other("UInt8");
-    unsafe { set(instance, "fmi3SetUInt8", ty, vrs, input, f64::from) }
+    no_variable!(
+        set,
+        instance,
+        (valueReferences, nValueReferences),
+        (values, nValues)
+    )
 }
 
 /// No variable has this type: any value reference is refused.
@@ -910,9 +889,12 @@ pub unsafe extern "C" fn fmi3SetInt16(
     values: *const fmi3Int16,
     nValues: usize,
 ) -> fmi3Status {
-    let (vrs, input) = ((valueReferences, nValueReferences), (values, nValues));
-    let ty = ScalarType::Other("Int16");
-    unsafe { set(instance, "fmi3SetInt16", ty, vrs, input, f64::from) }
+    no_variable!(
+        set,
+        instance,
+        (valueReferences, nValueReferences),
+        (values, nValues)
+    )
 }
 
 /// No variable has this type: any value reference is refused.
@@ -927,9 +909,12 @@ pub unsafe extern "C" fn fmi3SetUInt16(
     values: *const fmi3UInt16,
     nValues: usize,
 ) -> fmi3Status {
-    let (vrs, input) = ((valueReferences, nValueReferences), (values, nValues));
-    let ty = ScalarType::Other("UInt16");
-    unsafe { set(instance, "fmi3SetUInt16", ty, vrs, input, f64::from) }
+    no_variable!(
+        set,
+        instance,
+        (valueReferences, nValueReferences),
+        (values, nValues)
+    )
 }
 
 /// No variable has this type: any value reference is refused.
@@ -944,9 +929,12 @@ pub unsafe extern "C" fn fmi3SetUInt32(
     values: *const fmi3UInt32,
     nValues: usize,
 ) -> fmi3Status {
-    let (vrs, input) = ((valueReferences, nValueReferences), (values, nValues));
-    let ty = ScalarType::Other("UInt32");
-    unsafe { set(instance, "fmi3SetUInt32", ty, vrs, input, f64::from) }
+    no_variable!(
+        set,
+        instance,
+        (valueReferences, nValueReferences),
+        (values, nValues)
+    )
 }
 
 /// No variable has this type: any value reference is refused.
@@ -961,9 +949,12 @@ pub unsafe extern "C" fn fmi3SetUInt64(
     values: *const fmi3UInt64,
     nValues: usize,
 ) -> fmi3Status {
-    let (vrs, input) = ((valueReferences, nValueReferences), (values, nValues));
-    let ty = ScalarType::Other("UInt64");
-    unsafe { set(instance, "fmi3SetUInt64", ty, vrs, input, |x| x as f64) }
+    no_variable!(
+        set,
+        instance,
+        (valueReferences, nValueReferences),
+        (values, nValues)
+    )
 }
 
 /// No variable has this type: any value reference is refused.
@@ -980,9 +971,12 @@ pub unsafe extern "C" fn fmi3SetBinary(
     nValues: usize,
 ) -> fmi3Status {
     let _ = valueSizes;
-    let (vrs, input) = ((valueReferences, nValueReferences), (values, nValues));
-    let ty = ScalarType::Other("Binary");
-    unsafe { set(instance, "fmi3SetBinary", ty, vrs, input, |_| f64::NAN) }
+    no_variable!(
+        set,
+        instance,
+        (valueReferences, nValueReferences),
+        (values, nValues)
+    )
 }
 
 /// No clocks: any value reference is refused.
@@ -996,12 +990,12 @@ pub unsafe extern "C" fn fmi3SetClock(
     nValueReferences: usize,
     values: *const fmi3Clock,
 ) -> fmi3Status {
-    let (vrs, input) = (
+    no_variable!(
+        set,
+        instance,
         (valueReferences, nValueReferences),
-        (values.cast::<u8>(), nValueReferences),
-    );
-    let ty = ScalarType::Other("Clock");
-    unsafe { set(instance, "fmi3SetClock", ty, vrs, input, f64::from) }
+        (values, nValueReferences)
+    )
 }
 
 // ----- Variable dependencies ----------------------------------------------
@@ -1017,15 +1011,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
     valueReference: fmi3ValueReference,
     nDependencies: *mut usize,
 ) -> fmi3Status {
-    let _ = (valueReference, nDependencies);
-    unsafe {
-        refused(
-            instance,
-            "fmi3GetNumberOfVariableDependencies",
-            Call::Dependencies,
-            NO_DEPENDENCIES,
-        )
-    }
+    refuse!(instance, Call::Dependencies, NO_DEPENDENCIES; valueReference, nDependencies)
 }
 
 /// # Safety
@@ -1040,16 +1026,7 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
     dependencyKinds: *mut fmi3DependencyKind,
     nDependencies: usize,
 ) -> fmi3Status {
-    let _ = (dependent, elementIndicesOfDependent, independents);
-    let _ = (elementIndicesOfIndependents, dependencyKinds, nDependencies);
-    unsafe {
-        refused(
-            instance,
-            "fmi3GetVariableDependencies",
-            Call::Dependencies,
-            NO_DEPENDENCIES,
-        )
-    }
+    refuse!(instance, Call::Dependencies, NO_DEPENDENCIES; dependent, elementIndicesOfDependent, independents, elementIndicesOfIndependents, dependencyKinds, nDependencies)
 }
 
 // ----- FMU state ----------------------------------------------------------
@@ -1063,7 +1040,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(
 ) -> fmi3Status {
     unsafe {
         boundary(instance, "fmi3GetFMUState", Call::FmuState, |i| {
-            boundary::get_fmu_state(instance, i, FMUState)
+            fmu_state::get_fmu_state(instance, i, FMUState)
         })
     }
 }
@@ -1077,7 +1054,7 @@ pub unsafe extern "C" fn fmi3SetFMUState(
 ) -> fmi3Status {
     unsafe {
         boundary(instance, "fmi3SetFMUState", Call::FmuState, |i| {
-            boundary::set_fmu_state(i, FMUState)
+            fmu_state::set_fmu_state(i, FMUState)
         })
     }
 }
@@ -1091,7 +1068,7 @@ pub unsafe extern "C" fn fmi3FreeFMUState(
 ) -> fmi3Status {
     unsafe {
         boundary(instance, "fmi3FreeFMUState", Call::FmuState, |_| {
-            boundary::free_fmu_state(FMUState)
+            fmu_state::free_fmu_state(FMUState)
         })
     }
 }
@@ -1109,7 +1086,7 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
             instance,
             "fmi3SerializedFMUStateSize",
             Call::FmuState,
-            |_| boundary::fmu_state_size(FMUState, size),
+            |_| fmu_state::fmu_state_size(FMUState, size),
         )
     }
 }
@@ -1125,7 +1102,7 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
 ) -> fmi3Status {
     unsafe {
         boundary(instance, "fmi3SerializeFMUState", Call::FmuState, |_| {
-            boundary::serialize_fmu_state(FMUState, serializedState, size)
+            fmu_state::serialize_fmu_state(FMUState, serializedState, size)
         })
     }
 }
@@ -1141,7 +1118,7 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
 ) -> fmi3Status {
     unsafe {
         boundary(instance, "fmi3DeserializeFMUState", Call::FmuState, |i| {
-            boundary::deserialize_fmu_state(instance, i, serializedState, size, FMUState)
+            fmu_state::deserialize_fmu_state(instance, i, serializedState, size, FMUState)
         })
     }
 }
@@ -1162,16 +1139,7 @@ pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
     sensitivity: *mut fmi3Float64,
     nSensitivity: usize,
 ) -> fmi3Status {
-    let _ = (unknowns, nUnknowns, knowns, nKnowns);
-    let _ = (seed, nSeed, sensitivity, nSensitivity);
-    unsafe {
-        refused(
-            instance,
-            "fmi3GetDirectionalDerivative",
-            Call::Derivatives,
-            "directional derivatives (providesDirectionalDerivatives=false)",
-        )
-    }
+    refuse!(instance, Call::Derivatives, "directional derivatives (providesDirectionalDerivatives=false)"; unknowns, nUnknowns, knowns, nKnowns, seed, nSeed, sensitivity, nSensitivity)
 }
 
 /// # Safety
@@ -1188,30 +1156,18 @@ pub unsafe extern "C" fn fmi3GetAdjointDerivative(
     sensitivity: *mut fmi3Float64,
     nSensitivity: usize,
 ) -> fmi3Status {
-    let _ = (unknowns, nUnknowns, knowns, nKnowns);
-    let _ = (seed, nSeed, sensitivity, nSensitivity);
-    unsafe {
-        refused(
-            instance,
-            "fmi3GetAdjointDerivative",
-            Call::Derivatives,
-            "adjoint derivatives (providesAdjointDerivatives=false)",
-        )
-    }
+    refuse!(instance, Call::Derivatives, "adjoint derivatives (providesAdjointDerivatives=false)"; unknowns, nUnknowns, knowns, nKnowns, seed, nSeed, sensitivity, nSensitivity)
 }
 
 /// # Safety
 /// `instance` NULL or any pointer (checked).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3EnterConfigurationMode(instance: fmi3Instance) -> fmi3Status {
-    unsafe {
-        refused(
-            instance,
-            "fmi3EnterConfigurationMode",
-            Call::EnterConfigurationMode,
-            "Configuration Mode: this FMU has no structural parameters",
-        )
-    }
+    refuse!(
+        instance,
+        Call::EnterConfigurationMode,
+        "Configuration Mode: this FMU has no structural parameters"
+    )
 }
 
 /// # Safety
@@ -1240,8 +1196,7 @@ pub unsafe extern "C" fn fmi3GetIntervalDecimal(
     intervals: *mut fmi3Float64,
     qualifiers: *mut fmi3IntervalQualifier,
 ) -> fmi3Status {
-    let _ = (valueReferences, nValueReferences, intervals, qualifiers);
-    unsafe { refused(instance, "fmi3GetIntervalDecimal", Call::Clocks, NO_CLOCKS) }
+    refuse!(instance, Call::Clocks, NO_CLOCKS; valueReferences, nValueReferences, intervals, qualifiers)
 }
 
 /// # Safety
@@ -1255,14 +1210,7 @@ pub unsafe extern "C" fn fmi3GetIntervalFraction(
     resolutions: *mut fmi3UInt64,
     qualifiers: *mut fmi3IntervalQualifier,
 ) -> fmi3Status {
-    let _ = (
-        valueReferences,
-        nValueReferences,
-        counters,
-        resolutions,
-        qualifiers,
-    );
-    unsafe { refused(instance, "fmi3GetIntervalFraction", Call::Clocks, NO_CLOCKS) }
+    refuse!(instance, Call::Clocks, NO_CLOCKS; valueReferences, nValueReferences, counters, resolutions, qualifiers)
 }
 
 /// # Safety
@@ -1274,8 +1222,7 @@ pub unsafe extern "C" fn fmi3GetShiftDecimal(
     nValueReferences: usize,
     shifts: *mut fmi3Float64,
 ) -> fmi3Status {
-    let _ = (valueReferences, nValueReferences, shifts);
-    unsafe { refused(instance, "fmi3GetShiftDecimal", Call::Clocks, NO_CLOCKS) }
+    refuse!(instance, Call::Clocks, NO_CLOCKS; valueReferences, nValueReferences, shifts)
 }
 
 /// # Safety
@@ -1288,8 +1235,7 @@ pub unsafe extern "C" fn fmi3GetShiftFraction(
     counters: *mut fmi3UInt64,
     resolutions: *mut fmi3UInt64,
 ) -> fmi3Status {
-    let _ = (valueReferences, nValueReferences, counters, resolutions);
-    unsafe { refused(instance, "fmi3GetShiftFraction", Call::Clocks, NO_CLOCKS) }
+    refuse!(instance, Call::Clocks, NO_CLOCKS; valueReferences, nValueReferences, counters, resolutions)
 }
 
 /// # Safety
@@ -1301,8 +1247,7 @@ pub unsafe extern "C" fn fmi3SetIntervalDecimal(
     nValueReferences: usize,
     intervals: *const fmi3Float64,
 ) -> fmi3Status {
-    let _ = (valueReferences, nValueReferences, intervals);
-    unsafe { refused(instance, "fmi3SetIntervalDecimal", Call::Clocks, NO_CLOCKS) }
+    refuse!(instance, Call::Clocks, NO_CLOCKS; valueReferences, nValueReferences, intervals)
 }
 
 /// # Safety
@@ -1315,8 +1260,7 @@ pub unsafe extern "C" fn fmi3SetIntervalFraction(
     counters: *const fmi3UInt64,
     resolutions: *const fmi3UInt64,
 ) -> fmi3Status {
-    let _ = (valueReferences, nValueReferences, counters, resolutions);
-    unsafe { refused(instance, "fmi3SetIntervalFraction", Call::Clocks, NO_CLOCKS) }
+    refuse!(instance, Call::Clocks, NO_CLOCKS; valueReferences, nValueReferences, counters, resolutions)
 }
 
 /// # Safety
@@ -1328,8 +1272,7 @@ pub unsafe extern "C" fn fmi3SetShiftDecimal(
     nValueReferences: usize,
     shifts: *const fmi3Float64,
 ) -> fmi3Status {
-    let _ = (valueReferences, nValueReferences, shifts);
-    unsafe { refused(instance, "fmi3SetShiftDecimal", Call::Clocks, NO_CLOCKS) }
+    refuse!(instance, Call::Clocks, NO_CLOCKS; valueReferences, nValueReferences, shifts)
 }
 
 /// # Safety
@@ -1342,8 +1285,7 @@ pub unsafe extern "C" fn fmi3SetShiftFraction(
     counters: *const fmi3UInt64,
     resolutions: *const fmi3UInt64,
 ) -> fmi3Status {
-    let _ = (valueReferences, nValueReferences, counters, resolutions);
-    unsafe { refused(instance, "fmi3SetShiftFraction", Call::Clocks, NO_CLOCKS) }
+    refuse!(instance, Call::Clocks, NO_CLOCKS; valueReferences, nValueReferences, counters, resolutions)
 }
 
 // ----- Event Mode and Model Exchange (not offered) ------------------------
@@ -1352,14 +1294,7 @@ pub unsafe extern "C" fn fmi3SetShiftFraction(
 /// `instance` NULL or any pointer (checked).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(instance: fmi3Instance) -> fmi3Status {
-    unsafe {
-        refused(
-            instance,
-            "fmi3EvaluateDiscreteStates",
-            Call::OtherInterface,
-            CO_SIMULATION_ONLY,
-        )
-    }
+    refuse!(instance, Call::OtherInterface, CO_SIMULATION_ONLY)
 }
 
 /// # Safety
@@ -1374,34 +1309,14 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     nextEventTimeDefined: *mut fmi3Boolean,
     nextEventTime: *mut fmi3Float64,
 ) -> fmi3Status {
-    let _ = (discreteStatesNeedUpdate, terminateSimulation);
-    let _ = (
-        nominalsOfContinuousStatesChanged,
-        valuesOfContinuousStatesChanged,
-    );
-    let _ = (nextEventTimeDefined, nextEventTime);
-    unsafe {
-        refused(
-            instance,
-            "fmi3UpdateDiscreteStates",
-            Call::OtherInterface,
-            CO_SIMULATION_ONLY,
-        )
-    }
+    refuse!(instance, Call::OtherInterface, CO_SIMULATION_ONLY; discreteStatesNeedUpdate, terminateSimulation, nominalsOfContinuousStatesChanged, valuesOfContinuousStatesChanged, nextEventTimeDefined, nextEventTime)
 }
 
 /// # Safety
 /// `instance` NULL or any pointer (checked).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status {
-    unsafe {
-        refused(
-            instance,
-            "fmi3EnterContinuousTimeMode",
-            Call::OtherInterface,
-            CO_SIMULATION_ONLY,
-        )
-    }
+    refuse!(instance, Call::OtherInterface, CO_SIMULATION_ONLY)
 }
 
 /// # Safety
@@ -1413,34 +1328,14 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     enterEventMode: *mut fmi3Boolean,
     terminateSimulation: *mut fmi3Boolean,
 ) -> fmi3Status {
-    let _ = (
-        noSetFMUStatePriorToCurrentPoint,
-        enterEventMode,
-        terminateSimulation,
-    );
-    unsafe {
-        refused(
-            instance,
-            "fmi3CompletedIntegratorStep",
-            Call::OtherInterface,
-            CO_SIMULATION_ONLY,
-        )
-    }
+    refuse!(instance, Call::OtherInterface, CO_SIMULATION_ONLY; noSetFMUStatePriorToCurrentPoint, enterEventMode, terminateSimulation)
 }
 
 /// # Safety
 /// `instance` NULL or any pointer (checked).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status {
-    let _ = time;
-    unsafe {
-        refused(
-            instance,
-            "fmi3SetTime",
-            Call::OtherInterface,
-            CO_SIMULATION_ONLY,
-        )
-    }
+    refuse!(instance, Call::OtherInterface, CO_SIMULATION_ONLY; time)
 }
 
 /// # Safety
@@ -1451,15 +1346,7 @@ pub unsafe extern "C" fn fmi3SetContinuousStates(
     continuousStates: *const fmi3Float64,
     nContinuousStates: usize,
 ) -> fmi3Status {
-    let _ = (continuousStates, nContinuousStates);
-    unsafe {
-        refused(
-            instance,
-            "fmi3SetContinuousStates",
-            Call::OtherInterface,
-            CO_SIMULATION_ONLY,
-        )
-    }
+    refuse!(instance, Call::OtherInterface, CO_SIMULATION_ONLY; continuousStates, nContinuousStates)
 }
 
 /// # Safety
@@ -1470,15 +1357,7 @@ pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
     derivatives: *mut fmi3Float64,
     nContinuousStates: usize,
 ) -> fmi3Status {
-    let _ = (derivatives, nContinuousStates);
-    unsafe {
-        refused(
-            instance,
-            "fmi3GetContinuousStateDerivatives",
-            Call::OtherInterface,
-            CO_SIMULATION_ONLY,
-        )
-    }
+    refuse!(instance, Call::OtherInterface, CO_SIMULATION_ONLY; derivatives, nContinuousStates)
 }
 
 /// # Safety
@@ -1489,15 +1368,7 @@ pub unsafe extern "C" fn fmi3GetEventIndicators(
     eventIndicators: *mut fmi3Float64,
     nEventIndicators: usize,
 ) -> fmi3Status {
-    let _ = (eventIndicators, nEventIndicators);
-    unsafe {
-        refused(
-            instance,
-            "fmi3GetEventIndicators",
-            Call::OtherInterface,
-            CO_SIMULATION_ONLY,
-        )
-    }
+    refuse!(instance, Call::OtherInterface, CO_SIMULATION_ONLY; eventIndicators, nEventIndicators)
 }
 
 /// # Safety
@@ -1508,15 +1379,7 @@ pub unsafe extern "C" fn fmi3GetContinuousStates(
     continuousStates: *mut fmi3Float64,
     nContinuousStates: usize,
 ) -> fmi3Status {
-    let _ = (continuousStates, nContinuousStates);
-    unsafe {
-        refused(
-            instance,
-            "fmi3GetContinuousStates",
-            Call::OtherInterface,
-            CO_SIMULATION_ONLY,
-        )
-    }
+    refuse!(instance, Call::OtherInterface, CO_SIMULATION_ONLY; continuousStates, nContinuousStates)
 }
 
 /// # Safety
@@ -1527,15 +1390,7 @@ pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
     nominals: *mut fmi3Float64,
     nContinuousStates: usize,
 ) -> fmi3Status {
-    let _ = (nominals, nContinuousStates);
-    unsafe {
-        refused(
-            instance,
-            "fmi3GetNominalsOfContinuousStates",
-            Call::OtherInterface,
-            CO_SIMULATION_ONLY,
-        )
-    }
+    refuse!(instance, Call::OtherInterface, CO_SIMULATION_ONLY; nominals, nContinuousStates)
 }
 
 /// # Safety
@@ -1545,15 +1400,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
     instance: fmi3Instance,
     nEventIndicators: *mut usize,
 ) -> fmi3Status {
-    let _ = nEventIndicators;
-    unsafe {
-        refused(
-            instance,
-            "fmi3GetNumberOfEventIndicators",
-            Call::OtherInterface,
-            CO_SIMULATION_ONLY,
-        )
-    }
+    refuse!(instance, Call::OtherInterface, CO_SIMULATION_ONLY; nEventIndicators)
 }
 
 /// # Safety
@@ -1563,15 +1410,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
     instance: fmi3Instance,
     nContinuousStates: *mut usize,
 ) -> fmi3Status {
-    let _ = nContinuousStates;
-    unsafe {
-        refused(
-            instance,
-            "fmi3GetNumberOfContinuousStates",
-            Call::OtherInterface,
-            CO_SIMULATION_ONLY,
-        )
-    }
+    refuse!(instance, Call::OtherInterface, CO_SIMULATION_ONLY; nContinuousStates)
 }
 
 /// # Safety
@@ -1582,15 +1421,7 @@ pub unsafe extern "C" fn fmi3ActivateModelPartition(
     clockReference: fmi3ValueReference,
     activationTime: fmi3Float64,
 ) -> fmi3Status {
-    let _ = (clockReference, activationTime);
-    unsafe {
-        refused(
-            instance,
-            "fmi3ActivateModelPartition",
-            Call::OtherInterface,
-            CO_SIMULATION_ONLY,
-        )
-    }
+    refuse!(instance, Call::OtherInterface, CO_SIMULATION_ONLY; clockReference, activationTime)
 }
 
 // ----- Co-Simulation ------------------------------------------------------
@@ -1620,15 +1451,7 @@ pub unsafe extern "C" fn fmi3GetOutputDerivatives(
     values: *mut fmi3Float64,
     nValues: usize,
 ) -> fmi3Status {
-    let _ = (valueReferences, nValueReferences, orders, values, nValues);
-    unsafe {
-        refused(
-            instance,
-            "fmi3GetOutputDerivatives",
-            Call::GetOutputDerivatives,
-            "output derivatives (maxOutputDerivativeOrder=0)",
-        )
-    }
+    refuse!(instance, Call::GetOutputDerivatives, "output derivatives (maxOutputDerivativeOrder=0)"; valueReferences, nValueReferences, orders, values, nValues)
 }
 
 /// One communication step. The FMU never needs event handling, never asks

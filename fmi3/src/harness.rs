@@ -7,7 +7,7 @@ use std::ffi::{CStr, CString, c_void};
 use std::ptr;
 use std::sync::Mutex;
 
-use fmi2::Model;
+use fmu_core::Model;
 
 use crate::ffi::*;
 use crate::types::*;

@@ -1,11 +1,11 @@
 //! The co-simulation state machine of FMI 3.0 (§4.2, with
 //! `hasEventMode=false`, no clocks, no structural parameters, no
 //! intermediate update) as one mask of allowed states per function, over the
-//! instance states shared with FMI 2.0: Step Mode is `StepComplete`, Step
+//! instance states of `fmu_core::state`, shared with FMI 2.0: Step Mode is `StepComplete`, Step
 //! Discarded is `StepFailed`, and `Error` is where an instance is after an
 //! fmi3Error (only get, FMU state, reset and free work there).
 
-use fmi2::state_machine::{DONE as STEP, ERR, FAIL as DISC, INIT, INST, State, TERM};
+use fmu_core::state::{DONE as STEP, ERR, FAIL as DISC, INIT, INST, Rule, TERM};
 
 const ANY: u8 = INST | INIT | STEP | DISC | TERM | ERR;
 
@@ -63,9 +63,11 @@ impl Call {
         Call::Clocks,
         Call::OtherInterface,
     ];
+}
 
+impl Rule for Call {
     /// The mask of states this call is allowed in.
-    pub fn allowed(self) -> u8 {
+    fn allowed(self) -> u8 {
         match self {
             Call::SetDebugLogging | Call::Reset | Call::FmuState => ANY,
             Call::Dependencies | Call::Clocks | Call::OtherInterface => ANY,
@@ -79,15 +81,5 @@ impl Call {
             Call::EnterConfigurationMode => INST | STEP,
             Call::ExitConfigurationMode | Call::EnterEventMode | Call::EnterStepMode => 0,
         }
-    }
-
-    pub fn allowed_in(self, state: State) -> bool {
-        self.allowed() & state as u8 != 0
-    }
-}
-
-impl fmi2::boundary::Rule for Call {
-    fn allowed_in(self, state: State) -> bool {
-        Call::allowed_in(self, state)
     }
 }

@@ -1,21 +1,21 @@
-//! The FMI 3.0 boundary on the first-order lag of `fmi2::lag` (the model
-//! the FMI 2.0 boundary is tested on): every cell of the state table, the
-//! checks of the arguments, FMU state, and the same numbers as through FMI 2.0.
+//! The FMI 3.0 boundary on the first-order lag of `fmu_core::lag` (the
+//! model the FMI 2.0 boundary is tested on): every cell of the state table,
+//! the checks of the arguments, FMU state. (The two APIs side by side:
+//! fmu-testing's tests.)
 
 use std::ffi::CString;
 use std::ptr;
 
-use fmi2::Model;
-use fmi2::harness::Fmu;
-use fmi2::lag::{Lag, vr};
-use fmi2::state_machine::State;
+use fmu_core::Model;
+use fmu_core::lag::{Lag, vr};
+use fmu_core::state::{Rule, State};
 
 use crate::ffi::*;
 use crate::harness::*;
 use crate::state_machine::Call;
 use crate::types::*;
 
-fmi2::export_model!(Lag);
+fmu_core::model_hook!(Lag);
 
 /// An instance of the lag in `state`, reached through the C API only.
 fn in_state(state: State) -> Fmu3 {
@@ -217,14 +217,11 @@ fn instantiation_checks_token_and_flags() {
 
 #[test]
 fn null_and_foreign_handles_are_errors_not_crashes() {
-    let fmi2_instance = Fmu::of::<Lag>();
     // SAFETY: the handles are refused without being read.
     unsafe {
         assert_eq!(fmi3Terminate(ptr::null_mut()), ERROR);
         let mut x = 0u64;
         assert_eq!(fmi3Reset((&mut x as *mut u64).cast()), ERROR);
-        // An FMI 2.0 instance of the same library is not an FMI 3.0 one.
-        assert_eq!(fmi2_instance.with(|c| fmi3Reset(c)), ERROR);
         fmi3FreeInstance(ptr::null_mut());
     }
     let fmu = in_state(State::StepComplete);
@@ -328,36 +325,6 @@ fn bad_values_and_steps_are_refused_like_fmi2() {
 }
 
 #[test]
-fn fmi3_steps_are_fmi2_steps_bit_for_bit_and_states_cross_over() {
-    let (two, three) = (Fmu::running::<Lag>(), Fmu3::running::<Lag>());
-    let mut t = 0.0;
-    for k in 0..50 {
-        let u = (0.3 * k as f64).sin();
-        assert_eq!(two.set(&[vr::u], &[u]), 0);
-        assert_eq!(three.set(&[vr::u], &[u]), OK);
-        assert_eq!(two.step(t, 0.05), 0);
-        assert_eq!(three.step(t, 0.05).0, OK);
-        t += 0.05;
-        let (a, b) = (two.get1(vr::y), three.get1(vr::y));
-        assert_eq!(a.to_bits(), b.to_bits(), "step {k}");
-    }
-    // An FMI 2.0 serialized state restores in the FMI 3.0 instance (same model, same format).
-    let mut s2 = ptr::null_mut();
-    assert_eq!(two.get_state(&mut s2), 0);
-    let bytes = two.serialize(s2).unwrap();
-    let mut s3 = ptr::null_mut();
-    assert_eq!(three.deserialize(&bytes, &mut s3), OK);
-    assert_eq!(three.steps(t, 1, 0.05), t + 0.05);
-    assert_eq!(three.set_state(s3), OK);
-    assert_eq!(three.serialize(s3).unwrap(), bytes);
-    assert_eq!(three.steps(t, 1, 0.05), t + 0.05);
-    assert_eq!(two.steps(t, 1, 0.05), t + 0.05);
-    assert_eq!(two.get1(vr::y).to_bits(), three.get1(vr::y).to_bits());
-    assert_eq!(three.free_state(&mut s3), OK);
-    assert_eq!(two.free_state(&mut s2), 0);
-}
-
-#[test]
 fn fmu_state_round_trip_and_bad_blobs() {
     let fmu = in_state(State::StepComplete);
     assert_eq!(fmu.set(&[vr::u], &[1.0]), OK);
@@ -441,17 +408,12 @@ fn more_references_than_values_are_refused_before_reading() {
     // SAFETY: as above.
     let set = fmu.with(|c| unsafe { fmi3SetFloat64(c, vrs.as_ptr(), 2, [1.0].as_ptr(), 1) });
     assert_eq!(set, ERROR);
-    let huge = fmi2::boundary::MAX_ARRAY_LENGTH + 1;
+    let huge = fmu_core::pointers::MAX_ARRAY_LENGTH + 1;
     // SAFETY: as above.
     let got =
         fmu.with(|c| unsafe { fmi3GetFloat64(c, vrs.as_ptr(), huge, out.as_mut_ptr(), huge) });
     assert_eq!(got, ERROR);
     assert!(fmu.since(n).join(" ").contains("beyond any array"));
-    let two = Fmu::running::<Lag>();
-    // SAFETY: as above.
-    let got =
-        two.with(|c| unsafe { fmi2::ffi::fmi2GetReal(c, vrs.as_ptr(), huge, out.as_mut_ptr()) });
-    assert_eq!(got, ERROR);
     assert_eq!(out, [0.0], "nothing was written");
     assert_eq!(
         fmu.get_n(&[vr::y], &mut out, 1),
@@ -483,11 +445,6 @@ fn free_instance_frees_its_fmu_states_and_they_are_refused_after() {
             "freed once, with the instance"
         );
     }
-    let two = Fmu::running::<Lag>();
-    let mut s = ptr::null_mut();
-    assert_eq!(two.get_state(&mut s), 0);
-    drop(two);
-    assert_eq!(b.set_state(s), ERROR, "FMI 2.0 alike");
 }
 
 /// Echoed input is cut at a stated length with its control characters

@@ -26,7 +26,7 @@
 //! The §6.2 state-space form (the disturbance force as an observer state)
 //! lives in `lqg.rs`.
 
-use fmi2::{StateReader, StateWriter};
+use fmu_core::{StateReader, StateWriter};
 use nalgebra::SVector;
 
 use crate::rls::{Rls, RlsSettings};

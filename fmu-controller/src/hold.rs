@@ -40,7 +40,7 @@
 //! above, the obstacle. It holds until `impact_reset`, with or without
 //! the plant's load-holding valves.
 
-use fmi2::{StateReader, StateWriter};
+use fmu_core::{StateReader, StateWriter};
 
 use crate::actuator::Command;
 use crate::control_model::ControlModel;
@@ -281,10 +281,10 @@ mod tests {
         }
         assert!(hold.rested);
         let mut other = Hold::default();
-        let bytes = fmi2::snapshot::to_bytes(|w| hold.save(w));
-        fmi2::snapshot::from_bytes(&bytes, |r| other.load(r)).unwrap();
+        let bytes = fmu_core::snapshot::to_bytes(|w| hold.save(w));
+        fmu_core::snapshot::from_bytes(&bytes, |r| other.load(r)).unwrap();
         assert_eq!(hold, other);
-        let short = fmi2::snapshot::to_bytes(|w| w.reals("xi", &[0.0; 3]));
-        assert!(fmi2::snapshot::from_bytes(&short, |r| other.load(r)).is_err());
+        let short = fmu_core::snapshot::to_bytes(|w| w.reals("xi", &[0.0; 3]));
+        assert!(fmu_core::snapshot::from_bytes(&short, |r| other.load(r)).is_err());
     }
 }

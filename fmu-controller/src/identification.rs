@@ -80,7 +80,7 @@
 use nalgebra::SVector;
 
 use crane_model::Mpa;
-use fmi2::{StateReader, StateWriter};
+use fmu_core::{StateReader, StateWriter};
 
 use crate::control_model::ControlModel;
 use crate::rls::{Rls, RlsSettings};

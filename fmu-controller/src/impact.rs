@@ -22,7 +22,7 @@
 use crate::load::{LoadEstimate, LoadSettings};
 use crate::state_variable_filter::StateVariableFilter;
 use crane_model::Physical;
-use fmi2::{StateReader, StateWriter};
+use fmu_core::{StateReader, StateWriter};
 
 /// Standard deviations of the noise on a Gaussian statistic that the force
 /// criterion's floor lies above: P(N(0,1) > 6) = 1e-9 per sample, and the
@@ -686,8 +686,8 @@ mod tests {
             d.step(&s, &DEFAULT, 0.4 + k as f64 * 1e-3, 5e6, 0.1, false, 1e-3);
         }
         let mut e = ImpactDetector::new(&s);
-        let bytes = fmi2::snapshot::to_bytes(|w| d.save(w));
-        fmi2::snapshot::from_bytes(&bytes, |r| e.load(&s, r)).unwrap();
+        let bytes = fmu_core::snapshot::to_bytes(|w| d.save(w));
+        fmu_core::snapshot::from_bytes(&bytes, |r| e.load(&s, r)).unwrap();
         assert_eq!(d, e);
     }
 }

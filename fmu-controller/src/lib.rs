@@ -44,7 +44,7 @@ pub mod variables;
 
 pub use variables::vr;
 
-use fmi2::{Experiment, Model, StateReader, StateWriter, StepFailure, Values};
+use fmu_core::{Experiment, Model, StateReader, StateWriter, StepFailure, Values};
 use modeldesc::{DefaultExperiment, ModelDescription, Num};
 
 use crate::actuator::{Command, deadband_compensation};
@@ -209,7 +209,7 @@ impl Model for CraneController {
                           LiTH-ISY-R-1961, §3.2, §4, §5)",
             version: env!("CARGO_PKG_VERSION"),
             variables: variables::variables(),
-            log_categories: fmi2::LOG_CATEGORIES,
+            log_categories: fmu_core::LOG_CATEGORIES,
             default_experiment: DefaultExperiment {
                 start_time: 0.0,
                 stop_time: 60.0,
@@ -456,16 +456,14 @@ impl Model for CraneController {
 }
 
 #[cfg(feature = "export")]
-fmi2::export_model!(CraneController);
-// The same library exports the FMI 3.0 functions over the same model.
-use fmi3 as _;
+fmu_core::export_model!(CraneController);
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn values() -> Values {
-        fmi2::values::Table::new(&CraneController::description()).start_values()
+        fmu_core::values::Table::new(&CraneController::description()).start_values()
     }
 
     #[test]
@@ -483,7 +481,7 @@ mod tests {
             let mut v = values();
             v.set(vr::mode, mode as f64);
             let mut c = CraneController::new(&v, &Experiment::default()).unwrap();
-            let missed = fmi2::values::unwritten_outputs(&md, &mut v, |v| c.outputs(v));
+            let missed = fmu_core::values::unwritten_outputs(&md, &mut v, |v| c.outputs(v));
             assert!(missed.is_empty(), "mode {mode}: {missed:?}");
         }
     }
@@ -524,9 +522,9 @@ mod tests {
             for k in 0..300 {
                 step(&mut a, &mut v, k);
             }
-            let bytes = fmi2::snapshot::to_bytes(|w| a.save(w));
+            let bytes = fmu_core::snapshot::to_bytes(|w| a.save(w));
             let mut b = CraneController::new(&v, &e).unwrap();
-            fmi2::snapshot::from_bytes(&bytes, |r| b.load(r)).unwrap();
+            fmu_core::snapshot::from_bytes(&bytes, |r| b.load(r)).unwrap();
             let mut vb = v.clone();
             for k in 300..400 {
                 assert_eq!(

@@ -18,7 +18,7 @@
 //! reaches the estimate (detection takes at most 30 ms after the force
 //! passes F_min; the delay is longer).
 
-use fmi2::{StateReader, StateWriter};
+use fmu_core::{StateReader, StateWriter};
 use modeldesc::Num;
 
 /// Default of `M2_min` (kg): the lightest load the crane carries.
@@ -369,15 +369,15 @@ mod tests {
                 .contains("M2_min")
         );
         let mut e = LoadEstimate::new(&S);
-        let bad = fmi2::snapshot::to_bytes(|w| {
+        let bad = fmu_core::snapshot::to_bytes(|w| {
             w.reals("load", &[1e300, 1.0]);
             w.reals("covariance", &[1.0, 0.0, 1.0]);
             w.flag("started", true);
             w.reals("pending", &[]);
         });
-        let err = fmi2::snapshot::from_bytes(&bad, |r| e.load(&S, r)).unwrap_err();
+        let err = fmu_core::snapshot::from_bytes(&bad, |r| e.load(&S, r)).unwrap_err();
         assert!(err.contains("load"), "{err}");
-        let good = fmi2::snapshot::to_bytes(|w| LoadEstimate::new(&S).save(w));
-        fmi2::snapshot::from_bytes(&good, |r| e.load(&S, r)).unwrap();
+        let good = fmu_core::snapshot::to_bytes(|w| LoadEstimate::new(&S).save(w));
+        fmu_core::snapshot::from_bytes(&good, |r| e.load(&S, r)).unwrap();
     }
 }

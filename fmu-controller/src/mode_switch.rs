@@ -129,13 +129,13 @@ mod tests {
     use crate::CraneController;
     use crate::pid_type::Gains;
     use crate::vr;
-    use fmi2::Model;
+    use fmu_core::Model;
 
     /// The adaptive mode from the P controller to the PID type at t_adapt:
     /// the first PID-type command continues the last P command.
     #[test]
     fn switch_at_t_adapt_is_bumpless() {
-        let mut v = fmi2::values::Table::new(&CraneController::description()).start_values();
+        let mut v = fmu_core::values::Table::new(&CraneController::description()).start_values();
         v.set(vr::t_adapt, 0.01);
         let s = Settings::from_values(&v).unwrap();
         let gains = Gains::new(&s.model, &s.design).unwrap();

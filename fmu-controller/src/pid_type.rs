@@ -8,7 +8,7 @@
 //! coefficients are recomputed every step from the current gains (cheap),
 //! the filter states are kept, so gain changes do not jolt the command.
 
-use fmi2::{StateReader, StateWriter};
+use fmu_core::{StateReader, StateWriter};
 
 use crate::actuator::Command;
 use crate::control_model::ControlModel;

@@ -1,7 +1,7 @@
 //! Recursive least squares with the adjustable forgetting factor of the
 //! report (§4.1–4.4, eqs. (76)–(90)); fixed size, no allocation per step.
 
-use fmi2::{StateReader, StateWriter};
+use fmu_core::{StateReader, StateWriter};
 use nalgebra::{SMatrix, SVector};
 
 /// The RLS manager's two settings (report Fig. 13): the shortest

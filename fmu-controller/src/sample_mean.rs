@@ -16,7 +16,7 @@
 //! 2008, ch. 1 and 5: prefiltering before sampling, the continuous-time
 //! model of filtered signals).
 
-use fmi2::{StateReader, StateWriter};
+use fmu_core::{StateReader, StateWriter};
 
 /// Sums of N signals since the last `take`, and their number.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -87,8 +87,8 @@ mod tests {
         assert_eq!(m.take([7.0, 8.0]), [7.0, 8.0]);
         m.add([2.0, 4.0]);
         let mut n = SampleMean::<2>::default();
-        let bytes = fmi2::snapshot::to_bytes(|w| m.save(w));
-        fmi2::snapshot::from_bytes(&bytes, |r| n.load(r)).unwrap();
+        let bytes = fmu_core::snapshot::to_bytes(|w| m.save(w));
+        fmu_core::snapshot::from_bytes(&bytes, |r| n.load(r)).unwrap();
         assert_eq!(n, m);
     }
 

@@ -1,7 +1,7 @@
 //! The controller's parameters, read from the values and checked together.
 
 use crane_model::{Physical, PhysicalVrs};
-use fmi2::Values;
+use fmu_core::Values;
 use modeldesc::Num;
 
 use crate::control_model::ControlModel;
@@ -212,13 +212,13 @@ impl Settings {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmi2::Model;
+    use fmu_core::Model;
 
     /// Every item of each enumeration selects its own variant (a name the
     /// match does not know would fall to the default and repeat it).
     #[test]
     fn each_enumeration_item_selects_its_own_variant() {
-        let table = fmi2::values::Table::new(&crate::CraneController::description());
+        let table = fmu_core::values::Table::new(&crate::CraneController::description());
         let mut seen = Vec::new();
         for (i, _) in MODES.iter().enumerate() {
             let mut v = table.start_values();

@@ -5,7 +5,7 @@
 //! are the filtered signal and its first M − 1 derivatives, so the
 //! regression works on the continuous-time model (91).
 
-use fmi2::{StateReader, StateWriter};
+use fmu_core::{StateReader, StateWriter};
 use nalgebra::{SMatrix, SVector};
 
 #[derive(Clone, Debug, PartialEq)]

@@ -2,7 +2,7 @@
 //! as the plant receives it (see `identification`).
 
 use crane_model::Zoh;
-use fmi2::{StateReader, StateWriter};
+use fmu_core::{StateReader, StateWriter};
 use nalgebra::{Matrix3, SVector, U3};
 
 use crate::actuator::effective_opening;

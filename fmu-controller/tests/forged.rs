@@ -5,10 +5,10 @@
 
 use std::ptr;
 
-use fmi2::Model;
-use fmi2::forge::{reseal, set_count, set_real};
 use fmi3::harness::{ERROR, Fmu3, OK};
 use fmu_controller::CraneController;
+use fmu_core::Model;
+use fmu_testing::forge::{reseal, set_count, set_real};
 
 fn guid() -> String {
     CraneController::description().guid()
@@ -62,7 +62,7 @@ fn a_forged_start_time_or_sample_count_is_refused() {
 
 /// The offset of number `i` of the `n`-th section `name` (a run of numbers).
 fn nth(p: &[u8], name: &str, n: usize, i: usize) -> usize {
-    fmi2::forge::sections(p, name)[n] + 8 + 8 * i
+    fmu_testing::forge::sections(p, name)[n] + 8 + 8 * i
 }
 
 /// A forger's change of a payload.
@@ -74,7 +74,7 @@ type Edit = Box<dyn Fn(&mut Vec<u8>)>;
 /// definite, estimates beyond their stated ranges are refused by section.
 #[test]
 fn impossible_values_are_refused_by_section() {
-    use fmi2::forge::put_f64;
+    use fmu_testing::forge::put_f64;
     let (fmu, blob) = stepped(50);
     let cases: Vec<(&str, Edit)> = vec![
         ("command", Box::new(|p| set_real(p, "command", 2, 1e300))),

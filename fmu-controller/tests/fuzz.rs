@@ -1,5 +1,5 @@
 //! The seeded mutation test of CraneController's FMU states
-//! (`fmi3::fuzz`): blobs of every mode (at start, identifying, after a
+//! (`fmu_testing::fuzz`): blobs of every mode (at start, identifying, after a
 //! detected impact, LQG) forged with the checksum recomputed and restored
 //! through both APIs; every accepted one must be a state calls could
 //! produce and run 200 steps.
@@ -49,7 +49,7 @@ fn bases() -> Vec<Vec<u8>> {
 
 /// `n` cases from `seed` (two seeds, two tests: they run in parallel).
 fn fuzz(seed: u64) {
-    let tally = fmi3::fuzz::fuzz::<CraneController>(&bases(), 500, seed);
+    let tally = fmu_testing::fuzz::fuzz::<CraneController>(&bases(), 500, seed);
     println!("{tally:?}");
     assert!(
         tally.accepted > tally.cases / 20,

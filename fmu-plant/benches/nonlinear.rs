@@ -14,7 +14,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use fmi2::{Experiment, Model, Values};
+use fmu_core::{Experiment, Model, Values};
 use fmu_plant::{CranePlant, vr};
 
 const REPETITIONS: usize = 11;
@@ -31,7 +31,7 @@ struct Case {
 
 impl Case {
     fn new(name: &'static str, set: &[(u32, f64)], command: fn(f64) -> f64) -> Self {
-        let mut values = fmi2::values::Table::new(&CranePlant::description()).start_values();
+        let mut values = fmu_core::values::Table::new(&CranePlant::description()).start_values();
         for &(r, x) in set {
             values.set(r, x);
         }

@@ -11,8 +11,8 @@
 
 use std::hint::black_box;
 
-use fmi2::Model;
 use fmi2::harness::{Bench, Fmu, run_benches};
+use fmu_core::Model;
 use fmu_plant::linear::{LinearPlant, StateSpace, discretization};
 use fmu_plant::noise::NoiseParameters;
 use fmu_plant::parameters::Parameters;
@@ -41,7 +41,7 @@ fn u_at(k: usize) -> f64 {
 
 fn main() {
     let h = 1e-3;
-    let values = fmi2::values::Table::new(&CranePlant::description()).start_values();
+    let values = fmu_core::values::Table::new(&CranePlant::description()).start_values();
     let params = Parameters::from_values(&values).unwrap();
     let noise = NoiseParameters::from_values(&values);
     let ss = StateSpace::new(&params);

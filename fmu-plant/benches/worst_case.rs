@@ -21,7 +21,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use fmi2::{Experiment, Model};
+use fmu_core::{Experiment, Model};
 use fmu_plant::{CranePlant, vr};
 
 const RUNS: usize = 7;
@@ -38,7 +38,7 @@ struct Case {
 
 /// Per step: (ns, internal steps) of one run.
 fn run(case: &Case) -> Vec<(f64, usize)> {
-    let mut values = fmi2::values::Table::new(&CranePlant::description()).start_values();
+    let mut values = fmu_core::values::Table::new(&CranePlant::description()).start_values();
     for &(r, x) in &case.set {
         values.set(r, x);
     }

@@ -12,7 +12,7 @@ pub mod variables;
 
 pub use variables::vr;
 
-use fmi2::{Experiment, Model, StateReader, StateWriter, StepFailure, Values};
+use fmu_core::{Experiment, Model, StateReader, StateWriter, StepFailure, Values};
 use modeldesc::{DefaultExperiment, ModelDescription};
 
 use crate::integrator::IntegrationError;
@@ -41,7 +41,7 @@ impl Model for CranePlant {
                           load on a flexible arm (Gunnarsson & Krus, LiTH-ISY-R-1961, §2)",
             version: env!("CARGO_PKG_VERSION"),
             variables: variables::variables(),
-            log_categories: fmi2::LOG_CATEGORIES,
+            log_categories: fmu_core::LOG_CATEGORIES,
             default_experiment: DefaultExperiment {
                 start_time: 0.0,
                 stop_time: 10.0,
@@ -160,16 +160,14 @@ impl Model for CranePlant {
 }
 
 #[cfg(feature = "export")]
-fmi2::export_model!(CranePlant);
-// The same library exports the FMI 3.0 functions over the same model.
-use fmi3 as _;
+fmu_core::export_model!(CranePlant);
 
 #[cfg(test)]
 pub(crate) mod test_support {
     use super::*;
 
     pub fn default_values() -> Values {
-        fmi2::values::Table::new(&CranePlant::description()).start_values()
+        fmu_core::values::Table::new(&CranePlant::description()).start_values()
     }
 
     pub fn default_parameters() -> Parameters {
@@ -196,7 +194,8 @@ mod tests {
             let mut values = test_support::default_values();
             values.set(vr::model, variant);
             let mut plant = CranePlant::new(&values, &Experiment::default()).unwrap();
-            let missed = fmi2::values::unwritten_outputs(&md, &mut values, |v| plant.outputs(v));
+            let missed =
+                fmu_core::values::unwritten_outputs(&md, &mut values, |v| plant.outputs(v));
             assert!(missed.is_empty(), "variant {variant}: {missed:?}");
         }
     }

@@ -6,7 +6,7 @@ use nalgebra::{SMatrix, SVector, U10};
 
 pub use crane_model::StateSpace;
 use crane_model::{Mpa, Zoh};
-use fmi2::{StateReader, StateWriter};
+use fmu_core::{StateReader, StateWriter};
 
 use crate::noise::{NoiseParameters, SensorNoise};
 use crate::parameters::Parameters;
@@ -192,8 +192,8 @@ mod tests {
             assert!(((s / n as f64).sqrt() - 1.0).abs() < 0.02, "{s}");
         }
         let mut c = LinearPlant::new(&p, &noise);
-        let saved = fmi2::snapshot::to_bytes(|w| a.save(w));
-        fmi2::snapshot::from_bytes(&saved, |r| c.load(r)).unwrap();
+        let saved = fmu_core::snapshot::to_bytes(|w| a.save(w));
+        fmu_core::snapshot::from_bytes(&saved, |r| c.load(r)).unwrap();
         for _ in 0..10 {
             a.step(0.1, 0.0, 1e-3);
             c.step(0.1, 0.0, 1e-3);

@@ -7,7 +7,7 @@
 //! seed, plain state for the FMU state; off (no draws at all) while every
 //! σ is 0.
 
-use fmi2::{StateReader, StateWriter, Values};
+use fmu_core::{StateReader, StateWriter, Values};
 
 use crate::vr;
 

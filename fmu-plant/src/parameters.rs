@@ -5,7 +5,7 @@
 use std::ops::Deref;
 
 use crane_model::{Physical, PhysicalVrs};
-use fmi2::Values;
+use fmu_core::Values;
 use modeldesc::Num;
 
 use crate::vr;

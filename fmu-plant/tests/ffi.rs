@@ -14,10 +14,10 @@
 use std::ffi::{CStr, CString};
 use std::ptr;
 
-use fmi2::Model;
 use fmi2::ffi::*;
 use fmi2::harness::{Fmu, callbacks};
 use fmi2::types::*;
+use fmu_core::Model;
 use fmu_plant::{CranePlant, vr};
 
 const OK: fmi2Status = 0;
@@ -846,8 +846,8 @@ fn corrupted_or_foreign_serialized_state_is_refused() {
     assert_eq!(fmu.serialize(saved).unwrap(), bytes);
     assert_eq!(bits(&outputs(&fmu)), before, "the instance did not change");
     // A state of another model (the same bytes sealed under another GUID).
-    let payload = fmi2::snapshot::open(&CranePlant::description().guid(), &bytes).unwrap();
-    let foreign = fmi2::snapshot::seal("{another-model}", payload);
+    let payload = fmu_core::snapshot::open(&CranePlant::description().guid(), &bytes).unwrap();
+    let foreign = fmu_core::snapshot::seal("{another-model}", payload);
     assert_eq!(fmu.deserialize(&foreign, &mut ptr::null_mut()), ERROR);
     assert_eq!(fmu.free_state(&mut saved), OK);
     assert_eq!(fmu.step(1e-3, 1e-3), OK, "still usable");
@@ -860,20 +860,20 @@ fn hand_made_state(state: u64) -> Vec<u8> {
 }
 
 /// As `hand_made_state`, with the start values changed by `edit`.
-fn hand_made_state_with(state: u64, edit: impl Fn(&mut fmi2::Values)) -> Vec<u8> {
+fn hand_made_state_with(state: u64, edit: impl Fn(&mut fmu_core::Values)) -> Vec<u8> {
     hand_made_model_state(state, edit, None)
 }
 
 /// As `hand_made_state_with`, with the model's own sections `model` if given.
 fn hand_made_model_state(
     state: u64,
-    edit: impl Fn(&mut fmi2::Values),
+    edit: impl Fn(&mut fmu_core::Values),
     model: Option<&[u8]>,
 ) -> Vec<u8> {
     let md = CranePlant::description();
-    let mut values = fmi2::values::Table::new(&md).start_values();
+    let mut values = fmu_core::values::Table::new(&md).start_values();
     edit(&mut values);
-    let mut w = fmi2::StateWriter::default();
+    let mut w = fmu_core::StateWriter::default();
     w.u64(state);
     w.f64(0.0); // time
     w.f64(0.0); // start time
@@ -886,7 +886,7 @@ fn hand_made_model_state(
     if let Some(m) = model {
         w.bytes(m);
     }
-    fmi2::snapshot::seal(&md.guid(), &w.into_bytes())
+    fmu_core::snapshot::seal(&md.guid(), &w.into_bytes())
 }
 
 /// The model's sections of a crafted state go through the same checks: a
@@ -896,7 +896,7 @@ fn hand_made_model_state(
 #[test]
 fn a_crafted_model_state_is_refused_by_section() {
     let linear = |x: &[f64], name: &str, xoshiro: [u64; 4]| {
-        fmi2::snapshot::to_bytes(|w| {
+        fmu_core::snapshot::to_bytes(|w| {
             w.part("linear", |w| {
                 w.reals(name, x);
                 w.part("noise", |w| {

@@ -172,8 +172,8 @@ fn blob_after(fmu: &Fmu3, n: usize) -> Vec<u8> {
 /// pressures of -1 GPa and 1e15 Pa, a spool far beyond its reach.
 #[test]
 fn unreachable_plant_states_are_refused_by_section() {
-    use fmi2::Model;
-    use fmi2::forge::{reseal, set_real};
+    use fmu_core::Model;
+    use fmu_testing::forge::{reseal, set_real};
     let guid = CranePlant::description().guid();
     let linear = Fmu3::running::<CranePlant>();
     let blob = blob_after(&linear, 10);

@@ -1,4 +1,4 @@
-//! The seeded mutation test of CranePlant's FMU states (`fmi3::fuzz`):
+//! The seeded mutation test of CranePlant's FMU states (`fmu_testing::fuzz`):
 //! blobs of the linear and the nonlinear plant (with noise, an obstacle and
 //! load-holding valves, at rest, after a move, at an end stop) forged with
 //! the checksum recomputed and restored through both APIs; every accepted
@@ -39,7 +39,7 @@ fn bases() -> Vec<Vec<u8>> {
 
 /// `n` cases from `seed` (two seeds, two tests: they run in parallel).
 fn fuzz(seed: u64) {
-    let tally = fmi3::fuzz::fuzz::<CranePlant>(&bases(), 1500, seed);
+    let tally = fmu_testing::fuzz::fuzz::<CranePlant>(&bases(), 1500, seed);
     println!("{tally:?}");
     assert!(
         tally.accepted > tally.cases / 20,

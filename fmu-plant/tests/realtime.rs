@@ -6,10 +6,10 @@
 
 use std::ptr;
 
-use fmi2::counting::{Counting, allocations, live_bytes};
 use fmi2::harness::Fmu;
 use fmi3::harness::{Fmu3, OK};
 use fmu_plant::{CranePlant, vr};
+use fmu_testing::counting::{Counting, allocations, live_bytes};
 
 #[global_allocator]
 static ALLOCATOR: Counting = Counting;

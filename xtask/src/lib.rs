@@ -38,7 +38,7 @@ pub const MODELS: &[ModelCrate] = &[
 /// `fmi2Functions.h` defines the types, and the model hook is a Rust-ABI
 /// symbol, not part of the C API.
 const NOT_EXPORTED: &[&str] = &[
-    "crane_fmi2_model_type",
+    "crane_fmu_model_type",
     "fmi2CallbackFunctions",
     "fmi2CallbackLogger",
     "fmi2CallbackAllocateMemory",

@@ -218,7 +218,7 @@ fn headers_use_the_official_types_and_hide_the_rust_hook() {
         let code = code(&header);
         let include = format!("#include \"{}\"", version.official_header());
         assert!(code.contains(&include), "{} {version:?}", model.name);
-        assert!(!header.contains("crane_fmi2_model_type"), "{}", model.name);
+        assert!(!header.contains("crane_fmu_model_type"), "{}", model.name);
         for redefinition in ["typedef", "struct ", "enum ", "union "] {
             assert!(
                 !code.contains(redefinition),

@@ -1,5 +1,5 @@
 //! Writes CraneController.fmu: `package-crane-controller --lib linux64=libfmu_controller.so [--lib win64=fmu_controller.dll] --out target/fmu`.
 
 fn main() {
-    fmi2::package::package_main::<fmu_controller::CraneController>();
+    fmu_tools::package::package_main::<fmu_controller::CraneController>();
 }

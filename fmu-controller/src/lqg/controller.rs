@@ -29,7 +29,7 @@
 //! controller's one-step delay.
 
 use crane_model::{Mpa, Physical};
-use fmi2::{StateReader, StateWriter};
+use fmu_core::{StateReader, StateWriter};
 use nalgebra::DVector;
 
 use super::{Design, FORCE_SCALE, LENGTH_SCALE};
@@ -320,8 +320,8 @@ mod tests {
             a.command(&d, 0.5, dx, 0.4, 0.9, 1e-3);
         }
         let mut b = Lqg::new(9);
-        let saved = |l: &Lqg| fmi2::snapshot::to_bytes(|w| l.save(w));
-        fmi2::snapshot::from_bytes(&saved(&a), |r| b.load(r)).unwrap();
+        let saved = |l: &Lqg| fmu_core::snapshot::to_bytes(|w| l.save(w));
+        fmu_core::snapshot::from_bytes(&saved(&a), |r| b.load(r)).unwrap();
         assert_eq!(saved(&a), saved(&b));
     }
 }

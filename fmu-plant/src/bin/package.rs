@@ -1,5 +1,5 @@
 //! Writes CranePlant.fmu: `package-crane-plant --lib linux64=libfmu_plant.so [--lib win64=fmu_plant.dll] --out target/fmu`.
 
 fn main() {
-    fmi2::package::package_main::<fmu_plant::CranePlant>();
+    fmu_tools::package::package_main::<fmu_plant::CranePlant>();
 }

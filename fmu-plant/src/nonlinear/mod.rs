@@ -13,7 +13,7 @@ use crate::noise::SensorNoise;
 use crate::reach::{self, Reach};
 use crate::variables::F_MAX;
 use crane_model::Physical;
-use fmi2::{StateReader, StateWriter};
+use fmu_core::{StateReader, StateWriter};
 
 use contact::{Contact, end_stop_force};
 use parameters::NonlinearParameters;
@@ -403,8 +403,8 @@ mod tests {
         let mut a = NonlinearPlant::new(&p, 0.0, None);
         a.step(0.5, 0.0, 0.0, 1e-3).unwrap();
         let mut b = NonlinearPlant::new(&p, 0.0, None);
-        let saved = |p: &NonlinearPlant| fmi2::snapshot::to_bytes(|w| p.save(w));
-        fmi2::snapshot::from_bytes(&saved(&a), |r| b.load(r)).unwrap();
+        let saved = |p: &NonlinearPlant| fmu_core::snapshot::to_bytes(|w| p.save(w));
+        fmu_core::snapshot::from_bytes(&saved(&a), |r| b.load(r)).unwrap();
         for i in 0..10 {
             let t = 1e-3 * (i + 1) as f64;
             a.step(0.5, 0.0, t, 1e-3).unwrap();

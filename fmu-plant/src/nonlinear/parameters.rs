@@ -1,7 +1,7 @@
 //! The nonlinear variant's parameters (docs/model.md §3) on top of the shared
 //! physical ones (§2), read from the values and checked together.
 
-use fmi2::Values;
+use fmu_core::Values;
 use modeldesc::Num;
 
 use crate::noise::NoiseParameters;

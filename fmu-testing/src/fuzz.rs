@@ -10,14 +10,14 @@
 
 use std::ptr;
 
-use fmi2::Model;
 use fmi2::ffi::{fmi2GetBoolean, fmi2GetInteger, fmi2GetReal};
-use fmi2::forge::{Rng, all_tags, mutate, put_f64, reseal};
 use fmi2::harness::Fmu;
+use fmi3::ffi::{fmi3GetBoolean, fmi3GetFloat64, fmi3GetInt32, fmi3GetInt64};
+use fmi3::harness::{Fmu3, OK};
+use fmu_core::Model;
 use modeldesc::{Causality, Kind, ModelDescription, Variable};
 
-use crate::ffi::{fmi3GetBoolean, fmi3GetFloat64, fmi3GetInt32, fmi3GetInt64};
-use crate::harness::{Fmu3, OK};
+use crate::forge::{Rng, all_tags, mutate, put_f64, reseal};
 
 /// The steps an accepted state must run, of `STEP` s each.
 pub const STEPS: usize = 200;

@@ -5,7 +5,7 @@
 //! `include/<modelIdentifier>.h` and `include/fmi3/<modelIdentifier>.h` (the
 //! packager prints them with `--print-c-value-references [fmi3]`) and each model crate's header test checks
 //! the checked-in header against it, so no crate has to link two models,
-//! whose libraries both define the `fmi2*` hook symbol. (`xtask`'s tests
+//! whose libraries both define the model hook symbol. (`xtask`'s tests
 //! check the rest of the header against cbindgen.)
 
 use std::collections::BTreeSet;

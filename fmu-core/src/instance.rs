@@ -1,34 +1,16 @@
 //! One FMU instance: the FMI semantics (state transitions, value checks,
-//! stepping rules, FMU state) over a `Model`, in safe Rust. The C boundary
-//! (`ffi`) turns pointers into slices and calls the `Component` methods.
+//! stepping rules, FMU state) over a `Model`, in safe Rust. The ABI crates
+//! turn pointers into slices and call the `Component` methods.
 
 use modeldesc::{Causality, ModelDescription, Num};
 
+use crate::component::{CallResult, Component, Failure};
 use crate::logger::Logger;
 use crate::model::{Experiment, Model, StepFailure};
 use crate::snapshot::{self, StateReader, StateWriter};
-use crate::state_machine::State;
-use crate::types::Status;
+use crate::state::State;
+use crate::status::Status;
 use crate::values::{Effect, ScalarType, Table, Values, settable};
-
-/// A call that did not succeed: its status and what to log.
-#[derive(Debug)]
-pub struct Failure {
-    pub status: Status,
-    pub message: String,
-}
-
-impl Failure {
-    /// A refused call: bad argument or value. Nothing changed.
-    pub fn usage(message: impl Into<String>) -> Self {
-        Failure {
-            status: Status::Error,
-            message: message.into(),
-        }
-    }
-}
-
-pub type CallResult = Result<Status, Failure>;
 
 /// Relative tolerance on the communication point (~1e-9; README, "FMI behaviour").
 const TIME_TOLERANCE: f64 = 1e-9;
@@ -68,44 +50,6 @@ fn time_tolerance(time: f64, h: f64) -> f64 {
     (TIME_TOLERANCE * time.abs().max(1.0))
         .min(TIME_TOLERANCE_OF_STEP * h)
         .max(TIME_TOLERANCE_ULPS * ulp(time))
-}
-
-/// The object-safe face of an instance that the C boundary calls.
-pub trait Component: Send {
-    fn state(&self) -> State;
-    fn logger(&self) -> &Logger;
-    fn guid(&self) -> &str;
-    /// After a panic: the instance can only be freed.
-    fn set_fatal(&mut self);
-    fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> CallResult;
-    fn setup_experiment(
-        &mut self,
-        tolerance: Option<f64>,
-        start: f64,
-        stop: Option<f64>,
-    ) -> CallResult;
-    fn enter_initialization_mode(&mut self) -> CallResult;
-    fn exit_initialization_mode(&mut self) -> CallResult;
-    fn terminate(&mut self) -> CallResult;
-    fn reset(&mut self) -> CallResult;
-    /// Read `vrs` of type `ty`, handing each value to `sink(i, value)`.
-    fn get(&mut self, ty: ScalarType, vrs: &[u32], sink: &mut dyn FnMut(usize, f64)) -> CallResult;
-    /// Set `vrs` of type `ty` to `source(i)`; all are checked before any is stored.
-    fn set(&mut self, ty: ScalarType, vrs: &[u32], source: &dyn Fn(usize) -> f64) -> CallResult;
-    fn do_step(&mut self, t: f64, h: f64) -> CallResult;
-    /// The time of the last successful step (fmi2LastSuccessfulTime).
-    fn time(&self) -> f64;
-    /// How many values the variables `vrs` hold together through `ty` (FMI
-    /// 3.0's `nValues`); an unknown value reference counts one (get and set
-    /// refuse it).
-    fn value_count(&self, ty: ScalarType, vrs: &[u32]) -> usize;
-    /// The FMU state as sealed bytes.
-    fn save_state(&mut self) -> Result<Vec<u8>, Failure>;
-    /// Restore from sealed bytes; on any problem nothing changes.
-    fn restore_state(&mut self, bytes: &[u8]) -> CallResult;
-    /// Check sealed bytes (integrity, format, GUID, the values as a restore
-    /// checks them) without applying them.
-    fn check_state(&self, bytes: &[u8]) -> CallResult;
 }
 
 /// What an FMU state restores: mode, time, experiment, stop time, values, model.

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use modeldesc::package::{FmiVersion, Platform, fmu_bytes_of};
 
-use crate::model::Model;
+use fmu_core::Model;
 
 const USAGE: &str = "--lib PLATFORM=LIBRARY [--lib PLATFORM=LIBRARY ...] --out DIRECTORY \
                      [--fmi3-out DIRECTORY] (PLATFORM: linux64, win64 or aarch64-linux; \

@@ -3,7 +3,7 @@
 
 use modeldesc::{Causality, Kind, ModelDescription, Variability, Variable};
 
-use crate::state_machine::State;
+use crate::state::State;
 
 /// The variable table with a value-reference index, shared by the
 /// instance's checks.

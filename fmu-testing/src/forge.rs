@@ -4,7 +4,7 @@
 //! section by its tag, and mutate blobs at random from a seed (the fuzz
 //! test of the restore checks).
 
-use crate::snapshot::{open, seal};
+use fmu_core::snapshot::{open, seal};
 
 /// `blob` (sealed for `guid`) with its payload changed by `edit`, sealed again.
 pub fn reseal(guid: &str, blob: &[u8], edit: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
@@ -172,7 +172,7 @@ pub fn all_tags(payload: &[u8]) -> Vec<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::snapshot::StateWriter;
+    use fmu_core::snapshot::StateWriter;
 
     #[test]
     fn a_resealed_blob_opens_and_its_sections_are_found() {
@@ -185,7 +185,7 @@ mod tests {
             set_count(p, "samples", u64::MAX);
         });
         let p = open("{g}", &forged).unwrap();
-        let mut r = crate::StateReader::new(p);
+        let mut r = fmu_core::StateReader::new(p);
         assert_eq!(r.real("start_time"), Ok(-1e5));
         assert_eq!(r.count("samples"), Ok(u64::MAX));
         let tags = all_tags(p);
