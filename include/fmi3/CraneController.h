@@ -586,37 +586,6 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName,
                                          fmi3IntermediateUpdateCallback intermediateUpdate);
 
 /**
- * Model Exchange is not offered: logs why and returns NULL.
- *
- * # Safety
- * `instanceName` NULL or NUL-terminated.
- */
-fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName,
-                                          fmi3String instantiationToken,
-                                          fmi3String resourcePath,
-                                          fmi3Boolean visible,
-                                          fmi3Boolean loggingOn,
-                                          fmi3InstanceEnvironment instanceEnvironment,
-                                          fmi3LogMessageCallback logMessage);
-
-/**
- * Scheduled Execution is not offered: logs why and returns NULL.
- *
- * # Safety
- * `instanceName` NULL or NUL-terminated.
- */
-fmi3Instance fmi3InstantiateScheduledExecution(fmi3String instanceName,
-                                               fmi3String instantiationToken,
-                                               fmi3String resourcePath,
-                                               fmi3Boolean visible,
-                                               fmi3Boolean loggingOn,
-                                               fmi3InstanceEnvironment instanceEnvironment,
-                                               fmi3LogMessageCallback logMessage,
-                                               fmi3ClockUpdateCallback clockUpdate,
-                                               fmi3LockPreemptionCallback lockPreemption,
-                                               fmi3UnlockPreemptionCallback unlockPreemption);
-
-/**
  * # Safety
  * No other thread may use `instance` during the call. NULL, foreign and
  * already freed pointers are ignored.
@@ -643,12 +612,6 @@ fmi3Status fmi3EnterInitializationMode(fmi3Instance instance,
  * `instance` NULL or any pointer (checked).
  */
 fmi3Status fmi3ExitInitializationMode(fmi3Instance instance);
-
-/**
- * # Safety
- * `instance` NULL or any pointer (checked).
- */
-fmi3Status fmi3EnterEventMode(fmi3Instance instance);
 
 /**
  * # Safety
@@ -988,26 +951,6 @@ fmi3Status fmi3SetClock(fmi3Instance instance,
 
 /**
  * # Safety
- * `instance` NULL or any pointer (checked).
- */
-fmi3Status fmi3GetNumberOfVariableDependencies(fmi3Instance instance,
-                                               fmi3ValueReference valueReference,
-                                               size_t *nDependencies);
-
-/**
- * # Safety
- * `instance` NULL or any pointer (checked).
- */
-fmi3Status fmi3GetVariableDependencies(fmi3Instance instance,
-                                       fmi3ValueReference dependent,
-                                       size_t *elementIndicesOfDependent,
-                                       fmi3ValueReference *independents,
-                                       size_t *elementIndicesOfIndependents,
-                                       fmi3DependencyKind *dependencyKinds,
-                                       size_t nDependencies);
-
-/**
- * # Safety
  * `FMUState` NULL or writable; `*FMUState` NULL or a live FMU state.
  */
 fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState);
@@ -1049,6 +992,98 @@ fmi3Status fmi3DeserializeFMUState(fmi3Instance instance,
                                    fmi3FMUState *FMUState);
 
 /**
+ * One communication step. The FMU never needs event handling, never asks
+ * to terminate and never returns early; `lastSuccessfulTime` is the time
+ * reached (on fmi3Discard: where the step started).
+ *
+ * # Safety
+ * The out-pointers NULL (refused) or writable.
+ */
+fmi3Status fmi3DoStep(fmi3Instance instance,
+                      fmi3Float64 currentCommunicationPoint,
+                      fmi3Float64 communicationStepSize,
+                      fmi3Boolean noSetFMUStatePriorToCurrentPoint,
+                      fmi3Boolean *eventHandlingNeeded,
+                      fmi3Boolean *terminateSimulation,
+                      fmi3Boolean *earlyReturn,
+                      fmi3Float64 *lastSuccessfulTime);
+
+/**
+ * Model Exchange is not offered: logs why and returns NULL.
+ *
+ * # Safety
+ * `instanceName` NULL or NUL-terminated.
+ */
+fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName,
+                                          fmi3String instantiationToken,
+                                          fmi3String resourcePath,
+                                          fmi3Boolean visible,
+                                          fmi3Boolean loggingOn,
+                                          fmi3InstanceEnvironment instanceEnvironment,
+                                          fmi3LogMessageCallback logMessage);
+
+/**
+ * Scheduled Execution is not offered: logs why and returns NULL.
+ *
+ * # Safety
+ * `instanceName` NULL or NUL-terminated.
+ */
+fmi3Instance fmi3InstantiateScheduledExecution(fmi3String instanceName,
+                                               fmi3String instantiationToken,
+                                               fmi3String resourcePath,
+                                               fmi3Boolean visible,
+                                               fmi3Boolean loggingOn,
+                                               fmi3InstanceEnvironment instanceEnvironment,
+                                               fmi3LogMessageCallback logMessage,
+                                               fmi3ClockUpdateCallback clockUpdate,
+                                               fmi3LockPreemptionCallback lockPreemption,
+                                               fmi3UnlockPreemptionCallback unlockPreemption);
+
+/**
+ * # Safety
+ * `instance` NULL or any pointer (checked).
+ */
+fmi3Status fmi3EnterEventMode(fmi3Instance instance);
+
+/**
+ * # Safety
+ * `instance` NULL or any pointer (checked).
+ */
+fmi3Status fmi3EnterConfigurationMode(fmi3Instance instance);
+
+/**
+ * # Safety
+ * `instance` NULL or any pointer (checked).
+ */
+fmi3Status fmi3ExitConfigurationMode(fmi3Instance instance);
+
+/**
+ * # Safety
+ * `instance` NULL or any pointer (checked).
+ */
+fmi3Status fmi3EnterStepMode(fmi3Instance instance);
+
+/**
+ * # Safety
+ * `instance` NULL or any pointer (checked).
+ */
+fmi3Status fmi3GetNumberOfVariableDependencies(fmi3Instance instance,
+                                               fmi3ValueReference valueReference,
+                                               size_t *nDependencies);
+
+/**
+ * # Safety
+ * `instance` NULL or any pointer (checked).
+ */
+fmi3Status fmi3GetVariableDependencies(fmi3Instance instance,
+                                       fmi3ValueReference dependent,
+                                       size_t *elementIndicesOfDependent,
+                                       fmi3ValueReference *independents,
+                                       size_t *elementIndicesOfIndependents,
+                                       fmi3DependencyKind *dependencyKinds,
+                                       size_t nDependencies);
+
+/**
  * # Safety
  * `instance` NULL or any pointer (checked).
  */
@@ -1080,13 +1115,12 @@ fmi3Status fmi3GetAdjointDerivative(fmi3Instance instance,
  * # Safety
  * `instance` NULL or any pointer (checked).
  */
-fmi3Status fmi3EnterConfigurationMode(fmi3Instance instance);
-
-/**
- * # Safety
- * `instance` NULL or any pointer (checked).
- */
-fmi3Status fmi3ExitConfigurationMode(fmi3Instance instance);
+fmi3Status fmi3GetOutputDerivatives(fmi3Instance instance,
+                                    const fmi3ValueReference *valueReferences,
+                                    size_t nValueReferences,
+                                    const fmi3Int32 *orders,
+                                    fmi3Float64 *values,
+                                    size_t nValues);
 
 /**
  * # Safety
@@ -1264,40 +1298,6 @@ fmi3Status fmi3GetNumberOfContinuousStates(fmi3Instance instance, size_t *nConti
 fmi3Status fmi3ActivateModelPartition(fmi3Instance instance,
                                       fmi3ValueReference clockReference,
                                       fmi3Float64 activationTime);
-
-/**
- * # Safety
- * `instance` NULL or any pointer (checked).
- */
-fmi3Status fmi3EnterStepMode(fmi3Instance instance);
-
-/**
- * # Safety
- * `instance` NULL or any pointer (checked).
- */
-fmi3Status fmi3GetOutputDerivatives(fmi3Instance instance,
-                                    const fmi3ValueReference *valueReferences,
-                                    size_t nValueReferences,
-                                    const fmi3Int32 *orders,
-                                    fmi3Float64 *values,
-                                    size_t nValues);
-
-/**
- * One communication step. The FMU never needs event handling, never asks
- * to terminate and never returns early; `lastSuccessfulTime` is the time
- * reached (on fmi3Discard: where the step started).
- *
- * # Safety
- * The out-pointers NULL (refused) or writable.
- */
-fmi3Status fmi3DoStep(fmi3Instance instance,
-                      fmi3Float64 currentCommunicationPoint,
-                      fmi3Float64 communicationStepSize,
-                      fmi3Boolean noSetFMUStatePriorToCurrentPoint,
-                      fmi3Boolean *eventHandlingNeeded,
-                      fmi3Boolean *terminateSimulation,
-                      fmi3Boolean *earlyReturn,
-                      fmi3Float64 *lastSuccessfulTime);
 
 #ifdef __cplusplus
 }  // extern "C"
