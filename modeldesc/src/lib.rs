@@ -3,6 +3,7 @@
 //! the `.fmu` packager. Knows nothing of cranes or of the C ABI.
 
 pub mod description;
+mod envelope;
 pub mod guid;
 pub mod html;
 pub mod number;

@@ -5,6 +5,7 @@
 use serde::Serialize;
 
 use crate::description::ModelDescription;
+use crate::envelope::{Envelope, Identity, Parts};
 use crate::variable::{Causality, DependencyKind, Initial, Kind, Variability, Variable};
 
 /// An xs:double that reads back bit-exact: Rust's shortest round-trip form,
@@ -30,47 +31,6 @@ pub(crate) fn opt_double(x: Option<f64>) -> Option<String> {
 
 pub(crate) fn boolean(b: bool) -> &'static str {
     if b { "true" } else { "false" }
-}
-
-#[derive(Serialize)]
-#[serde(rename = "fmiModelDescription")]
-struct Root<'a> {
-    #[serde(rename = "@fmiVersion")]
-    fmi_version: &'static str,
-    #[serde(rename = "@modelName")]
-    model_name: &'a str,
-    #[serde(rename = "@guid")]
-    guid: &'a str,
-    #[serde(rename = "@description")]
-    description: &'a str,
-    #[serde(rename = "@version")]
-    version: &'a str,
-    #[serde(rename = "@generationTool")]
-    generation_tool: &'static str,
-    #[serde(rename = "@variableNamingConvention")]
-    naming: &'static str,
-    #[serde(rename = "@numberOfEventIndicators")]
-    event_indicators: u32,
-    #[serde(rename = "CoSimulation")]
-    co_simulation: CoSimulation<'a>,
-    #[serde(
-        rename = "UnitDefinitions",
-        skip_serializing_if = "UnitDefinitions::is_empty"
-    )]
-    unit_definitions: UnitDefinitions,
-    #[serde(
-        rename = "TypeDefinitions",
-        skip_serializing_if = "TypeDefinitions::is_empty"
-    )]
-    type_definitions: TypeDefinitions,
-    #[serde(rename = "LogCategories")]
-    log_categories: LogCategories<'a>,
-    #[serde(rename = "DefaultExperiment")]
-    default_experiment: DefaultExperiment,
-    #[serde(rename = "ModelVariables")]
-    model_variables: ModelVariables,
-    #[serde(rename = "ModelStructure")]
-    model_structure: ModelStructure,
 }
 
 #[derive(Serialize)]
@@ -455,15 +415,7 @@ fn type_definitions(md: &ModelDescription) -> TypeDefinitions {
 
 /// Serialize `md` with the given GUID (empty for the hash input).
 pub fn to_xml(md: &ModelDescription, guid: &str) -> String {
-    let root = Root {
-        fmi_version: "2.0",
-        model_name: md.model_identifier,
-        guid,
-        description: md.description,
-        version: md.version,
-        generation_tool: concat!("crane-fmu ", env!("CARGO_PKG_VERSION")),
-        naming: "flat",
-        event_indicators: 0,
+    let parts = Parts {
         co_simulation: CoSimulation {
             model_identifier: md.model_identifier,
             needs_execution_tool: "false",
@@ -478,9 +430,7 @@ pub fn to_xml(md: &ModelDescription, guid: &str) -> String {
             directional_derivative: "false",
         },
         unit_definitions: unit_definitions(md, &[]),
-        type_definitions: type_definitions(md),
-        log_categories: log_categories(md),
-        default_experiment: default_experiment(md),
+        type_definitions: Some(type_definitions(md)).filter(|t| !t.is_empty()),
         model_variables: ModelVariables {
             variables: md.variables.iter().map(scalar_variable).collect(),
         },
@@ -489,6 +439,7 @@ pub fn to_xml(md: &ModelDescription, guid: &str) -> String {
             initial_unknowns: Unknowns::of(md.initial_unknowns()),
         },
     };
+    let root = Envelope::new("2.0", md, Identity::Guid(guid), parts);
     document(&root)
 }
 

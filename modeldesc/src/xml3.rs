@@ -8,55 +8,16 @@
 use serde::Serialize;
 
 use crate::description::ModelDescription;
+use crate::envelope::{Envelope, Identity, Parts};
 use crate::variable::{Kind, Variable};
 use crate::xml::{
-    DefaultExperiment, Item, LogCategories, UnitDefinitions, boolean, causality,
-    default_experiment, dependency_lists, document, enumeration_types, initial_attribute,
-    log_categories, opt_double, unit_definitions, variability,
+    Item, boolean, causality, dependency_lists, document, enumeration_types, initial_attribute,
+    opt_double, unit_definitions, variability,
 };
 
 /// The value reference of the independent variable `time`, which FMI 3.0
 /// requires and FMI 2.0 does not; no variable of the table may use it.
 pub const TIME_VALUE_REFERENCE: u32 = 999_999;
-
-#[derive(Serialize)]
-#[serde(rename = "fmiModelDescription")]
-struct Root<'a> {
-    #[serde(rename = "@fmiVersion")]
-    fmi_version: &'static str,
-    #[serde(rename = "@modelName")]
-    model_name: &'a str,
-    #[serde(rename = "@instantiationToken")]
-    instantiation_token: &'a str,
-    #[serde(rename = "@description")]
-    description: &'a str,
-    #[serde(rename = "@version")]
-    version: &'a str,
-    #[serde(rename = "@generationTool")]
-    generation_tool: &'static str,
-    #[serde(rename = "@variableNamingConvention")]
-    naming: &'static str,
-    #[serde(rename = "CoSimulation")]
-    co_simulation: CoSimulation<'a>,
-    #[serde(
-        rename = "UnitDefinitions",
-        skip_serializing_if = "UnitDefinitions::is_empty"
-    )]
-    unit_definitions: UnitDefinitions,
-    #[serde(
-        rename = "TypeDefinitions",
-        skip_serializing_if = "TypeDefinitions::is_empty"
-    )]
-    type_definitions: TypeDefinitions,
-    #[serde(rename = "LogCategories")]
-    log_categories: LogCategories<'a>,
-    #[serde(rename = "DefaultExperiment")]
-    default_experiment: DefaultExperiment,
-    #[serde(rename = "ModelVariables")]
-    model_variables: ModelVariables,
-    #[serde(rename = "ModelStructure")]
-    model_structure: ModelStructure,
-}
 
 #[derive(Serialize)]
 struct CoSimulation<'a> {
@@ -326,14 +287,7 @@ pub fn to_xml3(md: &ModelDescription, token: &str) -> String {
         Some(_) => array(v, &md.variables[i..]),
         None => variable(v),
     }));
-    let root = Root {
-        fmi_version: "3.0",
-        model_name: md.model_identifier,
-        instantiation_token: token,
-        description: md.description,
-        version: md.version,
-        generation_tool: concat!("crane-fmu ", env!("CARGO_PKG_VERSION")),
-        naming: "flat",
+    let parts = Parts {
         co_simulation: CoSimulation {
             model_identifier: md.model_identifier,
             needs_execution_tool: "false",
@@ -349,11 +303,10 @@ pub fn to_xml3(md: &ModelDescription, token: &str) -> String {
             event_mode: "false",
         },
         unit_definitions: unit_definitions(md, &["s"]), // the unit of `time`
-        type_definitions: type_definitions(md),
-        log_categories: log_categories(md),
-        default_experiment: default_experiment(md),
+        type_definitions: Some(type_definitions(md)).filter(|t| !t.is_empty()),
         model_variables: ModelVariables { variables },
         model_structure: model_structure(md),
     };
+    let root = Envelope::new("3.0", md, Identity::Token(token), parts);
     document(&root)
 }
