@@ -110,7 +110,7 @@ def test_serialized_state_continues_bit_identically_in_a_fresh_instance(case, un
 
 
 def reseal_with_guid(data, guid):
-    """The sealed state format of fmi2/src/snapshot.rs with another GUID:
+    """The sealed state format of fmu-core/src/snapshot.rs with another GUID:
     'CRANEFMU', u32 version, len+GUID, len+payload, FNV-1a-128 checksum.
     (Only to build a well-formed state of "another model".)"""
     assert data[:8] == b"CRANEFMU"
@@ -458,7 +458,7 @@ def test_plant_meaningless_tolerance_is_clamped_with_a_warning(plant):
 
 
 def reseal(data, payload_edit):
-    """The sealed state format of fmi2/src/snapshot.rs with the payload
+    """The sealed state format of fmu-core/src/snapshot.rs with the payload
     changed by payload_edit(bytearray) and the checksum recomputed."""
     assert data[:8] == b"CRANEFMU"
     pos = 12
