@@ -22,13 +22,15 @@ pub const FMI3: Api = Api {
     token: "instantiationToken",
 };
 
-/// The name of the enclosing function (`fmi3SetTime`), for its messages.
+/// The name of the enclosing function (`fmi3SetTime`), also from inside a
+/// closure, for its messages.
 macro_rules! here {
     () => {{
         fn f() {}
+        // `<crate>::<module>::<function>[::{{closure}}...]::f`
         let path = std::any::type_name_of_val(&f);
-        let path = path.strip_suffix("::f").unwrap_or(path);
-        path.rsplit("::").next().unwrap_or(path)
+        let mut names = path.rsplit("::").filter(|n| *n != "{{closure}}");
+        names.nth(1).unwrap_or(path)
     }};
 }
 

@@ -456,6 +456,7 @@ fn a_wrong_token_is_echoed_short_and_escaped() {
     let log = instantiate_with(&token, false, &[]).err().unwrap();
     let line = log.join(" ");
     assert!(line.contains("wrong instantiationToken"), "{line}");
+    assert!(line.starts_with("fmi3InstantiateCoSimulation: "), "{line}");
     assert!(line.len() < 400, "{} bytes", line.len());
     assert!(!line.chars().any(char::is_control), "{line}");
     assert!(line.contains("\\n\\u{1b}[2J") && line.contains("(1048581 characters)"));
