@@ -90,6 +90,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         });
         Some(boundary::instantiate(
             FMI2,
+            fmu_core::export::model_type(),
             "fmi2Instantiate",
             logger,
             checked,

@@ -99,7 +99,13 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
                 Ok(token)
             }
         });
-        boundary::instantiate(crate::call::FMI3, here!(), logger, checked)
+        boundary::instantiate(
+            crate::call::FMI3,
+            fmu_core::export::model_type(),
+            here!(),
+            logger,
+            checked,
+        )
     });
     made.unwrap_or(ptr::null_mut())
 }

@@ -10,7 +10,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
 
 use crate::component::{CallResult, Component, Failure};
-use crate::export::export_hook;
+use crate::export::ModelType;
 use crate::fmu_state;
 use crate::logger::{Logger, echo};
 use crate::registry::Registry;
@@ -125,11 +125,12 @@ pub unsafe fn boundary(
     }
 }
 
-/// A new instance of the library's model for `api`, or NULL after logging
+/// A new instance of `model` for `api`, or NULL after logging
 /// why not: `checked` holds the instantiation token (GUID) the importer
 /// passed, or what is wrong with the arguments.
 pub fn instantiate(
     api: Api,
+    model: &ModelType,
     function: &str,
     logger: Logger,
     checked: Result<&str, String>,
@@ -141,7 +142,7 @@ pub fn instantiate(
             return ptr::null_mut();
         }
     };
-    let inner = (export_hook().instantiate)(logger);
+    let inner = (model.instantiate)(logger);
     if inner.guid() != token {
         let message = format!(
             "wrong {} {}: this binary is {}",

@@ -24,8 +24,12 @@ unsafe extern "Rust" {
     safe fn crane_fmu_model_type() -> &'static ModelType;
 }
 
-/// The model of this library (for the FMI 2.0 and FMI 3.0 functions).
-pub(crate) fn export_hook() -> &'static ModelType {
+/// The model of this library, for the FMI 2.0 and FMI 3.0 functions.
+/// Inline, so only a library that links an ABI crate refers to the hook: a
+/// model crate built without `export_model!` (embedded in another FMU)
+/// links without it.
+#[inline]
+pub fn model_type() -> &'static ModelType {
     crane_fmu_model_type()
 }
 
