@@ -398,7 +398,8 @@ FACTORS = {
 }
 
 
-def _rates(rows):
+def overall_rates(rows):
+    """The pass rate (%, as text) of each requirement over `rows`."""
     return [f"{100 * np.mean([r[f'pass_{q}'] for r in rows]):.0f}" for q in REQUIREMENTS]
 
 
@@ -409,13 +410,13 @@ def summary(rows: list[dict], command: str = "") -> list[str]:
     lines = ["# Hold validation campaign", "", *([f"`{command}`", ""] if command else []),
              f"{len(rows)} scenarios, {sum(bool(r['error']) for r in rows)} failed runs. "
              "Pass rates in %:", "", head, "|" + "---|" * (3 + len(REQUIREMENTS)),
-             f"| all | | {len(rows)} | " + " | ".join(_rates(rows)) + " |"]
+             f"| all | | {len(rows)} | " + " | ".join(overall_rates(rows)) + " |"]
     for name, level in FACTORS.items():
         groups = {}
         for r in rows:
             groups.setdefault(level(r), []).append(r)
         for value in sorted(groups, key=_level_order):
-            lines.append(f"| {name} | {value} | {len(groups[value])} | " + " | ".join(_rates(groups[value])) + " |")
+            lines.append(f"| {name} | {value} | {len(groups[value])} | " + " | ".join(overall_rates(groups[value])) + " |")
     lines += ["", *figures_line(rows)]
     errors = [r for r in rows if r["error"]]
     if errors:

@@ -11,7 +11,10 @@
    (k = 3e7 N/m, damping ratio 0.2) with the load-holding valves, lowered
    at 50 mm/s: positions, the §7 signals (aL and its high-pass), the force
    estimate against its threshold; and the latency table of the contact
-   grid (python/crane/impact_grid.py, the cases of tests/test_impact_grid.py).
+   grid (python/crane/impact_grid.py, the cases of tests/test_impact_grid.py);
+   the hold on timber under the default sensor noise (three seeds) beside
+   the clean run; and the pass rates of a small draw of the hold
+   validation campaign (python/crane/campaign.py, its check seed).
 3. Deformation compensation (report §6): the linear plant carries a static
    load force f = 50 kN (the arm deflects 1 mm); the load position error
    with the compensation off and on, PID type and LQG.
@@ -113,6 +116,45 @@ def timber_figures(out, plt):
     return lines
 
 
+NOISE_SEEDS = (1, 2, 3)  # the noisy hold's figure
+CAMPAIGN_DRAW = 24  # scenarios of the demo's small draw of the campaign
+
+
+def noisy_hold_figure(out, plt):
+    """Fig. 22b: the true piston velocity on timber after the detection,
+    without sensor noise and under the default noise of three seeds, with
+    the hold's 1 mm/s band from +0.3 s."""
+    fig, ax = plt.subplots(figsize=(8, 4))
+    lines = []
+    for seed in (None, *NOISE_SEEDS):
+        r = impact_grid.lower_onto(*TIMBER, after=2.0, noise_seed=seed)
+        f = impact_grid.figures(r)
+        t = r["time"] - r["time"][f["k_detect"]]
+        label = "no noise" if seed is None else f"noise, seed {seed}"
+        ax.plot(t, 1e3 * r["plant.vp"], lw=0.8, label=f"{label}: max |vp| from +0.3 s {1e3 * f['v_hold']:.2f} mm/s")
+        lines.append(f"{label} {1e3 * f['v_hold']:.2f} mm/s")
+    for y in (-1.0, 1.0):
+        ax.plot([impact_grid.HOLD_AFTER, t[-1]], [y, y], "k:", lw=0.8)
+    ax.set(xlim=(-0.1, t[-1]), ylim=(-5, 5), xlabel="t from detection (s)", ylabel="vp (mm/s)",
+           title=f"Fig. 22b: the hold on timber (k = {TIMBER[0]:.0e} N/m) under the default sensor noise")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "fig22b_noisy_hold.png", dpi=110)
+    plt.close(fig)
+    return ["The hold on timber, max |vp| from +0.3 s: " + ", ".join(lines)]
+
+
+def campaign_rates(out) -> list[str]:
+    """The pass rates of a small draw of the hold validation campaign."""
+    from crane import campaign
+
+    rows = campaign.run(CAMPAIGN_DRAW, campaign.CHECK_SEED, out / "campaign", progress=False)
+    rates = campaign.overall_rates(rows)
+    return [f"Hold validation campaign, {CAMPAIGN_DRAW} scenarios (seed {campaign.CHECK_SEED}; "
+            f"scripts/campaign --n 400 for the full table): "
+            + "; ".join(f"{text} {rate} %" for text, rate in zip(campaign.REQUIREMENTS.values(), rates))]
+
+
 def run(out_dir) -> str:
     import matplotlib
 
@@ -159,6 +201,8 @@ def run(out_dir) -> str:
     fig.savefig(out / "impact_stop.png", dpi=110)
     plt.close(fig)
     lines += timber_figures(out, plt)
+    lines += noisy_hold_figure(out, plt)
+    lines += campaign_rates(out)
 
     fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     for a, (mode, name) in zip(ax, [(2, "PID type"), (4, "LQG")]):
