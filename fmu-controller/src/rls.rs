@@ -193,6 +193,12 @@ impl<const N: usize> Rls<N> {
         let eps = y - phi.dot(&self.theta);
         let p_zeta = self.p * zeta;
         let denom = lambda + zeta.dot(&p_zeta);
+        if !(denom.is_finite() && eps.is_finite()) {
+            // A regressor or instrument beyond the representable range (an
+            // instrument model driven unstable) carries nothing to learn.
+            self.dead_zone_factor = 0.0;
+            return eps;
+        }
         // (84): P_t = (P − a Pζζᵀ P/(λ + ζᵀPζ))/λ.
         let mut p = (self.p - p_zeta * p_zeta.transpose() * (a / denom)) / lambda;
         p = (p + p.transpose()) * 0.5;
@@ -243,6 +249,19 @@ pub(crate) mod tests {
             tau_id0: 1.0,
             x_min: 0.03,
         }
+    }
+
+    /// An instrument beyond the representable range (ζᵀPζ = ∞) updates
+    /// nothing: θ and P stay, the dead-zone factor reads 0.
+    #[test]
+    fn an_infinite_instrument_is_not_learnt_from() {
+        let mut r = Rls::<2>::new(&settings(), SVector::zeros());
+        let (theta, p) = (r.theta, r.p);
+        let phi = SVector::<f64, 2>::new(0.1, 0.2);
+        let zeta = SVector::<f64, 2>::new(1e200, -1e200);
+        let eps = r.update_iv(&phi, &zeta, 1.0, false);
+        assert_eq!(eps, 1.0);
+        assert_eq!((r.theta, r.p, r.dead_zone_factor), (theta, p, 0.0));
     }
 
     #[test]
