@@ -249,7 +249,7 @@ impl Hold {
             let [xp, a, da, c0, c1] = r.reals("estimate")?;
             if c0.abs() > 1.0 || c1.abs() > 1.0 {
                 return Err(format!(
-                    "FMU state section estimate: the commands {c0}, {c1} are beyond the valve's range 1"
+                    "FMU state section laws.hold.estimate: the commands {c0}, {c1} are beyond the valve's range 1"
                 ));
             }
             self.estimate = Estimate {

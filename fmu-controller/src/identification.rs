@@ -85,6 +85,7 @@ use fmu_core::{StateReader, StateWriter};
 use crate::control_model::ControlModel;
 use crate::rls::{Rls, RlsSettings};
 use crate::sample_mean::SampleMean;
+use crate::sampler::Sampler;
 use crate::state_variable_filter::StateVariableFilter;
 use crate::valve_model::ValveModel;
 
@@ -254,6 +255,8 @@ pub struct Identification {
     /// `Method::Iv`: the mean over T of the pressure identifier's readings
     /// (its input, pLe), what it samples.
     readings: SampleMean<2>,
+    /// When the samples are due.
+    pub sampler: Sampler,
 }
 
 impl Identification {
@@ -280,7 +283,14 @@ impl Identification {
             hold: 0.0,
             hold_left: 0.0,
             readings: SampleMean::default(),
+            sampler: Sampler::new(t, 0.0),
         }
+    }
+
+    /// The first sample at `t0`, the experiment's start.
+    pub fn starting_at(mut self, t0: f64) -> Self {
+        self.sampler = Sampler::new(self.settings.sampling_interval, t0);
+        self
     }
 
     /// The pressure identifier's estimator (see the module notes).
@@ -480,6 +490,7 @@ impl Identification {
         };
         w.reals("reference", &[last, self.since_reference]);
         w.part("readings", |w| self.readings.save(w));
+        self.sampler.save(w);
     }
 
     /// Restores `save`'s sections into identification built from the same
@@ -525,7 +536,7 @@ impl Identification {
         self.last_reference = if last == NO_REFERENCE { f64::NAN } else { last };
         self.since_reference = since;
         r.part("readings", |r| self.readings.load(r))?;
-        Ok(())
+        self.sampler.load(r)
     }
 }
 

@@ -37,6 +37,7 @@ pub mod pid_type;
 pub mod proportional;
 pub mod rls;
 pub mod sample_mean;
+pub mod sampler;
 pub mod settings;
 pub mod state_variable_filter;
 pub mod valve_model;
@@ -45,16 +46,15 @@ pub mod variables;
 pub use variables::vr;
 
 use fmu_core::{Experiment, Model, StateReader, StateWriter, StepFailure, Values};
-use modeldesc::{DefaultExperiment, ModelDescription, Num};
+use modeldesc::{DefaultExperiment, ModelDescription};
 
 use crate::actuator::{Command, deadband_compensation};
 use crate::deformation::Deformation;
-use crate::hold::Hold;
 use crate::identification::Identification;
 use crate::impact::ImpactDetector;
 use crate::law::Inputs;
 use crate::lqg::LqgLaw;
-use crate::mode_switch::{Active, ModeSwitch};
+use crate::mode_switch::{ModeSwitch, Stop};
 use crate::pid_type::{Gains, PidTypeLaw};
 use crate::settings::{Mode, Settings};
 
@@ -62,17 +62,11 @@ use crate::settings::{Mode, Settings};
 /// discretization is made for at ExitInitializationMode.
 pub const DEFAULT_STEP_SIZE: f64 = 1e-3;
 
-/// The most identification samples one communication step may take.
-const MAX_SAMPLES_PER_STEP: usize = 1000;
-
 pub struct CraneController {
     settings: Settings,
     identification: Identification,
     /// The control laws and which one is active.
     laws: ModeSwitch,
-    start_time: f64,
-    /// Identification samples taken so far.
-    samples: u64,
     /// Whether the command was limited since the last identification sample.
     limited_since_sample: bool,
     command: Command,
@@ -83,8 +77,6 @@ pub struct CraneController {
     deformation_hat: f64,
     f_hat: f64,
     impact: ImpactDetector,
-    /// The stop action after a detection.
-    hold: Hold,
 }
 
 impl CraneController {
@@ -99,23 +91,6 @@ impl CraneController {
     fn update_gains(&mut self) {
         let m = self.control_model();
         self.laws.pid.update_gains(&m);
-    }
-
-    /// A step takes every identification sample due in it: bound the work.
-    fn check_step(&self, h: f64) -> Result<(), StepFailure> {
-        let t = self.settings.rls.sampling_interval;
-        let longest = MAX_SAMPLES_PER_STEP as f64 * t;
-        if h > longest {
-            return Err(StepFailure::Discard(format!(
-                "communicationStepSize = {} s is longer than the controller samples in one step \
-                 ({MAX_SAMPLES_PER_STEP} identification samples of T = {} s, i.e. {} s); \
-                 the controller is meant for steps up to about T",
-                Num(h),
-                Num(t),
-                Num(longest)
-            )));
-        }
-        Ok(())
     }
 
     /// The deformation estimate (98)(114), low-passed, and the reference
@@ -153,12 +128,9 @@ impl CraneController {
         self.limited_since_sample |= self.command.is_limited;
         let near_end = xp < s.end_margin || xp > s.stroke - s.end_margin;
         let frozen_outside = frozen || !s.identify || near_end;
-        let t_sample = s.rls.sampling_interval;
         self.identification.read(self.command.limited, xp, ple);
-        // At most the samples of the longest step (`check_step`, plus one at
-        // each end), whatever a state restored: the work of a step is bounded.
-        for _ in 0..MAX_SAMPLES_PER_STEP + 2 {
-            if self.start_time + self.samples as f64 * t_sample > t + 0.5 * h {
+        for _ in 0..self.identification.sampler.per_step() {
+            if !self.identification.sampler.due(t, h) {
                 break;
             }
             let frozen = frozen_outside || self.limited_since_sample;
@@ -168,7 +140,7 @@ impl CraneController {
                 .update(self.command.limited, xp, ple, frozen_outside || limited);
             self.deformation.identify(xp, ple, frozen);
             self.limited_since_sample = false;
-            self.samples += 1;
+            self.identification.sampler.samples += 1;
         }
     }
 
@@ -229,7 +201,8 @@ impl Model for CraneController {
         let identification = Identification::new(settings.rls, settings.corners, settings.model)
             .with_method(settings.method)
             .with_valve(valve_model::ValveModel::new(wv, zv))
-            .with_large_command_freeze(settings.large_command.0, settings.large_command.1);
+            .with_large_command_freeze(settings.large_command.0, settings.large_command.1)
+            .starting_at(experiment.start_time);
         let lqg = match lqg::Design::new(&settings.plant, &settings.weights, settings.lqg_structure)
         {
             Ok(d) => Some(LqgLaw::new(
@@ -251,8 +224,6 @@ impl Model for CraneController {
             settings,
             identification,
             laws,
-            start_time: experiment.start_time,
-            samples: 0,
             limited_since_sample: false,
             command: Command::default(),
             u: 0.0,
@@ -260,7 +231,6 @@ impl Model for CraneController {
             deformation_hat: 0.0,
             f_hat: 0.0,
             impact,
-            hold: Hold::default(),
         })
     }
 
@@ -273,7 +243,9 @@ impl Model for CraneController {
     }
 
     fn do_step(&mut self, values: &Values, t: f64, h: f64) -> Result<(), StepFailure> {
-        self.check_step(h)?;
+        (self.identification.sampler)
+            .check_step(h)
+            .map_err(StepFailure::Discard)?;
         let (xr, xp) = (values.real(vr::xr), values.real(vr::xp));
         let (ple, al) = (values.real(vr::pLe), values.real(vr::aL));
         // Impact detection (§7) in every mode: a latched impact hands the command to the hold.
@@ -290,25 +262,22 @@ impl Model for CraneController {
             al,
             applied,
         };
-        self.command = self.laws.step(&inputs, t, h, &self.command, impact);
-        // The stop action: the hold replaces the closed valve.
-        let sample = hold::Sample {
-            xp,
-            al,
-            contact: self.impact.contact_force(),
-            static_load: self.impact.f_static,
-            noise: hold::Noise {
-                xp: self.settings.impact.sigma[0],
-                al: self.settings.impact.sigma[2],
+        let stop = Stop {
+            latched: impact,
+            sample: hold::Sample {
+                xp,
+                al,
+                contact: self.impact.contact_force(),
+                static_load: self.impact.f_static,
+                noise: hold::Noise {
+                    xp: self.settings.impact.sigma[0],
+                    al: self.settings.impact.sigma[2],
+                },
             },
+            model: self.control_model(),
+            m2: self.impact.load.m2,
         };
-        let (model, m2) = (self.control_model(), self.impact.load.m2);
-        let held = self
-            .hold
-            .step(impact, &sample, &model, m2, self.settings.u_max, h);
-        if impact {
-            self.command = held;
-        }
+        self.command = self.laws.step(&inputs, t, h, &self.command, &stop);
         self.observer_deformation();
         self.identify(xp, ple, values.boolean(vr::freeze) || impact, t, h);
         self.apply(h);
@@ -361,37 +330,20 @@ impl Model for CraneController {
 
     fn save(&self, w: &mut StateWriter) {
         w.part("identification", |w| self.identification.save(w));
-        w.part("pid_type", |w| self.laws.pid.filters.save(w));
-        let g = self.laws.pid.gains;
-        w.reals("gains", &[g.k1, g.k3, g.wa, g.wi, g.w0, g.spread]);
+        w.part("laws", |w| self.laws.save(w));
         let c = self.command;
         w.reals("command", &[c.unlimited, c.limited, self.u]);
         w.flag("limited", c.is_limited);
         w.flag("limited_since_sample", self.limited_since_sample);
-        w.real("start_time", self.start_time);
-        w.count("samples", self.samples);
-        w.count("active", self.laws.active as u64);
-        if let Some(l) = &self.laws.lqg {
-            w.part("lqg", |w| l.state.save(w));
-        }
         w.part("deformation", |w| self.deformation.save(w));
         w.part("impact", |w| self.impact.save(w));
         w.reals("estimates", &[self.deformation_hat, self.f_hat]);
-        w.part("hold", |w| self.hold.save(w));
     }
 
     fn load(&mut self, r: &mut StateReader) -> Result<(), String> {
         r.part("identification", |r| self.identification.load(r))?;
-        r.part("pid_type", |r| self.laws.pid.filters.load(r))?;
-        let [k1, k3, wa, wi, w0, spread] = r.reals("gains")?;
-        self.laws.pid.gains = Gains {
-            k1,
-            k3,
-            wa,
-            wi,
-            w0,
-            spread,
-        };
+        let model = self.control_model();
+        r.part("laws", |r| self.laws.load(r, &model))?;
         let [unlimited, limited, u] = r.reals("command")?;
         self.command = Command {
             unlimited,
@@ -399,63 +351,17 @@ impl Model for CraneController {
             is_limited: r.flag("limited")?,
         };
         self.command.check_restored(u)?;
-        self.laws.pid.check_gains(&self.control_model())?;
         self.u = u;
         self.limited_since_sample = r.flag("limited_since_sample")?;
-        // The samples are counted from the experiment's start (`identify`).
-        let start_time = r.real("start_time")?;
-        if start_time != self.start_time {
-            return Err(format!(
-                "FMU state section start_time: {} is not the experiment's start time {}",
-                Num(start_time),
-                Num(self.start_time)
-            ));
-        }
-        self.samples = r.count("samples")?;
-        self.laws.active = match r.count("active")? {
-            1 => Active::Proportional,
-            2 => Active::PidType,
-            3 if self.laws.lqg.is_some() => Active::Lqg,
-            a => {
-                return Err(format!(
-                    "FMU state section active: {a} is no controller of this instance"
-                ));
-            }
-        };
-        if let Some(lqg) = self.laws.lqg.as_mut() {
-            r.part("lqg", |r| lqg.state.load(r))?;
-        }
         r.part("deformation", |r| self.deformation.load(r))?;
         let s = &self.settings.impact;
         r.part("impact", |r| self.impact.load(s, r))?;
         [self.deformation_hat, self.f_hat] = r.reals("estimates")?;
-        r.part("hold", |r| self.hold.load(r))?;
         Ok(())
     }
 
-    /// The next identification sample, start_time + samples T, is due
-    /// within T after the time and at most half the longest step before it
-    /// (`identify` takes every sample up to the middle of a step), so the
-    /// next step's catch-up is bounded.
     fn check_restored(&self, time: f64) -> Result<(), String> {
-        let t = self.settings.rls.sampling_interval;
-        let next = self.start_time + self.samples as f64 * t;
-        let earliest = time - (MAX_SAMPLES_PER_STEP as f64 / 2.0 + 1.0) * t;
-        let latest = time + 2.0 * t;
-        if self.samples > 1 << 53 || !(earliest..=latest).contains(&next) {
-            return Err(format!(
-                "FMU state section samples: {} samples of T = {} s from {} s put the next one at \
-                 {} s, not within [{}, {}] s around the time {} s",
-                self.samples,
-                Num(t),
-                Num(self.start_time),
-                Num(next),
-                Num(earliest),
-                Num(latest),
-                Num(time)
-            ));
-        }
-        Ok(())
+        self.identification.sampler.check_restored(time)
     }
 }
 
@@ -497,9 +403,12 @@ mod tests {
     fn a_step_takes_a_bounded_number_of_samples() {
         let mut v = values();
         let mut c = CraneController::new(&v, &Experiment::default()).unwrap();
-        c.start_time = -1e9;
+        c.identification.sampler.start_time = -1e9;
         c.do_step(&v, 0.0, 1e-3).unwrap();
-        assert_eq!(c.samples, MAX_SAMPLES_PER_STEP as u64 + 2);
+        assert_eq!(
+            c.identification.sampler.samples,
+            sampler::MAX_SAMPLES_PER_STEP as u64 + 2
+        );
         c.outputs(&mut v);
         assert!(v.real(vr::u).is_finite());
     }

@@ -1,13 +1,28 @@
 //! The mode switch: which control law is active (`mode`, and `t_adapt` in
 //! the adaptive mode of §5), the bumpless transfer when that changes, and
-//! the closed valve while an impact is latched (§7).
+//! the stop action while an impact is latched (§7, the hold): the one place
+//! that decides the command.
+
+use fmu_core::{StateReader, StateWriter};
 
 use crate::actuator::Command;
+use crate::control_model::ControlModel;
+use crate::hold::{self, Hold};
 use crate::law::{ControlLaw, Inputs};
 use crate::lqg::LqgLaw;
-use crate::pid_type::PidTypeLaw;
+use crate::pid_type::{Gains, PidTypeLaw};
 use crate::proportional::Proportional;
 use crate::settings::{Mode, Settings};
+
+/// What the stop action reads in a step: whether an impact is latched,
+/// the hold's sample, the controller's model and load estimate M2_hat.
+#[derive(Clone, Copy, Debug)]
+pub struct Stop {
+    pub latched: bool,
+    pub sample: hold::Sample,
+    pub model: ControlModel,
+    pub m2: f64,
+}
 
 /// Which control law produced the command.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -28,6 +43,9 @@ pub struct ModeSwitch {
     /// outputs in every mode); it runs in LQG mode only.
     pub lqg: Option<LqgLaw>,
     pub active: Active,
+    /// The stop action after an impact.
+    pub hold: Hold,
+    u_max: f64,
 }
 
 impl ModeSwitch {
@@ -49,6 +67,8 @@ impl ModeSwitch {
             pid,
             lqg,
             active,
+            hold: Hold::default(),
+            u_max: s.u_max,
         }
     }
 
@@ -58,6 +78,7 @@ impl ModeSwitch {
         self.proportional.u_max = s.u_max;
         self.pid.design = s.design;
         self.pid.u_max = s.u_max;
+        self.u_max = s.u_max;
         if let Some(l) = &mut self.lqg {
             l.u_max = s.u_max;
             l.u_db = s.u_db;
@@ -98,15 +119,8 @@ impl ModeSwitch {
 
     /// The command for t + h: every candidate tracks, a law that becomes
     /// active takes over from `previous`, and the active one commands
-    /// unless `impact` closes the valve.
-    pub fn step(
-        &mut self,
-        x: &Inputs,
-        t: f64,
-        h: f64,
-        previous: &Command,
-        impact: bool,
-    ) -> Command {
+    /// unless an impact is latched: then the hold does.
+    pub fn step(&mut self, x: &Inputs, t: f64, h: f64, previous: &Command, stop: &Stop) -> Command {
         for &a in self.candidates() {
             self.law(a).track(x, h);
         }
@@ -115,11 +129,62 @@ impl ModeSwitch {
             self.law(wanted).take_over(x, previous);
             self.active = wanted;
         }
-        if impact {
-            Command::default()
+        let held = (self.hold).step(
+            stop.latched,
+            &stop.sample,
+            &stop.model,
+            stop.m2,
+            self.u_max,
+            h,
+        );
+        if stop.latched {
+            held
         } else {
             self.law(self.active).step(x, h)
         }
+    }
+
+    /// The laws' dynamic state (FMU state): the PID type's filters and
+    /// gains, the active law, the LQG law's state and the hold's.
+    pub fn save(&self, w: &mut StateWriter) {
+        w.part("pid_type", |w| self.pid.filters.save(w));
+        let g = self.pid.gains;
+        w.reals("gains", &[g.k1, g.k3, g.wa, g.wi, g.w0, g.spread]);
+        w.count("active", self.active as u64);
+        if let Some(l) = &self.lqg {
+            w.part("lqg", |w| l.state.save(w));
+        }
+        w.part("hold", |w| self.hold.save(w));
+    }
+
+    /// Restores `save`'s sections; the gains must be those the PID type
+    /// designs from the controller's model `m`.
+    pub fn load(&mut self, r: &mut StateReader, m: &ControlModel) -> Result<(), String> {
+        r.part("pid_type", |r| self.pid.filters.load(r))?;
+        let [k1, k3, wa, wi, w0, spread] = r.reals("gains")?;
+        self.pid.gains = Gains {
+            k1,
+            k3,
+            wa,
+            wi,
+            w0,
+            spread,
+        };
+        self.pid.check_gains(m)?;
+        self.active = match r.count("active")? {
+            1 => Active::Proportional,
+            2 => Active::PidType,
+            3 if self.lqg.is_some() => Active::Lqg,
+            a => {
+                return Err(format!(
+                    "FMU state section laws.active: {a} is no controller of this instance"
+                ));
+            }
+        };
+        if let Some(lqg) = self.lqg.as_mut() {
+            r.part("lqg", |r| lqg.state.load(r))?;
+        }
+        r.part("hold", |r| self.hold.load(r))
     }
 }
 
@@ -151,7 +216,7 @@ mod tests {
         let h = 1e-3;
         let mut command = Command::default();
         for k in 0..12 {
-            let next = laws.step(&x, k as f64 * h, h, &command, false);
+            let next = laws.step(&x, k as f64 * h, h, &command, &stop(false));
             if k == 9 {
                 assert_eq!(laws.active, Active::Proportional);
                 assert_eq!(next, Command::limit(s.kp * (x.xr - x.xp), s.u_max));
@@ -165,7 +230,23 @@ mod tests {
             }
             command = next;
         }
-        let stop = laws.step(&x, 0.012, h, &command, true);
-        assert_eq!(stop, Command::default());
+        // Latched, the hold commands: it starts at the piston, at rest.
+        let held = laws.step(&x, 0.012, h, &command, &stop(true));
+        assert_eq!(held, Command::default());
+        assert_eq!(laws.hold.xi, Some(x.xp));
+        laws.step(&x, 0.013, h, &command, &stop(false));
+        assert_eq!(laws.hold.xi, None, "the reset ends the hold");
+    }
+
+    fn stop(latched: bool) -> Stop {
+        Stop {
+            latched,
+            sample: hold::Sample {
+                xp: 0.4,
+                ..Default::default()
+            },
+            model: ControlModel::NOMINAL,
+            m2: 6e4,
+        }
     }
 }

@@ -46,11 +46,11 @@ fn a_forged_start_time_or_sample_count_is_refused() {
     let (fmu, blob) = stepped(50);
     for x in [-1e5, -1e9, 1e300, 1e-3] {
         let forged = reseal(&guid(), &blob, |p| set_real(p, "start_time", 0, x));
-        refused(&fmu, &forged, "start_time");
+        refused(&fmu, &forged, "identification.start_time");
     }
     for n in [u64::MAX, 1 << 40, 1000, 8] {
         let forged = reseal(&guid(), &blob, |p| set_count(p, "samples", n));
-        refused(&fmu, &forged, "samples");
+        refused(&fmu, &forged, "identification.samples");
     }
     // The state as written restores and steps on.
     let mut slot = ptr::null_mut();
@@ -132,7 +132,7 @@ fn an_impossible_observer_state_is_refused() {
     assert_eq!(fmu.get_state(&mut s), OK);
     let blob = fmu.serialize(s).unwrap();
     let forged = reseal(&guid(), &blob, |p| set_real(p, "x_hat", 3, 1e300));
-    refused(&fmu, &forged, "lqg");
+    refused(&fmu, &forged, "laws.lqg");
 }
 
 /// A state saved at once after initialization, before any step, restores.
