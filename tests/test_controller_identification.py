@@ -150,7 +150,7 @@ def test_identification_finds_the_nonlinear_plant(centre):
     +2.2..+4.3 %). So Kx is judged by a seed-independent statistic, the
     window's mean over seeds 1-5 (+3.5 % at 0.5, +1.0 % at 0.3; at 0.5 the
     margin is 1.4, the bias being the plant in motion against the plant at
-    rest, see README, Known limitations). ω0_hat is within 5 % over the whole
+    rest, see docs/findings.md, Known limitations). ω0_hat is within 5 % over the whole
     window for every seed (at most +1.3 %)."""
     from crane import truth
 

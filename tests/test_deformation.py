@@ -40,7 +40,7 @@ def test_compensation_removes_the_load_position_error(plant, name, cs):
     the deflection (Kpx_hat -4.4 % on the linear plant: 4.6 % left; -8.2 %
     on the nonlinear: 8.9 % left, margin 1.12); LQG, f_hat's bias (5.4 %
     on the nonlinear plant, margin 1.86: the valve's flow gain at the
-    loaded pressure drop, README). Deterministic runs (no noise), so these
+    loaded pressure drop, docs/findings.md). Deterministic runs (no noise), so these
     move between machines only at rounding level."""
     p = PLANTS[plant]
     off, r_off = xl_error(p, dict(cs, deformation_compensation=False))

@@ -23,7 +23,7 @@ Where the bounds come from (the design the estimates feed, docs/model.md §5):
   the pressure feedback adds, ζ0e = 0.5 ± 0.05, above the ζ ≳ 0.4 that
   every closed-loop pole keeps for M2 from 3e4 to 1.2e5 kg
   (docs/findings.md, ζ0e).
-- The nonlinear plant within 7 % (the task's bound, Kp1 included): the
+- The nonlinear plant within 7 % (docs/requirements.md R-ID-NL, Kp1 included): the
   linearization is itself a model of a plant whose resonance moves with the
   piston (ω0 20.98 rad/s at 0.3 m, 20.45 at 0.5 m: ±1.3 % about the mean)
   and whose valve in motion is another linear system than at rest; 2 % on
@@ -32,7 +32,7 @@ Where the bounds come from (the design the estimates feed, docs/model.md §5):
   noise, −4.8 % at half: the noise's share); with the mean over T it is
   within the 7 % (docs/testing.md).
 - Load changes: the same bounds against the new plant, at every sample from
-  20 s after the change on (the task's "within 20 s of normal operation"),
+  20 s after the change on (docs/requirements.md R-ID-LOAD: "within 20 s of normal operation"),
   transients of the steps included.
 - Noise-free, "no worse than today": the bounds today's identification
   tests hold the report's RLS to (tests/test_controller_identification.py:

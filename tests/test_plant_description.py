@@ -1,5 +1,5 @@
 """What the FMUs say about themselves: validation, the fmpy CLI, the model
-description of CranePlant against docs/model.md §2 and the README's variable overview, and loading."""
+description of CranePlant against docs/model.md §2 and docs/fmus.md's variable overview, and loading."""
 import re
 import subprocess
 import sys
@@ -9,7 +9,7 @@ from fmpy.validation import validate_fmu
 
 from conftest import FMI_FMUS
 
-# The README's "CranePlant" variables and docs/model.md §1.4/§2: name -> unit.
+# docs/fmus.md's "CranePlant" variables and docs/model.md §1.4/§2: name -> unit.
 PLANT_UNITS = {
     "f": "N",
     "xp": "m",
