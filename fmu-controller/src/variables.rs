@@ -21,11 +21,13 @@ pub const MODES: &[(&str, &str)] = &[
     ),
     (
         "adaptive",
-        "Identification from t = 0 under P control; the PID type with the identified model from t_adapt",
+        "Identification from t = 0 under P control; the PID type with the identified model from \
+         t_adapt",
     ),
     (
         "lqg",
-        "LQG with integral action (28)-(40) in the structure of Fig. 7, designed from the plant parameters A1 ... zv and the weights Q1, Q2, R1, R2",
+        "LQG with integral action (28)-(40) in the structure of Fig. 7, designed from the plant \
+         parameters A1 ... zv and the weights Q1, Q2, R1, R2",
     ),
 ];
 
@@ -64,19 +66,37 @@ const KBAR_ROWS: [&str; 10] = ["1", "2", "3", "4", "5", "6", "7", "8", "9", "f"]
 const MEASUREMENTS: [&str; 3] = ["xp", "pLe", "aL"];
 const MEASUREMENT_UNITS: [&str; 3] = ["m", "Pa", "m/s2"];
 
+// Value references by kind (gaps are free; numbers once published stay):
+//     0-4    the loop's inputs: reference xr, measurements xp, pLe, aL, freeze
+//    10-28   the loop's outputs: command, active mode, identified model, the
+//            identifiers' state, the PID type's gains K1, K3
+//    50-69   settings of the control law and of the identification: mode,
+//            feedback, t_adapt, the P and PID-type laws, command limit and
+//            dead band, stroke, the identifiers' sampling, forgetting, filters
+//    70-74   the given model (fixed mode; start of the identification)
+//   200-201  the identifiers' valve model
+//   250-253  the freeze at large commands; integer aliases of mode, feedback
+//   300-312  the plant's parameters (LQG design, force estimate, Kpx start)
+//   320-342  the LQG design's weights and noise intensities, lqg_aL
+//   350-353  deformation compensation and the G_xp identifier
+//   360-370  impact detection: settings 360-365, the reset input 370
+//   380-385  impact, deformation and force estimates (outputs)
+//   390-399  the LQG gain L and the reference gain l0 (outputs)
+//   400-429  the Kalman gain K, 10 rows x 3 columns (outputs)
+//   500-501  the pressure identifier's estimator, its integer alias
+//   551-557  the force criterion's sensor noise, the load range, the load
+//            estimate's prior and memory
+//   560-564  the force criterion's threshold and floor, the impact's cause,
+//            the load estimate and its standard deviation (outputs)
 modeldesc::variables! {
     // measurements and reference: positions within 1 km, pressures within
     // 100 000 bar, accelerations within 1e8 m/s2 (far beyond any crane)
     xr = 0 => V::input(0.4, "m", "Piston position reference")
         .range(-1e3, 1e3)
         .display("mm");
-    xp = 1 => V::input(
-        0.4,
-        "m",
-        "Measured piston position, plant output y1 (16)",
-    )
-    .range(-1e3, 1e3)
-    .display("mm");
+    xp = 1 => V::input(0.4, "m", "Measured piston position, plant output y1 (16)")
+        .range(-1e3, 1e3)
+        .display("mm");
     pLe = 2 => V::input(
         0.0,
         "Pa",
@@ -108,30 +128,14 @@ modeldesc::variables! {
         None,
         "Active controller: 1 proportional, 2 PID type, 3 LQG",
     );
-    Kx_hat = 13 => V::output(
-        "m/s",
-        "Estimated velocity gain Kx per unit u (23)",
-    );
+    Kx_hat = 13 => V::output("m/s", "Estimated velocity gain Kx per unit u (23)");
     w0_hat = 14 => V::output("rad/s", "Estimated resonance frequency (24)");
     z0_hat = 15 => V::output("1", "Estimated resonance damping (24)");
-    Kp1_hat = 16 => V::output(
-        "Pa.s",
-        "Estimated pressure gain Kp1 per unit u (24)",
-    )
-    .display("MPa.s");
-    Kp2_hat = 17 => V::output(
-        "Pa",
-        "Estimated pressure gain Kp2 per unit u (24)",
-    )
-    .display("MPa");
-    lambda_x = 18 => V::output(
-        "1",
-        "Forgetting factor of the position identifier (85)",
-    );
-    lambda_p = 19 => V::output(
-        "1",
-        "Forgetting factor of the pressure identifier (85)",
-    );
+    Kp1_hat = 16 => V::output("Pa.s", "Estimated pressure gain Kp1 per unit u (24)")
+        .display("MPa.s");
+    Kp2_hat = 17 => V::output("Pa", "Estimated pressure gain Kp2 per unit u (24)").display("MPa");
+    lambda_x = 18 => V::output("1", "Forgetting factor of the position identifier (85)");
+    lambda_p = 19 => V::output("1", "Forgetting factor of the pressure identifier (85)");
     trace_Px = 20 => V::output(
         "1",
         "Covariance trace of the position identifier (<= Gamma_max)",
@@ -224,14 +228,10 @@ modeldesc::variables! {
     .min_bound(1.0, false)
     .max_bound(1e3)
     .tunable();
-    u_max = 58 => V::parameter(
-        0.9,
-        "1",
-        "Command limit, below the valve's saturation",
-    )
-    .range(0.0, 1.0)
-    .min_bound(0.0, false)
-    .tunable();
+    u_max = 58 => V::parameter(0.9, "1", "Command limit, below the valve's saturation")
+        .range(0.0, 1.0)
+        .min_bound(0.0, false)
+        .tunable();
     u_db = 59 => V::parameter(
         0.0,
         "1",
@@ -267,8 +267,8 @@ modeldesc::variables! {
     x_min = 65 => V::parameter(
         RlsSettings::REPORT.x_min,
         "1",
-        "Small signal amplitude (command units; pressure in MPa); Gamma_max (89). \
-         Match it to the excitation: adaptation slows as (signal/x_min)^2",
+        "Small signal amplitude (command units; pressure in MPa); Gamma_max (89). Match it to the \
+         excitation: adaptation slows as (signal/x_min)^2",
     )
     .range(1e-9, 1e3);
     w_hp = 66 => V::parameter(
@@ -298,8 +298,8 @@ modeldesc::variables! {
     wv_id = 200 => V::parameter(
         100.0,
         "rad/s",
-        "Valve natural frequency (data sheet) of the valve model (10) the pressure \
-         identifier sees as its input; 0 = off, it sees the command",
+        "Valve natural frequency (data sheet) of the valve model (10) the pressure identifier sees \
+         as its input; 0 = off, it sees the command",
     )
     .range(0.0, 1e4);
     zv_id = 201 => V::parameter(
@@ -311,17 +311,17 @@ modeldesc::variables! {
     u_id = 250 => V::parameter(
         0.0,
         "1",
-        "Identification frozen while the limited command |u| is above this (the valve far \
-         open: the nonlinear plant in motion differs from the plant at rest; 0.3 on the \
-         report's experiment); 0 = off (a linear plant, or reference steps too frequent \
-         to leave time to learn)",
+        "Identification frozen while the limited command |u| is above this (the valve far open: \
+         the nonlinear plant in motion differs from the plant at rest; 0.3 on the report's \
+         experiment); 0 = off (a linear plant, or reference steps too frequent to leave time to \
+         learn)",
     )
     .range(0.0, 10.0);
     t_id_hold = 251 => V::parameter(
         1.0,
         "s",
-        "Identification stays frozen this long after |u| was above u_id, so the \
-         identifiers' filters forget that segment",
+        "Identification stays frozen this long after |u| was above u_id, so the identifiers' \
+         filters forget that segment",
     )
     .range(0.0, 1e6);
     mode_code = 252 => V::enumeration_alias("mode", MODES);
@@ -381,65 +381,130 @@ modeldesc::variables! {
     wv = 311 => parameter(Parameter::Wv);
     zv = 312 => parameter(Parameter::Zv);
     Q1 = 320 => Rows::family(
-        "LQG: weights Q1 on X = (xp, vp, xL, vL, p1, p2, xv, vv, x9), design units cm, MPa (35)(48)",
+        "LQG: weights Q1 on X = (xp, vp, xL, vL, p1, p2, xv, vv, x9), design units cm, MPa \
+         (35)(48)",
         &STATE_LABELS,
         |i| {
-        V::parameter(
-            Weights::REPORT.q1[i],
-            "1",
-            format!("LQG: weight Q1 on {}, design units cm, MPa (35)(48)", STATE_NAMES[i]),
-        )
-        .range(0.0, 1e12)
-    });
+            V::parameter(
+                Weights::REPORT.q1[i],
+                "1",
+                format!(
+                    "LQG: weight Q1 on {}, design units cm, MPa (35)(48)",
+                    STATE_NAMES[i]
+                ),
+            )
+            .range(0.0, 1e12)
+        },
+    );
     Q2 = 329 => V::parameter(1.0, "1", "LQG: weight Q2 on u (35)(48)").range(1e-12, 1e12);
     R1 = 330 => Rows::family(
-        "LQG: state noise intensities R1 on (xp, vp, xL, vL, p1, p2, xv, vv), design units cm, MPa (40)(49)",
+        "LQG: state noise intensities R1 on (xp, vp, xL, vL, p1, p2, xv, vv), design units cm, MPa \
+         (40)(49)",
         &STATE_LABELS[..8],
         |i| {
-        V::parameter(
-            Weights::REPORT.r1[i],
-            "1",
-            format!(
-                "LQG: state noise intensity R1 on {}, design units cm, MPa (40)(49)",
-                STATE_NAMES[i]
-            ),
-        )
-        .range(0.0, 1e12)
-    });
+            V::parameter(
+                Weights::REPORT.r1[i],
+                "1",
+                format!(
+                    "LQG: state noise intensity R1 on {}, design units cm, MPa (40)(49)",
+                    STATE_NAMES[i]
+                ),
+            )
+            .range(0.0, 1e12)
+        },
+    );
     R2 = 338 => Rows::family(
         "LQG: measurement noise intensities R2 on (xp, pLe, aL), design units cm, MPa (40)(49)",
         &MEASUREMENTS,
         |j| {
-        V::parameter(
-            Weights::REPORT.r2[j],
-            "1",
-            format!(
-                "LQG: measurement noise intensity R2 on {} ({}) (40)(49)",
-                MEASUREMENTS[j],
-                ["cm2", "MPa2", "(cm/s2)2; used with lqg_aL"][j]
-            ),
-        )
-        .range(1e-12, 1e12)
-    });
-    R1_f = 341 => V::parameter(Weights::REPORT.r1_f, "1", "LQG with deformation compensation: noise intensity of the disturbance state f, kN2/s (6.2)").range(1e-12, 1e12);
-    lqg_aL = 342 => V::boolean(Causality::Parameter, Some(false), "LQG: feed back the load acceleration aL besides xp and pLe");
-    deformation_compensation = 350 => V::boolean(Causality::Parameter, Some(false), "Add the deformation estimate to the piston reference: pLe/Kpx (98)(114) in PID-type modes, f_hat/K (6.2) in LQG mode");
-    w_deformation = 351 => V::parameter(3.0, "rad/s", "Low-pass corner of the deformation estimate (98)").range(1e-3, 1e4);
-    w_hd = 352 => V::parameter(3.0, "rad/s", "High-pass corner of the G_xp identifier (109)").range(0.0, 1e4);
-    w_ld = 353 => V::parameter(20.0, "rad/s", "Low-pass corner (order 3) of the G_xp identifier (109)").range(1e-3, 1e4);
-    impact_detection = 360 => V::boolean(Causality::Parameter, Some(true), "Impact detection (7): the high-passed aL above impact_threshold, or the contact-force estimate above its floor, stops the crane: an active hold at the detection point that damps the load's ring (docs/model.md 9)");
-    w_impact = 361 => V::parameter(60.0, "rad/s", "High-pass corner on aL for the impact detection (7)").range(1e-3, 1e4);
-    impact_threshold = 362 => V::parameter(crate::impact::DEFAULT_THRESHOLD, "m/s2", "Impact detection threshold on the high-passed aL").range(1e-6, 1e6);
-    w_force = 363 => V::parameter(150.0, "rad/s", "Low-pass corner (order 3) of the contact-force estimate from (1)+(2); its delay ~3/w_force against its noise").range(1e-3, 1e4);
-    w_static = 364 => V::parameter(0.5, "rad/s", "Corner of the tracker of the static force before a contact").range(1e-3, 1e4);
+            V::parameter(
+                Weights::REPORT.r2[j],
+                "1",
+                format!(
+                    "LQG: measurement noise intensity R2 on {} ({}) (40)(49)",
+                    MEASUREMENTS[j],
+                    ["cm2", "MPa2", "(cm/s2)2; used with lqg_aL"][j]
+                ),
+            )
+            .range(1e-12, 1e12)
+        },
+    );
+    R1_f = 341 => V::parameter(
+        Weights::REPORT.r1_f,
+        "1",
+        "LQG with deformation compensation: noise intensity of the disturbance state f, \
+         kN2/s (6.2)",
+    )
+    .range(1e-12, 1e12);
+    lqg_aL = 342 => V::boolean(
+        Causality::Parameter,
+        Some(false),
+        "LQG: feed back the load acceleration aL besides xp and pLe",
+    );
+    deformation_compensation = 350 => V::boolean(
+        Causality::Parameter,
+        Some(false),
+        "Add the deformation estimate to the piston reference: pLe/Kpx (98)(114) in PID-type \
+         modes, f_hat/K (6.2) in LQG mode",
+    );
+    w_deformation = 351 => V::parameter(
+        3.0,
+        "rad/s",
+        "Low-pass corner of the deformation estimate (98)",
+    )
+    .range(1e-3, 1e4);
+    w_hd = 352 => V::parameter(
+        3.0,
+        "rad/s",
+        "High-pass corner of the G_xp identifier (109)",
+    )
+    .range(0.0, 1e4);
+    w_ld = 353 => V::parameter(
+        20.0,
+        "rad/s",
+        "Low-pass corner (order 3) of the G_xp identifier (109)",
+    )
+    .range(1e-3, 1e4);
+    impact_detection = 360 => V::boolean(
+        Causality::Parameter,
+        Some(true),
+        "Impact detection (7): the high-passed aL above impact_threshold in a jump that no load in \
+         [M2_min, M2_max] explains, or |f_impact_hat| above f_impact_threshold, stops the crane: \
+         an active hold at the detection point that damps the load's ring (docs/model.md 9)",
+    );
+    w_impact = 361 => V::parameter(
+        60.0,
+        "rad/s",
+        "High-pass corner on aL for the impact detection (7)",
+    )
+    .range(1e-3, 1e4);
+    impact_threshold = 362 => V::parameter(
+        crate::impact::DEFAULT_THRESHOLD,
+        "m/s2",
+        "Impact detection threshold on the high-passed aL",
+    )
+    .range(1e-6, 1e6);
+    w_force = 363 => V::parameter(
+        150.0,
+        "rad/s",
+        "Low-pass corner (order 3) of the contact-force estimate from (1)+(2); its delay \
+         ~3/w_force against its noise",
+    )
+    .range(1e-3, 1e4);
+    w_static = 364 => V::parameter(
+        0.5,
+        "rad/s",
+        "Corner of the tracker of the static force before a contact",
+    )
+    .range(1e-3, 1e4);
     impact_force_threshold = 365 => V::parameter(
         crate::impact::DEFAULT_FORCE_FLOOR,
         "N",
         "Floor of the force criterion without noise (0 = criterion off): an impact when \
-         |f_impact_hat| exceeds this + 6 standard deviations of the noise (impact_sigma_*) + \
-         what any load in [M2_min, M2_max] and 0.2 (M1 |ap| + Bp |vp|) could explain \
-         (f_impact_threshold; docs/model.md 9); any external force on the load (the plant's f, \
-         an end stop) counts as a contact",
+         |f_impact_hat| exceeds this + 6 standard deviations of the noise (impact_sigma_*) + what \
+         any load in [M2_min, M2_max] and 0.2 (M1 |ap| + Bp |vp|) could explain \
+         (f_impact_threshold; docs/model.md 9); any external force on the load (the plant's f, an \
+         end stop) counts as a contact",
     )
     .range(0.0, 1e10)
     .display("kN");
@@ -447,8 +512,8 @@ modeldesc::variables! {
         crate::load::DEFAULT_MIN,
         "kg",
         "The lightest load the crane carries: the contact-force criterion takes any load in \
-         [M2_min, M2_max] for no contact, so a load picked or dropped at any time raises no \
-         alarm; F_min grows as M2/M2_min",
+         [M2_min, M2_max] for no contact, so a load picked or dropped at any time raises no alarm; \
+         F_min grows as M2/M2_min",
     )
     .range(1.0, 1e9);
     M2_max = 555 => V::parameter(
@@ -460,40 +525,97 @@ modeldesc::variables! {
     M2_prior_std = 556 => V::parameter(
         crate::load::DEFAULT_PRIOR_STD,
         "1",
-        "Relative standard deviation of the parameter M2 as the prior of the load estimate \
-         M2_hat, learnt on line from (1)+(2) in free motion",
+        "Relative standard deviation of the parameter M2 as the prior of the load estimate M2_hat, \
+         learnt on line from (1)+(2) in free motion",
     )
     .range(1e-6, 10.0);
     M2_memory = 557 => V::parameter(
         crate::load::DEFAULT_MEMORY,
         "s",
-        "Memory of the load estimate M2_hat, in time of accelerating motion (it forgets only \
-         while the load accelerates): a changed load is learnt anew within a few of these",
+        "Memory of the load estimate M2_hat, in time of accelerating motion (it forgets only while \
+         the load accelerates): a changed load is learnt anew within a few of these",
     )
     .range(1e-3, 1e6);
-    impact_sigma_xp = 551 => V::parameter(crate::impact::DEFAULT_SIGMA[0], "m", "Sensor noise (standard deviation per sample) on xp that the force criterion's floor allows for").range(0.0, 1.0).display("mm");
-    impact_sigma_pLe = 552 => V::parameter(crate::impact::DEFAULT_SIGMA[1], "Pa", "Sensor noise (standard deviation per sample) on pLe that the force criterion's floor allows for").range(0.0, 1e8).display("MPa");
-    impact_sigma_aL = 553 => V::parameter(crate::impact::DEFAULT_SIGMA[2], "m/s2", "Sensor noise (standard deviation per sample) on aL that the force criterion's floor allows for").range(0.0, 1e4);
-    impact_reset = 370 => V::boolean(Causality::Input, Some(false), "True clears the impact latch (and disarms the detection while true)");
-    impact = 380 => V::boolean(Causality::Output, None, "True from an impact detection until impact_reset: the crane holds the piston at the detection point");
-    f_impact_hat = 381 => V::output("N", "Estimated contact force: the drop of A1 pLe - Bp vp - M1 ap - M2_hat aL ((1)+(2)) from its value before the contact").display("kN");
-    deformation_hat = 382 => V::output("m", "Estimated deformation xp - xL: pLe/Kpx low-passed (98), or f_hat/K in LQG mode with deformation compensation (6.2)").display("mm");
-    Kpx_hat = 383 => V::output("Pa/m", "Estimated Kpx = K/A1 (114) from the G_xp identifier (109)");
-    f_hat = 384 => V::output("N", "Estimated static force on the load: the LQG observer's disturbance state (6.2), else A1 pLe low-passed (97)").display("kN");
-    aL_hp = 385 => V::output("m/s2", "Load acceleration high-passed at w_impact: the impact detector's signal (7)");
+    impact_sigma_xp = 551 => V::parameter(
+        crate::impact::DEFAULT_SIGMA[0],
+        "m",
+        "Sensor noise (standard deviation per sample) on xp that the force criterion's floor \
+         allows for",
+    )
+    .range(0.0, 1.0)
+    .display("mm");
+    impact_sigma_pLe = 552 => V::parameter(
+        crate::impact::DEFAULT_SIGMA[1],
+        "Pa",
+        "Sensor noise (standard deviation per sample) on pLe that the force criterion's floor \
+         allows for",
+    )
+    .range(0.0, 1e8)
+    .display("MPa");
+    impact_sigma_aL = 553 => V::parameter(
+        crate::impact::DEFAULT_SIGMA[2],
+        "m/s2",
+        "Sensor noise (standard deviation per sample) on aL that the force criterion's floor \
+         allows for",
+    )
+    .range(0.0, 1e4);
+    impact_reset = 370 => V::boolean(
+        Causality::Input,
+        Some(false),
+        "True clears the impact latch (and disarms the detection while true)",
+    );
+    impact = 380 => V::boolean(
+        Causality::Output,
+        None,
+        "True from an impact detection until impact_reset: the crane holds the piston at the \
+         detection point",
+    );
+    f_impact_hat = 381 => V::output(
+        "N",
+        "Estimated contact force: the drop of A1 pLe - Bp vp - M1 ap - M2_hat aL ((1)+(2)) from \
+         its value before the contact",
+    )
+    .display("kN");
+    deformation_hat = 382 => V::output(
+        "m",
+        "Estimated deformation xp - xL: pLe/Kpx low-passed (98), or f_hat/K in LQG mode with \
+         deformation compensation (6.2)",
+    )
+    .display("mm");
+    Kpx_hat = 383 => V::output(
+        "Pa/m",
+        "Estimated Kpx = K/A1 (114) from the G_xp identifier (109)",
+    );
+    f_hat = 384 => V::output(
+        "N",
+        "Estimated static force on the load: the LQG observer's disturbance state (6.2), else \
+         A1 pLe low-passed (97)",
+    )
+    .display("kN");
+    aL_hp = 385 => V::output(
+        "m/s2",
+        "Load acceleration high-passed at w_impact: the impact detector's signal (7)",
+    );
     f_impact_threshold = 560 => V::output(
         "N",
-        "The force criterion's present threshold on |f_impact_hat|: floor + 3 M2_hat_std |aL| + \
-         0.2 (M1 |ap| + Bp |vp|) + what a load in [M2_min, M2_max] explains on f_impact_hat's side",
+        "The force criterion's present threshold on |f_impact_hat|: the larger, over the load \
+         range's ends M = M2_min and M2_max, of floor(M) + 0.2 (M1 |ap| + Bp |vp|) + the share of \
+         the model's error bound the static-force tracker took up + what the load M explains on \
+         f_impact_hat's side, widened for a load that changed within the filter's memory; floor(M) \
+         is impact_force_threshold + 6 standard deviations of the noise at M (docs/model.md 9)",
     )
     .display("kN");
     f_impact_min = 561 => V::output(
         "N",
-        "Detectability floor F_min: a contact force the force criterion sees even at the \
-         contact's onset, floor (M2_hat + 3 M2_hat_std)/M2_min",
+        "Detectability floor F_min: a contact force the force criterion sees even at the contact's \
+         onset, floor (M2_hat + 3 M2_hat_std)/M2_min",
     )
     .display("kN");
-    impact_cause = 562 => V::integer(Causality::Output, None, "What set the impact latch: 0 none, 1 the high-passed aL, 2 the contact-force estimate");
+    impact_cause = 562 => V::integer(
+        Causality::Output,
+        None,
+        "What set the impact latch: 0 none, 1 the high-passed aL, 2 the contact-force estimate",
+    );
     M2_hat = 563 => V::output(
         "kg",
         "Load estimate: M2 fitted on line to (1)+(2) in free motion, the parameter M2 its prior; \
@@ -504,11 +626,15 @@ modeldesc::variables! {
         "LQG gain L (36) on X = (xp, vp, xL, vL, p1, p2, xv, vv, x9), SI; u = -L X + l0 xr (34)",
         &STATE_LABELS,
         |i| {
-        V::output(
-            units::per("1", STATE_UNITS[i]),
-            format!("LQG gain L (36) on {}, SI; u = -L X + l0 xr (34)", STATE_NAMES[i]),
-        )
-    });
+            V::output(
+                units::per("1", STATE_UNITS[i]),
+                format!(
+                    "LQG gain L (36) on {}, SI; u = -L X + l0 xr (34)",
+                    STATE_NAMES[i]
+                ),
+            )
+        },
+    );
     l0 = 399 => V::output("1/m", "LQG reference gain l0 of (34) = L_1 + L_3");
     Kbar = 400 => Rows::matrix(
         "Kalman gain K (39), SI, rows X = (xp, vp, xL, vL, p1, p2, xv, vv, x9) and f (6.2), \
@@ -516,17 +642,21 @@ modeldesc::variables! {
         &KBAR_ROWS,
         &MEASUREMENTS,
         |i, j| {
-        let (state, unit) = match i {
-            9 => ("f (6.2; 0 without deformation compensation in LQG mode)", "N"),
-            _ => (STATE_NAMES[i], STATE_UNITS[i]),
-        };
-        V::output(
-            units::per(unit, &format!("{}.s", MEASUREMENT_UNITS[j])),
-            format!(
-                "Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row {state}, column {}{}",
-                MEASUREMENTS[j],
-                if i == 8 { "; row 9 is (-1, 0, 0)" } else { "" }
-            ),
-        )
-    });
+            let (state, unit) = match i {
+                9 => (
+                    "f (6.2; 0 without deformation compensation in LQG mode)",
+                    "N",
+                ),
+                _ => (STATE_NAMES[i], STATE_UNITS[i]),
+            };
+            V::output(
+                units::per(unit, &format!("{}.s", MEASUREMENT_UNITS[j])),
+                format!(
+                    "Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row {state}, column {}{}",
+                    MEASUREMENTS[j],
+                    if i == 8 { "; row 9 is (-1, 0, 0)" } else { "" }
+                ),
+            )
+        },
+    );
 }

@@ -22,6 +22,17 @@ pub const U_MAX: f64 = 10.0;
 /// The range of the external force `f`: |f| <= F_MAX (N).
 pub const F_MAX: f64 = 1e10;
 
+// Value references by kind (gaps are free; numbers once published stay):
+//     0-1    inputs: valve command u, external force f
+//    10-22   outputs: measurements xp, pLe, aL, the other states, the contact
+//            and end-stop forces, the integrator's steps, the deflection
+//    50-63   the plant's parameters (both variants), initial position xp0
+//   100-114  the variant, and the nonlinear plant: supply and tank, dead
+//            volumes, static load, overlap, orifice law, pump flow, end
+//            stops, obstacle
+//   115-119  sensor noise (both variants), the variant's integer alias
+//   120      nonlinear: cavitation
+//   170-171  nonlinear: load-holding valves
 modeldesc::variables! {
     u = 0 => V::input(
         0.0,
@@ -49,12 +60,14 @@ modeldesc::variables! {
     vL = 15 => V::output("m/s", "Load velocity");
     p1 = 16 => V::output(
         "Pa",
-        "Chamber 1 pressure (linear model: deviation from the operating point; nonlinear: absolute)",
+        "Chamber 1 pressure (linear model: deviation from the operating point; nonlinear: \
+         absolute)",
     )
     .display("MPa");
     p2 = 17 => V::output(
         "Pa",
-        "Chamber 2 pressure (linear model: deviation from the operating point; nonlinear: absolute)",
+        "Chamber 2 pressure (linear model: deviation from the operating point; nonlinear: \
+         absolute)",
     )
     .display("MPa");
     xv = 18 => V::output(
@@ -73,7 +86,8 @@ modeldesc::variables! {
     .display("kN");
     deflection = 22 => V::output(
         "m",
-        "Arm deflection xP - xL under the load's force (1)(2): what the controller's deformation_hat estimates",
+        "Arm deflection xP - xL under the load's force (1)(2): what the controller's \
+         deformation_hat estimates",
     )
     .display("mm");
     n_steps = 21 => V::integer(
@@ -127,8 +141,8 @@ modeldesc::variables! {
     F0 = 105 => V::parameter(
         48107.5,
         "N",
-        "Nonlinear: static load on the load mass (gravity of boom and load), toward -x; \
-         default (A1 - A2)(ps + pt)/2, the valve's leakage equilibrium",
+        "Nonlinear: static load on the load mass (gravity of boom and load), toward -x; default \
+         (A1 - A2)(ps + pt)/2, the valve's leakage equilibrium",
     )
     .range(-1e10, 1e10)
     .display("kN");
@@ -148,9 +162,9 @@ modeldesc::variables! {
     p_cav = 120 => V::parameter(
         1e5,
         "Pa",
-        "Nonlinear: cavitation; below this absolute pressure the oil's effective bulk \
-         modulus falls smoothly toward 0 (air and vapour come out of solution), so a \
-         chamber drawn empty stays near 0 instead of going negative",
+        "Nonlinear: cavitation; below this absolute pressure the oil's effective bulk modulus \
+         falls smoothly toward 0 (air and vapour come out of solution), so a chamber drawn empty \
+         stays near 0 instead of going negative",
     )
     .range(1.0, 1e8)
     .display("MPa");
@@ -162,8 +176,12 @@ modeldesc::variables! {
     .range(1e-7, 10.0) // flows: 6 ml/min .. 600 000 l/min
     .display("l/min");
     // contact stiffness 1 N/m .. 1e16 N/m (beyond steel on steel), damping up to 1e12 N.s/m
-    k_stop = 109 => V::parameter(1e9, "N/m", "Nonlinear: end-stop stiffness at xP = 0 and xP = l")
-        .range(1.0, 1e16);
+    k_stop = 109 => V::parameter(
+        1e9,
+        "N/m",
+        "Nonlinear: end-stop stiffness at xP = 0 and xP = l",
+    )
+    .range(1.0, 1e16);
     d_stop = 110 => V::parameter(1e6, "N.s/m", "Nonlinear: end-stop damping").range(0.0, 1e12);
     obstacle = 111 => V::boolean(
         Causality::Parameter,
@@ -188,10 +206,10 @@ modeldesc::variables! {
     load_holding = 170 => V::boolean(
         Causality::Parameter,
         Some(false),
-        "Nonlinear: load-holding valves, a pilot-operated check valve between each service \
-         port and its chamber: flow into a chamber passes, flow out only as far as the spool's \
-         opening toward that chamber's drain pilots it open, so a closed valve's leakage \
-         cannot let the load creep (off: the plant linearizes to the linear model)",
+        "Nonlinear: load-holding valves, a pilot-operated check valve between each service port \
+         and its chamber: flow into a chamber passes, flow out only as far as the spool's opening \
+         toward that chamber's drain pilots it open, so a closed valve's leakage cannot let the \
+         load creep (off: the plant linearizes to the linear model)",
     );
     pilot_opening = 171 => V::parameter(
         0.01,
@@ -211,7 +229,8 @@ modeldesc::variables! {
     sigma_pLe = 116 => V::parameter(
         0.0,
         "Pa",
-        "Standard deviation of white noise on pLe, per communication point, both variants (0: none)",
+        "Standard deviation of white noise on pLe, per communication point, both \
+         variants (0: none)",
     )
     .range(0.0, 1e9)
     .display("MPa");
@@ -224,7 +243,8 @@ modeldesc::variables! {
     seed = 118 => V::integer(
         Causality::Parameter,
         Some(1),
-        "Seed of the sensor noise (both variants); the same seed gives the same sequence, fmi2Reset restarts it",
+        "Seed of the sensor noise (both variants); the same seed gives the same sequence, \
+         fmi2Reset restarts it",
     );
     model_code = 119 => V::enumeration_alias("model", VARIANTS);
 }

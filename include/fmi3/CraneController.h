@@ -411,7 +411,7 @@
 #define CraneController_vr_w_ld 353
 
 /**
- * Impact detection (7): the high-passed aL above impact_threshold, or the contact-force estimate above its floor, stops the crane: an active hold at the detection point that damps the load's ring (docs/model.md 9)
+ * Impact detection (7): the high-passed aL above impact_threshold in a jump that no load in [M2_min, M2_max] explains, or |f_impact_hat| above f_impact_threshold, stops the crane: an active hold at the detection point that damps the load's ring (docs/model.md 9)
  */
 #define CraneController_vr_impact_detection 360
 
@@ -511,7 +511,7 @@
 #define CraneController_vr_aL_hp 385
 
 /**
- * The force criterion's present threshold on |f_impact_hat|: floor + 3 M2_hat_std |aL| + 0.2 (M1 |ap| + Bp |vp|) + what a load in [M2_min, M2_max] explains on f_impact_hat's side
+ * The force criterion's present threshold on |f_impact_hat|: the larger, over the load range's ends M = M2_min and M2_max, of floor(M) + 0.2 (M1 |ap| + Bp |vp|) + the share of the model's error bound the static-force tracker took up + what the load M explains on f_impact_hat's side, widened for a load that changed within the filter's memory; floor(M) is impact_force_threshold + 6 standard deviations of the noise at M (docs/model.md 9)
  */
 #define CraneController_vr_f_impact_threshold 560
 
