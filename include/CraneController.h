@@ -230,6 +230,31 @@
 #define CraneController_vr_w_lx 69
 
 /**
+ * Model: velocity gain Kx per unit u (fixed mode; start of the identification)
+ */
+#define CraneController_vr_Kx 70
+
+/**
+ * Model: resonance frequency (fixed mode; start of the identification)
+ */
+#define CraneController_vr_w0 71
+
+/**
+ * Model: resonance damping (fixed mode; start of the identification)
+ */
+#define CraneController_vr_z0 72
+
+/**
+ * Model: pressure gain Kp1 per unit u (fixed mode; start of the identification)
+ */
+#define CraneController_vr_Kp1 73
+
+/**
+ * Model: pressure gain Kp2 per unit u (fixed mode; start of the identification)
+ */
+#define CraneController_vr_Kp2 74
+
+/**
  * Valve natural frequency (data sheet) of the valve model (10) the pressure identifier sees as its input; 0 = off, it sees the command
  */
 #define CraneController_vr_wv_id 200
@@ -258,41 +283,6 @@
  * feedback as a number, for importers that ignore Enumeration variables (libcosim): 0 = as feedback says, 1 pressure, 2 acceleration
  */
 #define CraneController_vr_feedback_code 253
-
-/**
- * Estimator of the pressure identifier: report (RLS) or iv (instrumental variables)
- */
-#define CraneController_vr_identification 500
-
-/**
- * identification as a number, for importers that ignore Enumeration variables (libcosim): 0 = as identification says, 1 report, 2 iv
- */
-#define CraneController_vr_identification_code 501
-
-/**
- * Model: velocity gain Kx per unit u (fixed mode; start of the identification)
- */
-#define CraneController_vr_Kx 70
-
-/**
- * Model: resonance frequency (fixed mode; start of the identification)
- */
-#define CraneController_vr_w0 71
-
-/**
- * Model: resonance damping (fixed mode; start of the identification)
- */
-#define CraneController_vr_z0 72
-
-/**
- * Model: pressure gain Kp1 per unit u (fixed mode; start of the identification)
- */
-#define CraneController_vr_Kp1 73
-
-/**
- * Model: pressure gain Kp2 per unit u (fixed mode; start of the identification)
- */
-#define CraneController_vr_Kp2 74
 
 /**
  * Piston area, chamber 1 (bore 125 mm)
@@ -525,41 +515,6 @@
 #define CraneController_vr_impact_force_threshold 365
 
 /**
- * The lightest load the crane carries: the contact-force criterion takes any load in [M2_min, M2_max] for no contact, so a load picked or dropped at any time raises no alarm; F_min grows as M2/M2_min
- */
-#define CraneController_vr_M2_min 554
-
-/**
- * The heaviest load the crane carries (see M2_min)
- */
-#define CraneController_vr_M2_max 555
-
-/**
- * Relative standard deviation of the parameter M2 as the prior of the load estimate M2_hat, learnt on line from (1)+(2) in free motion
- */
-#define CraneController_vr_M2_prior_std 556
-
-/**
- * Memory of the load estimate M2_hat, in time of accelerating motion (it forgets only while the load accelerates): a changed load is learnt anew within a few of these
- */
-#define CraneController_vr_M2_memory 557
-
-/**
- * Sensor noise (standard deviation per sample) on xp that the force criterion's floor allows for
- */
-#define CraneController_vr_impact_sigma_xp 551
-
-/**
- * Sensor noise (standard deviation per sample) on pLe that the force criterion's floor allows for
- */
-#define CraneController_vr_impact_sigma_pLe 552
-
-/**
- * Sensor noise (standard deviation per sample) on aL that the force criterion's floor allows for
- */
-#define CraneController_vr_impact_sigma_aL 553
-
-/**
  * True clears the impact latch (and disarms the detection while true)
  */
 #define CraneController_vr_impact_reset 370
@@ -593,31 +548,6 @@
  * Load acceleration high-passed at w_impact: the impact detector's signal (7)
  */
 #define CraneController_vr_aL_hp 385
-
-/**
- * The force criterion's present threshold on |f_impact_hat|: the larger, over the load range's ends M = M2_min and M2_max, of floor(M) + 0.2 (M1 |ap| + Bp |vp|) + the share of the model's error bound the static-force tracker took up + what the load M explains on f_impact_hat's side, widened for a load that changed within the filter's memory; floor(M) is impact_force_threshold + 6 standard deviations of the noise at M (docs/model.md 9)
- */
-#define CraneController_vr_f_impact_threshold 560
-
-/**
- * Detectability floor F_min: a contact force the force criterion sees even at the contact's onset, floor (M2_hat + 3 M2_hat_std)/M2_min
- */
-#define CraneController_vr_f_impact_min 561
-
-/**
- * What set the impact latch: 0 none, 1 the high-passed aL, 2 the contact-force estimate
- */
-#define CraneController_vr_impact_cause 562
-
-/**
- * Load estimate: M2 fitted on line to (1)+(2) in free motion, the parameter M2 its prior; used by the contact-force estimate, its F_min and the hold
- */
-#define CraneController_vr_M2_hat 563
-
-/**
- * Standard deviation of the load estimate M2_hat
- */
-#define CraneController_vr_M2_hat_std 564
 
 /**
  * LQG gain L (36) on xp, SI; u = -L X + l0 xr (34)
@@ -818,6 +748,76 @@
  * Kalman gain K (39), SI: dX/dt = ... + K (y - C X), row f (6.2; 0 without deformation compensation in LQG mode), column aL
  */
 #define CraneController_vr_Kbar_f_aL 429
+
+/**
+ * Estimator of the pressure identifier: report (RLS) or iv (instrumental variables)
+ */
+#define CraneController_vr_identification 500
+
+/**
+ * identification as a number, for importers that ignore Enumeration variables (libcosim): 0 = as identification says, 1 report, 2 iv
+ */
+#define CraneController_vr_identification_code 501
+
+/**
+ * Sensor noise (standard deviation per sample) on xp that the force criterion's floor allows for
+ */
+#define CraneController_vr_impact_sigma_xp 551
+
+/**
+ * Sensor noise (standard deviation per sample) on pLe that the force criterion's floor allows for
+ */
+#define CraneController_vr_impact_sigma_pLe 552
+
+/**
+ * Sensor noise (standard deviation per sample) on aL that the force criterion's floor allows for
+ */
+#define CraneController_vr_impact_sigma_aL 553
+
+/**
+ * The lightest load the crane carries: the contact-force criterion takes any load in [M2_min, M2_max] for no contact, so a load picked or dropped at any time raises no alarm; F_min grows as M2/M2_min
+ */
+#define CraneController_vr_M2_min 554
+
+/**
+ * The heaviest load the crane carries (see M2_min)
+ */
+#define CraneController_vr_M2_max 555
+
+/**
+ * Relative standard deviation of the parameter M2 as the prior of the load estimate M2_hat, learnt on line from (1)+(2) in free motion
+ */
+#define CraneController_vr_M2_prior_std 556
+
+/**
+ * Memory of the load estimate M2_hat, in time of accelerating motion (it forgets only while the load accelerates): a changed load is learnt anew within a few of these
+ */
+#define CraneController_vr_M2_memory 557
+
+/**
+ * The force criterion's present threshold on |f_impact_hat|: the larger, over the load range's ends M = M2_min and M2_max, of floor(M) + 0.2 (M1 |ap| + Bp |vp|) + the share of the model's error bound the static-force tracker took up + what the load M explains on f_impact_hat's side, widened for a load that changed within the filter's memory; floor(M) is impact_force_threshold + 6 standard deviations of the noise at M (docs/model.md 9)
+ */
+#define CraneController_vr_f_impact_threshold 560
+
+/**
+ * Detectability floor F_min: a contact force the force criterion sees even at the contact's onset, floor (M2_hat + 3 M2_hat_std)/M2_min
+ */
+#define CraneController_vr_f_impact_min 561
+
+/**
+ * What set the impact latch: 0 none, 1 the high-passed aL, 2 the contact-force estimate
+ */
+#define CraneController_vr_impact_cause 562
+
+/**
+ * Load estimate: M2 fitted on line to (1)+(2) in free motion, the parameter M2 its prior; used by the contact-force estimate, its F_min and the hold
+ */
+#define CraneController_vr_M2_hat 563
+
+/**
+ * Standard deviation of the load estimate M2_hat
+ */
+#define CraneController_vr_M2_hat_std 564
 
 /* End of the value references of CraneController. */
 

@@ -75,14 +75,14 @@
 #define CranePlant_vr_f_stop 20
 
 /**
- * Arm deflection xP - xL under the load's force (1)(2): what the controller's deformation_hat estimates
- */
-#define CranePlant_vr_deflection 22
-
-/**
  * Nonlinear: accepted integrator steps in the last doStep (0 in the linear model)
  */
 #define CranePlant_vr_n_steps 21
+
+/**
+ * Arm deflection xP - xL under the load's force (1)(2): what the controller's deformation_hat estimates
+ */
+#define CranePlant_vr_deflection 22
 
 /**
  * Piston area, chamber 1 (bore 125 mm)
@@ -195,11 +195,6 @@
 #define CranePlant_vr_dp_reg 107
 
 /**
- * Nonlinear: cavitation; below this absolute pressure the oil's effective bulk modulus falls smoothly toward 0 (air and vapour come out of solution), so a chamber drawn empty stays near 0 instead of going negative
- */
-#define CranePlant_vr_p_cav 120
-
-/**
  * Nonlinear: largest pump flow; supply flow demanded beyond it is not delivered
  */
 #define CranePlant_vr_q_pump 108
@@ -235,16 +230,6 @@
 #define CranePlant_vr_d_obstacle 114
 
 /**
- * Nonlinear: load-holding valves, a pilot-operated check valve between each service port and its chamber: flow into a chamber passes, flow out only as far as the spool's opening toward that chamber's drain pilots it open, so a closed valve's leakage cannot let the load creep (off: the plant linearizes to the linear model)
- */
-#define CranePlant_vr_load_holding 170
-
-/**
- * Nonlinear: spool opening beyond the overlap at which the pilot has fully opened a load-holding check valve (pilot ratio expressed as opening); partly open below it, 3 s^2 - 2 s^3 of s = opening / pilot_opening
- */
-#define CranePlant_vr_pilot_opening 171
-
-/**
  * Standard deviation of white noise on xp, per communication point, both variants (0: none)
  */
 #define CranePlant_vr_sigma_xp 115
@@ -268,6 +253,21 @@
  * model as a number, for importers that ignore Enumeration variables (libcosim): 0 = as model says, 1 linear, 2 nonlinear
  */
 #define CranePlant_vr_model_code 119
+
+/**
+ * Nonlinear: cavitation; below this absolute pressure the oil's effective bulk modulus falls smoothly toward 0 (air and vapour come out of solution), so a chamber drawn empty stays near 0 instead of going negative
+ */
+#define CranePlant_vr_p_cav 120
+
+/**
+ * Nonlinear: load-holding valves, a pilot-operated check valve between each service port and its chamber: flow into a chamber passes, flow out only as far as the spool's opening toward that chamber's drain pilots it open, so a closed valve's leakage cannot let the load creep (off: the plant linearizes to the linear model)
+ */
+#define CranePlant_vr_load_holding 170
+
+/**
+ * Nonlinear: spool opening beyond the overlap at which the pilot has fully opened a load-holding check valve (pilot ratio expressed as opening); partly open below it, 3 s^2 - 2 s^3 of s = opening / pilot_opening
+ */
+#define CranePlant_vr_pilot_opening 171
 
 /* End of the value references of CranePlant. */
 

@@ -66,7 +66,8 @@ const KBAR_ROWS: [&str; 10] = ["1", "2", "3", "4", "5", "6", "7", "8", "9", "f"]
 const MEASUREMENTS: [&str; 3] = ["xp", "pLe", "aL"];
 const MEASUREMENT_UNITS: [&str; 3] = ["m", "Pa", "m/s2"];
 
-// Value references by kind (gaps are free; numbers once published stay):
+// Value references by kind, the rows in value-reference order (gaps are
+// free; a number once published stays):
 //     0-4    the loop's inputs: reference xr, measurements xp, pLe, aL, freeze
 //    10-28   the loop's outputs: command, active mode, identified model, the
 //            identifiers' state, the PID type's gains K1, K3
@@ -88,6 +89,8 @@ const MEASUREMENT_UNITS: [&str; 3] = ["m", "Pa", "m/s2"];
 //            estimate's prior and memory
 //   560-564  the force criterion's threshold and floor, the impact's cause,
 //            the load estimate and its standard deviation (outputs)
+// So the identification's settings are at 50-69, 200-251 and 500-501, the
+// impact detection's at 360-385 and 551-564.
 modeldesc::variables! {
     // measurements and reference: positions within 1 km, pressures within
     // 100 000 bar, accelerations within 1e8 m/s2 (far beyond any crane)
@@ -295,44 +298,6 @@ modeldesc::variables! {
         "Low-pass corner (order 2), position identifier",
     )
     .range(1e-3, 1e4);
-    wv_id = 200 => V::parameter(
-        100.0,
-        "rad/s",
-        "Valve natural frequency (data sheet) of the valve model (10) the pressure identifier sees \
-         as its input; 0 = off, it sees the command",
-    )
-    .range(0.0, 1e4);
-    zv_id = 201 => V::parameter(
-        0.7,
-        "1",
-        "Valve damping (data sheet) of the identifiers' valve model (10)",
-    )
-    .range(1e-2, 10.0);
-    u_id = 250 => V::parameter(
-        0.0,
-        "1",
-        "Identification frozen while the limited command |u| is above this (the valve far open: \
-         the nonlinear plant in motion differs from the plant at rest; 0.3 on the report's \
-         experiment); 0 = off (a linear plant, or reference steps too frequent to leave time to \
-         learn)",
-    )
-    .range(0.0, 10.0);
-    t_id_hold = 251 => V::parameter(
-        1.0,
-        "s",
-        "Identification stays frozen this long after |u| was above u_id, so the identifiers' \
-         filters forget that segment",
-    )
-    .range(0.0, 1e6);
-    mode_code = 252 => V::enumeration_alias("mode", MODES);
-    feedback_code = 253 => V::enumeration_alias("feedback", FEEDBACKS);
-    identification = 500 => V::enumeration(
-        "CraneController.Identification",
-        IDENTIFICATIONS,
-        2,
-        "Estimator of the pressure identifier: report (RLS) or iv (instrumental variables)",
-    );
-    identification_code = 501 => V::enumeration_alias("identification", IDENTIFICATIONS);
     Kx = 70 => V::parameter(
         0.15,
         "m/s",
@@ -365,6 +330,37 @@ modeldesc::variables! {
     )
     .range(-1e12, 1e12)
     .display("MPa");
+    wv_id = 200 => V::parameter(
+        100.0,
+        "rad/s",
+        "Valve natural frequency (data sheet) of the valve model (10) the pressure identifier sees \
+         as its input; 0 = off, it sees the command",
+    )
+    .range(0.0, 1e4);
+    zv_id = 201 => V::parameter(
+        0.7,
+        "1",
+        "Valve damping (data sheet) of the identifiers' valve model (10)",
+    )
+    .range(1e-2, 10.0);
+    u_id = 250 => V::parameter(
+        0.0,
+        "1",
+        "Identification frozen while the limited command |u| is above this (the valve far open: \
+         the nonlinear plant in motion differs from the plant at rest; 0.3 on the report's \
+         experiment); 0 = off (a linear plant, or reference steps too frequent to leave time to \
+         learn)",
+    )
+    .range(0.0, 10.0);
+    t_id_hold = 251 => V::parameter(
+        1.0,
+        "s",
+        "Identification stays frozen this long after |u| was above u_id, so the identifiers' \
+         filters forget that segment",
+    )
+    .range(0.0, 1e6);
+    mode_code = 252 => V::enumeration_alias("mode", MODES);
+    feedback_code = 253 => V::enumeration_alias("feedback", FEEDBACKS);
     // The plant's parameters, for the LQG design, the force estimate and
     // the start of the Kpx identification; fixed (the design is made once).
     A1 = 300 => parameter(Parameter::A1);
@@ -508,57 +504,6 @@ modeldesc::variables! {
     )
     .range(0.0, 1e10)
     .display("kN");
-    M2_min = 554 => V::parameter(
-        crate::load::DEFAULT_MIN,
-        "kg",
-        "The lightest load the crane carries: the contact-force criterion takes any load in \
-         [M2_min, M2_max] for no contact, so a load picked or dropped at any time raises no alarm; \
-         F_min grows as M2/M2_min",
-    )
-    .range(1.0, 1e9);
-    M2_max = 555 => V::parameter(
-        crate::load::DEFAULT_MAX,
-        "kg",
-        "The heaviest load the crane carries (see M2_min)",
-    )
-    .range(1.0, 1e9);
-    M2_prior_std = 556 => V::parameter(
-        crate::load::DEFAULT_PRIOR_STD,
-        "1",
-        "Relative standard deviation of the parameter M2 as the prior of the load estimate M2_hat, \
-         learnt on line from (1)+(2) in free motion",
-    )
-    .range(1e-6, 10.0);
-    M2_memory = 557 => V::parameter(
-        crate::load::DEFAULT_MEMORY,
-        "s",
-        "Memory of the load estimate M2_hat, in time of accelerating motion (it forgets only while \
-         the load accelerates): a changed load is learnt anew within a few of these",
-    )
-    .range(1e-3, 1e6);
-    impact_sigma_xp = 551 => V::parameter(
-        crate::impact::DEFAULT_SIGMA[0],
-        "m",
-        "Sensor noise (standard deviation per sample) on xp that the force criterion's floor \
-         allows for",
-    )
-    .range(0.0, 1.0)
-    .display("mm");
-    impact_sigma_pLe = 552 => V::parameter(
-        crate::impact::DEFAULT_SIGMA[1],
-        "Pa",
-        "Sensor noise (standard deviation per sample) on pLe that the force criterion's floor \
-         allows for",
-    )
-    .range(0.0, 1e8)
-    .display("MPa");
-    impact_sigma_aL = 553 => V::parameter(
-        crate::impact::DEFAULT_SIGMA[2],
-        "m/s2",
-        "Sensor noise (standard deviation per sample) on aL that the force criterion's floor \
-         allows for",
-    )
-    .range(0.0, 1e4);
     impact_reset = 370 => V::boolean(
         Causality::Input,
         Some(false),
@@ -596,32 +541,6 @@ modeldesc::variables! {
         "m/s2",
         "Load acceleration high-passed at w_impact: the impact detector's signal (7)",
     );
-    f_impact_threshold = 560 => V::output(
-        "N",
-        "The force criterion's present threshold on |f_impact_hat|: the larger, over the load \
-         range's ends M = M2_min and M2_max, of floor(M) + 0.2 (M1 |ap| + Bp |vp|) + the share of \
-         the model's error bound the static-force tracker took up + what the load M explains on \
-         f_impact_hat's side, widened for a load that changed within the filter's memory; floor(M) \
-         is impact_force_threshold + 6 standard deviations of the noise at M (docs/model.md 9)",
-    )
-    .display("kN");
-    f_impact_min = 561 => V::output(
-        "N",
-        "Detectability floor F_min: a contact force the force criterion sees even at the contact's \
-         onset, floor (M2_hat + 3 M2_hat_std)/M2_min",
-    )
-    .display("kN");
-    impact_cause = 562 => V::integer(
-        Causality::Output,
-        None,
-        "What set the impact latch: 0 none, 1 the high-passed aL, 2 the contact-force estimate",
-    );
-    M2_hat = 563 => V::output(
-        "kg",
-        "Load estimate: M2 fitted on line to (1)+(2) in free motion, the parameter M2 its prior; \
-         used by the contact-force estimate, its F_min and the hold",
-    );
-    M2_hat_std = 564 => V::output("kg", "Standard deviation of the load estimate M2_hat");
     Lbar = 390 => Rows::family(
         "LQG gain L (36) on X = (xp, vp, xL, vL, p1, p2, xv, vv, x9), SI; u = -L X + l0 xr (34)",
         &STATE_LABELS,
@@ -659,4 +578,88 @@ modeldesc::variables! {
             )
         },
     );
+    identification = 500 => V::enumeration(
+        "CraneController.Identification",
+        IDENTIFICATIONS,
+        2,
+        "Estimator of the pressure identifier: report (RLS) or iv (instrumental variables)",
+    );
+    identification_code = 501 => V::enumeration_alias("identification", IDENTIFICATIONS);
+    impact_sigma_xp = 551 => V::parameter(
+        crate::impact::DEFAULT_SIGMA[0],
+        "m",
+        "Sensor noise (standard deviation per sample) on xp that the force criterion's floor \
+         allows for",
+    )
+    .range(0.0, 1.0)
+    .display("mm");
+    impact_sigma_pLe = 552 => V::parameter(
+        crate::impact::DEFAULT_SIGMA[1],
+        "Pa",
+        "Sensor noise (standard deviation per sample) on pLe that the force criterion's floor \
+         allows for",
+    )
+    .range(0.0, 1e8)
+    .display("MPa");
+    impact_sigma_aL = 553 => V::parameter(
+        crate::impact::DEFAULT_SIGMA[2],
+        "m/s2",
+        "Sensor noise (standard deviation per sample) on aL that the force criterion's floor \
+         allows for",
+    )
+    .range(0.0, 1e4);
+    M2_min = 554 => V::parameter(
+        crate::load::DEFAULT_MIN,
+        "kg",
+        "The lightest load the crane carries: the contact-force criterion takes any load in \
+         [M2_min, M2_max] for no contact, so a load picked or dropped at any time raises no alarm; \
+         F_min grows as M2/M2_min",
+    )
+    .range(1.0, 1e9);
+    M2_max = 555 => V::parameter(
+        crate::load::DEFAULT_MAX,
+        "kg",
+        "The heaviest load the crane carries (see M2_min)",
+    )
+    .range(1.0, 1e9);
+    M2_prior_std = 556 => V::parameter(
+        crate::load::DEFAULT_PRIOR_STD,
+        "1",
+        "Relative standard deviation of the parameter M2 as the prior of the load estimate M2_hat, \
+         learnt on line from (1)+(2) in free motion",
+    )
+    .range(1e-6, 10.0);
+    M2_memory = 557 => V::parameter(
+        crate::load::DEFAULT_MEMORY,
+        "s",
+        "Memory of the load estimate M2_hat, in time of accelerating motion (it forgets only while \
+         the load accelerates): a changed load is learnt anew within a few of these",
+    )
+    .range(1e-3, 1e6);
+    f_impact_threshold = 560 => V::output(
+        "N",
+        "The force criterion's present threshold on |f_impact_hat|: the larger, over the load \
+         range's ends M = M2_min and M2_max, of floor(M) + 0.2 (M1 |ap| + Bp |vp|) + the share of \
+         the model's error bound the static-force tracker took up + what the load M explains on \
+         f_impact_hat's side, widened for a load that changed within the filter's memory; floor(M) \
+         is impact_force_threshold + 6 standard deviations of the noise at M (docs/model.md 9)",
+    )
+    .display("kN");
+    f_impact_min = 561 => V::output(
+        "N",
+        "Detectability floor F_min: a contact force the force criterion sees even at the contact's \
+         onset, floor (M2_hat + 3 M2_hat_std)/M2_min",
+    )
+    .display("kN");
+    impact_cause = 562 => V::integer(
+        Causality::Output,
+        None,
+        "What set the impact latch: 0 none, 1 the high-passed aL, 2 the contact-force estimate",
+    );
+    M2_hat = 563 => V::output(
+        "kg",
+        "Load estimate: M2 fitted on line to (1)+(2) in free motion, the parameter M2 its prior; \
+         used by the contact-force estimate, its F_min and the hold",
+    );
+    M2_hat_std = 564 => V::output("kg", "Standard deviation of the load estimate M2_hat");
 }

@@ -22,7 +22,8 @@ pub const U_MAX: f64 = 10.0;
 /// The range of the external force `f`: |f| <= F_MAX (N).
 pub const F_MAX: f64 = 1e10;
 
-// Value references by kind (gaps are free; numbers once published stay):
+// Value references by kind, the rows in value-reference order (gaps are
+// free; a number once published stays):
 //     0-1    inputs: valve command u, external force f
 //    10-22   outputs: measurements xp, pLe, aL, the other states, the contact
 //            and end-stop forces, the integrator's steps, the deflection
@@ -84,17 +85,17 @@ modeldesc::variables! {
         "Nonlinear: end-stop force on the piston, +x positive (0 in the linear model)",
     )
     .display("kN");
+    n_steps = 21 => V::integer(
+        Causality::Output,
+        None,
+        "Nonlinear: accepted integrator steps in the last doStep (0 in the linear model)",
+    );
     deflection = 22 => V::output(
         "m",
         "Arm deflection xP - xL under the load's force (1)(2): what the controller's \
          deformation_hat estimates",
     )
     .display("mm");
-    n_steps = 21 => V::integer(
-        Causality::Output,
-        None,
-        "Nonlinear: accepted integrator steps in the last doStep (0 in the linear model)",
-    );
     A1 = 50 => parameter(Parameter::A1);
     A2 = 51 => parameter(Parameter::A2);
     l = 52 => parameter(Parameter::L);
@@ -159,15 +160,6 @@ modeldesc::variables! {
     )
     .range(1.0, 1e8)
     .display("MPa");
-    p_cav = 120 => V::parameter(
-        1e5,
-        "Pa",
-        "Nonlinear: cavitation; below this absolute pressure the oil's effective bulk modulus \
-         falls smoothly toward 0 (air and vapour come out of solution), so a chamber drawn empty \
-         stays near 0 instead of going negative",
-    )
-    .range(1.0, 1e8)
-    .display("MPa");
     q_pump = 108 => V::parameter(
         2.0e-3,
         "m3/s",
@@ -203,22 +195,6 @@ modeldesc::variables! {
     .range(1.0, 1e16);
     d_obstacle = 114 => V::parameter(3.2e5, "N.s/m", "Nonlinear: obstacle damping")
         .range(0.0, 1e12);
-    load_holding = 170 => V::boolean(
-        Causality::Parameter,
-        Some(false),
-        "Nonlinear: load-holding valves, a pilot-operated check valve between each service port \
-         and its chamber: flow into a chamber passes, flow out only as far as the spool's opening \
-         toward that chamber's drain pilots it open, so a closed valve's leakage cannot let the \
-         load creep (off: the plant linearizes to the linear model)",
-    );
-    pilot_opening = 171 => V::parameter(
-        0.01,
-        "1",
-        "Nonlinear: spool opening beyond the overlap at which the pilot has fully opened a \
-         load-holding check valve (pilot ratio expressed as opening); partly open below it, \
-         3 s^2 - 2 s^3 of s = opening / pilot_opening",
-    )
-    .range(1e-6, 0.5);
     sigma_xp = 115 => V::parameter(
         0.0,
         "m",
@@ -247,4 +223,29 @@ modeldesc::variables! {
          fmi2Reset restarts it",
     );
     model_code = 119 => V::enumeration_alias("model", VARIANTS);
+    p_cav = 120 => V::parameter(
+        1e5,
+        "Pa",
+        "Nonlinear: cavitation; below this absolute pressure the oil's effective bulk modulus \
+         falls smoothly toward 0 (air and vapour come out of solution), so a chamber drawn empty \
+         stays near 0 instead of going negative",
+    )
+    .range(1.0, 1e8)
+    .display("MPa");
+    load_holding = 170 => V::boolean(
+        Causality::Parameter,
+        Some(false),
+        "Nonlinear: load-holding valves, a pilot-operated check valve between each service port \
+         and its chamber: flow into a chamber passes, flow out only as far as the spool's opening \
+         toward that chamber's drain pilots it open, so a closed valve's leakage cannot let the \
+         load creep (off: the plant linearizes to the linear model)",
+    );
+    pilot_opening = 171 => V::parameter(
+        0.01,
+        "1",
+        "Nonlinear: spool opening beyond the overlap at which the pilot has fully opened a \
+         load-holding check valve (pilot ratio expressed as opening); partly open below it, \
+         3 s^2 - 2 s^3 of s = opening / pilot_opening",
+    )
+    .range(1e-6, 0.5);
 }
