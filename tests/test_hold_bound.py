@@ -103,8 +103,8 @@ def test_the_nonlinear_plant_admits_the_hold_at_the_fastest_approach(case):
     fastest approach onto lightly damped soil (3e6 N/m, zeta 0.05,
     150 mm/s), with the load kept on it at ~1 kN where the controller's
     hold leaves it pressed with ~30 kN: a command planned on the Python
-    oracle (`nonlinear_plan`, from the hold's own command at the FMU's
-    state at detection) and replayed open loop on the CranePlant FMU, whose
+    oracle (`nonlinear_plan`, from the valve closed at the FMU's state at
+    detection: a start independent of the controller's hold) and replayed open loop on the CranePlant FMU, whose
     integrator and code share nothing with the oracle's. The replay first
     repeats the closed loop's command up to detection (the same state, to
     rounding), then the plan (1.5 s), then the valve closed for 1.5 s (the
@@ -112,11 +112,8 @@ def test_the_nonlinear_plant_admits_the_hold_at_the_fastest_approach(case):
     contact force above 0 (the load stays on the obstacle; the plan asks
     1 kN).
 
-    Timber (3e7 N/m) is not asserted: from the present hold's command the
-    search converges to a plan that holds the oracle at 0.001 mm/s but the
-    FMU at 3.7 mm/s (the search is local and its path depends on rounding,
-    docs/findings.md); the controller's own hold meets 1 mm/s there on the
-    FMU (tests/test_impact_grid.py)."""
+    Timber (3e7 N/m) is not asserted: the search is local and its path
+    depends on rounding (docs/findings.md)."""
     from crane import hold_plan
     from crane import impact_grid as ig
 

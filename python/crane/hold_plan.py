@@ -44,7 +44,10 @@ def compare(case, log=print):
     q = nm.Parameters(obstacle=True, x_obstacle=ig.X_OBSTACLE, k_obstacle=k,
                       d_obstacle=2 * zeta * np.sqrt(k * ig.M2), load_holding=True)
     n = int(round(PLAN / hb.H))
-    score, u, _ = hb.nonlinear_plan(hb.plant_state(run, kd), run["controller.u"][kd:kd + n], q, log=log)
+    # From the valve closed at detection: a start that does not depend on the
+    # controller's hold (from the hold's own command the local search stays
+    # near it, with the load pressed on the obstacle as the hold leaves it).
+    score, u, _ = hb.nonlinear_plan(hb.plant_state(run, kd), np.zeros(n), q, log=log)
     command = np.r_[run["controller.u"][:kd], u, np.zeros(int(round(CLOSED / hb.H)))]
     return run["time"][kd], run, replay(case, command), command
 
