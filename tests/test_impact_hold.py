@@ -56,7 +56,7 @@ def position_gain(sigma_xp):
     return gain
 
 
-def closed_loop_eigenvalues(model, k, d, m2_factor=1.0, noise="none", damper=True):
+def closed_loop_eigenvalues(model, k, d, m2_factor=1.0, noise="none", damper=1.0):
     """Eigenvalues of the sampled closed loop: plant (8 states) with the
     obstacle (k, d) on the load, xi, the commands of the last two steps
     (one step of computation delay: u_k acts over the step after it), and
@@ -64,7 +64,7 @@ def closed_loop_eigenvalues(model, k, d, m2_factor=1.0, noise="none", damper=Tru
     the step that ends, corrected by the gain g) and aL low-passed
     (critically damped at W_ACCELERATION; the sample itself without aL
     noise). The damper's dead zone on the low-passed aL makes its gain
-    DAMPER_INSIDE within it and 1 beyond: `damper` False is the inside."""
+    DAMPER_INSIDE within it and 1 beyond: `damper` is that gain."""
     kx, w0 = model
     sigma_xp, sigma_al = NOISE[noise]
     p = lm.Parameters(M2=m2_factor * lm.Parameters().M2)
@@ -88,7 +88,7 @@ def closed_loop_eigenvalues(model, k, d, m2_factor=1.0, noise="none", damper=Tru
         a = e[A0] + H * da
     else:
         da, a = np.zeros(N), al_k
-    rate = -beta * a * (1.0 if damper else DAMPER_INSIDE)
+    rate = -beta * a * damper
     xi = e[XI] + H * rate
     u = (rate + W_HOLD * (xi - x_hat)) / kx
     Z = np.zeros((N, N))
@@ -106,7 +106,7 @@ def decaying(ev):
 CONTACTS = sorted({(k, z) for k, z, _ in CASES}) + [(0.0, 0.0)]
 
 
-@pytest.mark.parametrize("noise, damper", [("none", True), ("default", True), ("default", False)])
+@pytest.mark.parametrize("noise, damper", [("none", 1.0), ("default", 1.0), ("default", DAMPER_INSIDE)])
 @pytest.mark.parametrize("model", list(MODELS))
 @pytest.mark.parametrize("m2_factor", [0.5, 1.0, 1.5, 2.5])
 def test_hold_is_stable_on_every_contact(model, m2_factor, noise, damper):
@@ -115,7 +115,7 @@ def test_hold_is_stable_on_every_contact(model, m2_factor, noise, damper):
         d = 2 * zeta * np.sqrt(k * m2_factor * lm.Parameters().M2)
         ev = closed_loop_eigenvalues(MODELS[model], k, d, m2_factor, noise, damper)
         radii[(k, zeta)] = np.abs(decaying(ev)).max()
-    print(f"\n{model} model, M2 x {m2_factor}, {noise} noise, damper {'on' if damper else 'off'}: largest |eigenvalue| per (k, zeta): "
+    print(f"\n{model} model, M2 x {m2_factor}, {noise} noise, damper gain {damper}: largest |eigenvalue| per (k, zeta): "
           + ", ".join(f"({k:.0e}, {z}) {r:.6f}" for (k, z), r in radii.items()))
     assert max(radii.values()) < 1.0
 
@@ -141,10 +141,5 @@ def test_without_the_damper_the_position_loop_alone_is_unstable():
     position loop around xi alone lets the free resonance grow (the
     sampled loop's largest eigenvalue beyond 1), so a hold that dropped the
     damper at rest would ring at the size of the dead zone."""
-    old = globals()["DAMPER_INSIDE"]
-    try:
-        globals()["DAMPER_INSIDE"] = 0.0
-        ev = closed_loop_eigenvalues(MODELS["true"], 0.0, 0.0, noise="default", damper=False)
-    finally:
-        globals()["DAMPER_INSIDE"] = old
+    ev = closed_loop_eigenvalues(MODELS["true"], 0.0, 0.0, noise="default", damper=0.0)
     assert np.abs(decaying(ev)).max() > 1.0
