@@ -173,20 +173,40 @@ struct ModelVariables {
     variables: Vec<ScalarVariable>,
 }
 
+/// The attributes every variable opens with, in both versions.
+#[derive(Serialize)]
+pub(crate) struct Head {
+    #[serde(rename = "@name")]
+    pub name: String,
+    #[serde(rename = "@valueReference")]
+    pub value_reference: u32,
+    #[serde(rename = "@description", skip_serializing_if = "String::is_empty")]
+    pub description: String,
+    #[serde(rename = "@causality")]
+    pub causality: &'static str,
+    #[serde(rename = "@variability")]
+    pub variability: &'static str,
+    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+    pub initial: Option<&'static str>,
+}
+
+impl Head {
+    pub(crate) fn of(v: &Variable) -> Self {
+        Head {
+            name: v.name.to_string(),
+            value_reference: v.value_reference,
+            description: v.description.to_string(),
+            causality: causality(v.causality),
+            variability: variability(v.variability),
+            initial: initial_attribute(v),
+        }
+    }
+}
+
 #[derive(Serialize)]
 struct ScalarVariable {
-    #[serde(rename = "@name")]
-    name: String,
-    #[serde(rename = "@valueReference")]
-    value_reference: u32,
-    #[serde(rename = "@description", skip_serializing_if = "String::is_empty")]
-    description: String,
-    #[serde(rename = "@causality")]
-    causality: &'static str,
-    #[serde(rename = "@variability")]
-    variability: &'static str,
-    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
-    initial: Option<&'static str>,
+    #[serde(flatten)]
+    head: Head,
     #[serde(rename = "Real", skip_serializing_if = "Option::is_none")]
     real: Option<RealXml>,
     #[serde(rename = "Integer", skip_serializing_if = "Option::is_none")]
@@ -339,7 +359,6 @@ pub(crate) fn initial_attribute(v: &Variable) -> Option<&'static str> {
 }
 
 fn scalar_variable(v: &Variable) -> ScalarVariable {
-    let initial = initial_attribute(v);
     let int = |x: f64| format!("{}", x as i64);
     let typed = |declared_type| TypedXml {
         declared_type,
@@ -348,12 +367,7 @@ fn scalar_variable(v: &Variable) -> ScalarVariable {
         max: v.max.map(|b| int(b.value)),
     };
     let mut sv = ScalarVariable {
-        name: v.name.to_string(),
-        value_reference: v.value_reference,
-        description: v.description.to_string(),
-        causality: causality(v.causality),
-        variability: variability(v.variability),
-        initial,
+        head: Head::of(v),
         real: None,
         integer: None,
         boolean: None,

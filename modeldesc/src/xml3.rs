@@ -11,8 +11,8 @@ use crate::description::ModelDescription;
 use crate::envelope::{Envelope, Identity, Parts};
 use crate::variable::{Kind, Variable};
 use crate::xml::{
-    Item, boolean, causality, dependency_lists, document, enumeration_types, initial_attribute,
-    opt_double, unit_definitions, variability,
+    Head, Item, boolean, dependency_lists, document, enumeration_types, opt_double,
+    unit_definitions,
 };
 
 /// The value reference of the independent variable `time`, which FMI 3.0
@@ -84,18 +84,8 @@ enum VariableXml {
 
 #[derive(Serialize)]
 struct Attributes {
-    #[serde(rename = "@name")]
-    name: String,
-    #[serde(rename = "@valueReference")]
-    value_reference: u32,
-    #[serde(rename = "@description", skip_serializing_if = "String::is_empty")]
-    description: String,
-    #[serde(rename = "@causality")]
-    causality: &'static str,
-    #[serde(rename = "@variability")]
-    variability: &'static str,
-    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
-    initial: Option<&'static str>,
+    #[serde(flatten)]
+    head: Head,
     #[serde(rename = "@declaredType", skip_serializing_if = "Option::is_none")]
     declared_type: Option<&'static str>,
     #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
@@ -137,15 +127,9 @@ struct Unknown {
 }
 
 fn variable(v: &Variable) -> VariableXml {
-    let initial = initial_attribute(v);
     let int = |x: f64| format!("{}", x as i64);
     let mut a = Attributes {
-        name: v.name.to_string(),
-        value_reference: v.value_reference,
-        description: v.description.to_string(),
-        causality: causality(v.causality),
-        variability: variability(v.variability),
-        initial,
+        head: Head::of(v),
         declared_type: None,
         unit: None,
         display_unit: None,
@@ -184,12 +168,14 @@ fn variable(v: &Variable) -> VariableXml {
 
 fn time() -> VariableXml {
     VariableXml::Float64(Attributes {
-        name: "time".into(),
-        value_reference: TIME_VALUE_REFERENCE,
-        description: "Simulation time".into(),
-        causality: "independent",
-        variability: "continuous",
-        initial: None,
+        head: Head {
+            name: "time".into(),
+            value_reference: TIME_VALUE_REFERENCE,
+            description: "Simulation time".into(),
+            causality: "independent",
+            variability: "continuous",
+            initial: None,
+        },
         declared_type: None,
         unit: Some("s".into()),
         display_unit: None,
@@ -219,8 +205,8 @@ fn array(first: &Variable, all: &[Variable]) -> VariableXml {
     let VariableXml::Float64(mut x) = variable(first) else {
         unreachable!("families are Real (checked by the description's problems)")
     };
-    x.name = a.name.to_string();
-    x.description = a.description.to_string();
+    x.head.name = a.name.to_string();
+    x.head.description = a.description.to_string();
     x.unit = common(&|e| e.unit().map(str::to_string));
     x.display_unit = common(&|e| match &e.kind {
         Kind::Real { display_unit, .. } => display_unit.map(str::to_string),
