@@ -17,7 +17,7 @@ sys.path.insert(0, str(ROOT / "python"))
 from crane.paths import CONTROLLER_FMU, CONTROLLER_FMU3, PLANT_FMU, PLANT_FMU3  # noqa: E402
 
 from fmpy import extract, read_model_description  # noqa: E402
-from fmpy.fmi1 import FMICallException  # noqa: E402
+from fmpy.fmi1 import FMICallException, printLogMessage  # noqa: E402
 from fmpy.fmi2 import (  # noqa: E402
     FMU2Slave,
     defaultCallbacks,
@@ -117,16 +117,18 @@ class Log:
 
 # fmpy's logger proxy (a small C library) formats the variadic message and
 # calls one Python function kept in a single C global. So all instances share
-# one dispatcher that finds the right Log by componentEnvironment.
+# one dispatcher that finds the right Log by componentEnvironment; the
+# process's other instances (fmpy's default logger, e.g. a campaign's) get
+# fmpy's own printing, which the library reads their errors from.
 _LOGS = {}
 
 
 def _dispatch(env, instance_name, status, category, message):
     log = _LOGS.get(env)
-    text = message.decode("utf-8", "replace") if message else ""
     if log is None:
-        print(f"[{status}] {instance_name!r}: {text}")
+        printLogMessage(env, instance_name, status, category, message)
         return
+    text = message.decode("utf-8", "replace") if message else ""
     log.messages.append((status, (category or b"").decode(), text))
 
 
