@@ -2,6 +2,8 @@
 //! stepping rules, FMU state) over a `Model`, in safe Rust. The ABI crates
 //! turn pointers into slices and call the `Component` methods.
 
+use std::cell::OnceCell;
+
 use modeldesc::{Causality, ModelDescription, Num};
 
 use crate::component::{CallResult, Component, Failure};
@@ -57,7 +59,9 @@ type Restored<M> = (State, f64, Experiment, Option<f64>, Values, Option<M>);
 
 pub struct Instance<M: Model> {
     logger: Logger,
-    guid: String,
+    /// Made on first use (the importer's check, FMU states): writing the
+    /// description to hash it costs more than the rest of `new`.
+    guid: OnceCell<String>,
     table: Table,
     state: State,
     values: Values,
@@ -77,7 +81,7 @@ impl<M: Model> Instance<M> {
         let table = Table::new(&md);
         Instance {
             logger,
-            guid: md.guid(),
+            guid: OnceCell::new(),
             values: table.start_values(),
             table,
             state: State::Instantiated,
@@ -159,7 +163,7 @@ impl<M: Model> Instance<M> {
     /// What sealed FMU-state bytes restore, checked as `set` and `get`
     /// check values, before anything of the instance changes.
     fn decode(&self, bytes: &[u8]) -> Result<Restored<M>, Failure> {
-        let payload = snapshot::open(&self.guid, bytes).map_err(Failure::usage)?;
+        let payload = snapshot::open(self.guid(), bytes).map_err(Failure::usage)?;
         let decoded = || -> Result<Restored<M>, String> {
             let mut r = StateReader::new(payload);
             let state = u8::try_from(r.u64()?).ok().and_then(State::from_code);
@@ -268,7 +272,7 @@ impl<M: Model> Component for Instance<M> {
     }
 
     fn guid(&self) -> &str {
-        &self.guid
+        self.guid.get_or_init(|| M::description().guid())
     }
 
     fn set_fatal(&mut self) {
@@ -528,7 +532,7 @@ impl<M: Model> Component for Instance<M> {
     }
 
     fn save_state(&mut self) -> Result<Vec<u8>, Failure> {
-        Ok(snapshot::seal(&self.guid, &self.payload()))
+        Ok(snapshot::seal(self.guid(), &self.payload()))
     }
 
     fn check_state(&self, bytes: &[u8]) -> CallResult {
