@@ -135,26 +135,22 @@ pub fn instantiate(
     logger: Logger,
     checked: Result<&str, String>,
 ) -> *mut c_void {
-    let token = match checked {
-        Ok(token) => token,
-        Err(message) => {
-            logger.log(Status::Error, &format!("{function}: {message}"));
-            return ptr::null_mut();
+    let checked = checked.and_then(|token| {
+        let guid = model.guid();
+        match token == guid {
+            true => Ok(()),
+            false => Err(format!(
+                "wrong {} {}: this binary is {guid}",
+                api.token,
+                echo(token)
+            )),
         }
-    };
-    let inner = (model.instantiate)(logger);
-    if inner.guid() != token {
-        let message = format!(
-            "wrong {} {}: this binary is {}",
-            api.token,
-            echo(token),
-            inner.guid()
-        );
-        inner
-            .logger()
-            .log(Status::Error, &format!("{function}: {message}"));
+    });
+    if let Err(message) = checked {
+        logger.log(Status::Error, &format!("{function}: {message}"));
         return ptr::null_mut();
     }
+    let inner = (model.instantiate)(logger);
     let h = Box::into_raw(Box::new(Handle { api, inner }));
     INSTANCES.insert(h, 0);
     h.cast()

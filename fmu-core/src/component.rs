@@ -29,7 +29,6 @@ pub type CallResult = Result<Status, Failure>;
 pub trait Component: Send {
     fn state(&self) -> State;
     fn logger(&self) -> &Logger;
-    fn guid(&self) -> &str;
     /// After a panic: the instance can only be freed.
     fn set_fatal(&mut self);
     fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> CallResult;

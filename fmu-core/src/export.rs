@@ -1,6 +1,10 @@
 //! How the FMI functions of a library reach its one model: a Rust-ABI hook
 //! that the model crate defines with [`export_model!`](crate::export_model).
 
+use std::sync::OnceLock;
+
+use modeldesc::ModelDescription;
+
 use crate::component::Component;
 use crate::instance::Instance;
 use crate::logger::Logger;
@@ -9,13 +13,27 @@ use crate::model::Model;
 /// The factory of the library's model.
 pub struct ModelType {
     pub instantiate: fn(Logger) -> Box<dyn Component>,
+    description: fn() -> ModelDescription,
+    /// The hash the GUID writes, made at the first instantiation: a number,
+    /// so a static that holds nothing to free when the library is unloaded.
+    hash: OnceLock<u128>,
 }
 
 impl ModelType {
     pub const fn of<M: Model>() -> Self {
         ModelType {
             instantiate: Instance::<M>::boxed,
+            description: M::description,
+            hash: OnceLock::new(),
         }
+    }
+
+    /// The model's GUID (FMI 3.0: instantiation token).
+    pub fn guid(&self) -> String {
+        let hash = self
+            .hash
+            .get_or_init(|| (self.description)().content_hash());
+        modeldesc::guid::from_hash(*hash)
     }
 }
 

@@ -59,8 +59,8 @@ type Restored<M> = (State, f64, Experiment, Option<f64>, Values, Option<M>);
 
 pub struct Instance<M: Model> {
     logger: Logger,
-    /// Made on first use (the importer's check, FMU states): writing the
-    /// description to hash it costs more than the rest of `new`.
+    /// Made on first use, for FMU states: writing the description to hash
+    /// it costs more than the rest of `new`.
     guid: OnceCell<String>,
     table: Table,
     state: State,
@@ -96,6 +96,10 @@ impl<M: Model> Instance<M> {
     /// `fmi2Instantiate`'s factory, for `ModelType`.
     pub fn boxed(logger: Logger) -> Box<dyn Component> {
         Box::new(Self::new(logger))
+    }
+
+    fn guid(&self) -> &str {
+        self.guid.get_or_init(|| M::description().guid())
     }
 
     fn model_error(&mut self, message: String) -> Failure {
@@ -269,10 +273,6 @@ impl<M: Model> Component for Instance<M> {
 
     fn logger(&self) -> &Logger {
         &self.logger
-    }
-
-    fn guid(&self) -> &str {
-        self.guid.get_or_init(|| M::description().guid())
     }
 
     fn set_fatal(&mut self) {

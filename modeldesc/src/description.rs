@@ -171,7 +171,12 @@ impl ModelDescription {
 
     /// The GUID: a hash of the description's content (the XML without the GUID).
     pub fn guid(&self) -> String {
-        guid::from_content(xml::to_xml(self, "").as_bytes())
+        guid::from_hash(self.content_hash())
+    }
+
+    /// The hash the GUID writes.
+    pub fn content_hash(&self) -> u128 {
+        guid::fnv1a_128(xml::to_xml(self, "").as_bytes())
     }
 
     /// `modelDescription.xml` with the GUID filled in.

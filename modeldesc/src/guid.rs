@@ -14,7 +14,12 @@ pub fn fnv1a_128(bytes: &[u8]) -> u128 {
 
 /// `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}` from the hash of `content`.
 pub fn from_content(content: &[u8]) -> String {
-    let h = format!("{:032x}", fnv1a_128(content));
+    from_hash(fnv1a_128(content))
+}
+
+/// The GUID written from the hash of the content.
+pub fn from_hash(hash: u128) -> String {
+    let h = format!("{hash:032x}");
     format!(
         "{{{}-{}-{}-{}-{}}}",
         &h[0..8],
