@@ -137,13 +137,14 @@ pub fn instantiate(
 ) -> *mut c_void {
     let checked = checked.and_then(|token| {
         let guid = model.guid();
-        match token == guid {
-            true => Ok(()),
-            false => Err(format!(
+        if token == guid {
+            Ok(())
+        } else {
+            Err(format!(
                 "wrong {} {}: this binary is {guid}",
                 api.token,
                 echo(token)
-            )),
+            ))
         }
     });
     if let Err(message) = checked {

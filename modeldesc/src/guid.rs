@@ -12,12 +12,7 @@ pub fn fnv1a_128(bytes: &[u8]) -> u128 {
     })
 }
 
-/// `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}` from the hash of `content`.
-pub fn from_content(content: &[u8]) -> String {
-    from_hash(fnv1a_128(content))
-}
-
-/// The GUID written from the hash of the content.
+/// `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}` from the hash of the content.
 pub fn from_hash(hash: u128) -> String {
     let h = format!("{hash:032x}");
     format!(
@@ -44,9 +39,9 @@ mod tests {
 
     #[test]
     fn guid_has_uuid_shape_and_depends_on_content() {
-        let g = from_content(b"x");
+        let g = from_hash(fnv1a_128(b"x"));
         assert_eq!(g.len(), 38);
         assert_eq!(g.matches('-').count(), 4);
-        assert_ne!(g, from_content(b"y"));
+        assert_ne!(g, from_hash(fnv1a_128(b"y")));
     }
 }
