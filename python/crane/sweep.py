@@ -433,6 +433,17 @@ def _prepare_workers(client, fmu) -> int:
     return len(workers)
 
 
+# Dask's periodic self-monitoring on a LocalCluster, which shares the cores
+# with the points: the workers' profiler off, the event-loop and resource
+# checks less often (docs/benchmarks.md).
+QUIET_CLUSTER = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.memory.monitor-interval": "1s",
+}
+
+
 def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, workers: int | None = None,
         progress=True, timing: dict | None = None) -> list[dict]:
     """Runs the study; returns the rows in grid order. `timing`, if given,
@@ -440,6 +451,7 @@ def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, wor
     the points (from submission to the last row) and of the heat maps, and
     the CPU time [s] this process (client, and a LocalCluster's scheduler)
     spent during the points."""
+    import dask
     from dask.distributed import Client, LocalCluster, as_completed
     from tqdm import tqdm
 
@@ -459,8 +471,9 @@ def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, wor
         client = Client(scheduler)
     else:
         n = workers or os.cpu_count() or 1
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
-        client = Client(cluster)
+        with dask.config.set(QUIET_CLUSTER):
+            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+            client = Client(cluster)
     try:
         t_prepare = time.perf_counter()
         fmu = client.scatter(fmu_bytes, broadcast=True)
