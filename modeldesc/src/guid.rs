@@ -12,9 +12,9 @@ pub fn fnv1a_128(bytes: &[u8]) -> u128 {
     })
 }
 
-/// `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}` from the hash of `content`.
-pub fn from_content(content: &[u8]) -> String {
-    let h = format!("{:032x}", fnv1a_128(content));
+/// `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}` from the hash of the content.
+pub fn from_hash(hash: u128) -> String {
+    let h = format!("{hash:032x}");
     format!(
         "{{{}-{}-{}-{}-{}}}",
         &h[0..8],
@@ -39,9 +39,9 @@ mod tests {
 
     #[test]
     fn guid_has_uuid_shape_and_depends_on_content() {
-        let g = from_content(b"x");
+        let g = from_hash(fnv1a_128(b"x"));
         assert_eq!(g.len(), 38);
         assert_eq!(g.matches('-').count(), 4);
-        assert_ne!(g, from_content(b"y"));
+        assert_ne!(g, from_hash(fnv1a_128(b"y")));
     }
 }
