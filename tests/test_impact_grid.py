@@ -37,7 +37,8 @@ No false alarms: 10 minutes each of the report's reference steps, with the
 sensor noise, with saturating steps, with the load M2 changed by +50 %
 and by -50 % (the plant's tunable M2), and under noise with the plant's M2
 at 0.5 and 2.5 times the controller's prior — recording only what is
-asserted. All the runs go to a Dask LocalCluster at once (crane.cluster).
+asserted; and per mode (proportional, fixed, adaptive, LQG) under noise
+with the plant's M2 at 0.5 and 2.5 times the prior, on the closed-loop FMU. All the runs go to a Dask LocalCluster at once (crane.cluster).
 """
 import numpy as np
 import pytest
@@ -321,3 +322,39 @@ def test_no_false_alarm_in_ten_minutes(name):
     if name == "saturated commands":
         assert r["controller.limited"].mean() > 0.2
     assert not r["controller.impact"].any()
+
+
+# Per mode: the closed-loop FMU (one library, ~1 s per 10 minutes), the
+# controller at its defaults in each of the campaign's four modes
+# (crane.campaign: proportional, fixed PID type on the given model, adaptive
+# from t_adapt on, LQG), under the default sensor noise, the plant's load
+# 0.5 and 2.5 times the controller's prior, the controller not told.
+MODES = ("proportional", "fixed", "adaptive", "lqg")
+
+
+@pytest.mark.parametrize("factor", UNKNOWN_LOADS)
+@pytest.mark.parametrize("mode", MODES)
+def test_no_false_alarm_in_ten_minutes_per_mode(mode, factor):
+    """Ten minutes of the report's reference steps (0.5/0.3 m, 10 s), no
+    obstacle: no impact latched. Printed: the force criterion's margin, max
+    |f_impact_hat| / f_impact_threshold (the threshold of each step), and
+    the peak |aL_hp| against the report's 2 m/s²."""
+    from crane import sweep
+    from crane.paths import CLOSED_LOOP_FMU
+    from crane.scenario import CONTROLLER
+
+    point = {"plant.model": 2, "plant.M2": factor * M2, "plant.seed": 7,
+             **{f"plant.{k}": v for k, v in SENSOR_NOISE.items()},
+             **{f"controller.{k}": v for k, v in CONTROLLER.items()}, "controller.mode": mode}
+    starts = sweep.start_values(point, sweep.closed_loop_variables())
+    t = np.arange(int(round(TEN_MINUTES / H)) + 1) * H
+    xr = master.reference_steps((0.5, 0.3) * 30).sample(t)
+    outputs = ["f_impact_hat", "f_impact_threshold", "aL_hp"]
+    rows = sweep.simulate(CLOSED_LOOP_FMU.read_bytes(), starts, xr, H, outputs)
+    armed = t >= 1.0  # the force criterion arms at 0.5 s (impact.rs ARM_TIME)
+    ratio = np.abs(rows[armed, 0]) / rows[armed, 1]
+    peak = np.abs(rows[1:, 2]).max()
+    print(f"{mode}, M2 x{factor} under noise: max |f_impact_hat| / threshold {ratio.max():.3f}, "
+          f"max |aL_hp| {peak:.2f} m/s2 (threshold 2.0)")
+    assert not rows[:, 3].any()
+    assert ratio.max() < 1.0
