@@ -73,6 +73,26 @@ pub const BOUNCE_FLOOR: f64 = 0.2;
 /// The force limit after a bounce, in units of |f_static|.
 pub const BOUNCE_LIMIT: f64 = 0.6;
 
+/// The second stage: from this long (s) after detection, once the
+/// damper's transient (a few 1/σ_h) has decayed, ξ eases the load's
+/// contact force towards REST_FORCE |f_static|.
+pub const REST_AFTER: f64 = 0.5;
+
+/// The contact force (units of |f_static|) the second stage eases towards:
+/// the load resting with its weight, the cylinder carrying nothing more.
+pub const REST_FORCE: f64 = 1.25;
+
+/// ω_s (rad/s): the second stage's bandwidth on a rigid obstacle.
+pub const W_REST: f64 = 2.0;
+
+/// The second stage's largest rate of ξ (m/s), well below the hold's
+/// 1 mm/s bound on the piston speed.
+pub const REST_SPEED: f64 = 0.5e-3;
+
+/// ω_h in the second stage (rad/s): the load at rest, the position loop
+/// passes less of the xP noise.
+pub const W_HOLD_REST: f64 = 12.0;
+
 /// The error rate (m/s) of the piston velocity predicted from the command,
 /// Kx u (23), against the true one: the oil's compression and the valve's
 /// lag. With the xP noise σ_x it sets the correction's bandwidth
@@ -175,6 +195,8 @@ pub struct Hold {
     pub rested: bool,
     /// The load has left the obstacle after resting on it.
     pub bounced: bool,
+    /// Time since the hold's first step (s).
+    pub age: f64,
 }
 
 impl Hold {
@@ -213,15 +235,34 @@ impl Hold {
         let excess = x.contact - x.contact.clamp(-limit, limit);
         match self.xi {
             None => self.estimate = Estimate::start(x),
-            Some(_) => self.estimate.update(x, m.kx, h),
+            Some(_) => {
+                self.estimate.update(x, m.kx, h);
+                self.age += h;
+            }
         }
+        // The second stage: a pressing contact eased towards the rest force.
+        let rest = if self.age >= REST_AFTER {
+            let over = x.contact - REST_FORCE * weight;
+            (W_REST * over.max(0.0) / stiffness).min(REST_SPEED)
+        } else {
+            0.0
+        };
         let e = &mut self.estimate;
         let dead = DAMPER_DEAD_ZONE * x.noise.al * (W_ACCELERATION * h / 4.0).sqrt();
         let al = e.al[0] - (1.0 - DAMPER_INSIDE) * e.al[0].clamp(-dead, dead);
-        let rate = -2.0 * DECAY_HOLD / (m.w0 * m.w0) * al + W_RELIEF * excess / stiffness;
+        let rate = -2.0 * DECAY_HOLD / (m.w0 * m.w0) * al + W_RELIEF * excess / stiffness + rest;
         let xi = self.xi.get_or_insert(e.xp);
         *xi += rate * h;
-        let command = Command::limit((rate + W_HOLD * (*xi - e.xp)) / m.kx, u_max);
+        let w_hold = if self.age >= REST_AFTER {
+            if self.age - h < REST_AFTER {
+                // Bumpless: the loop's command W_HOLD (ξ − x̂P) carries over.
+                *xi = e.xp + W_HOLD / W_HOLD_REST * (*xi - e.xp);
+            }
+            W_HOLD_REST
+        } else {
+            W_HOLD
+        };
+        let command = Command::limit((rate + w_hold * (*xi - e.xp)) / m.kx, u_max);
         e.commands = [command.limited, e.commands[0]];
         command
     }
@@ -232,6 +273,7 @@ impl Hold {
             w.real("xi", x);
             w.flag("rested", self.rested);
             w.flag("bounced", self.bounced);
+            w.real("age", self.age);
             let e = &self.estimate;
             w.reals(
                 "estimate",
@@ -246,6 +288,13 @@ impl Hold {
             self.xi = Some(r.real("xi")?);
             self.rested = r.flag("rested")?;
             self.bounced = r.flag("bounced")?;
+            self.age = r.real("age")?;
+            if self.age < 0.0 {
+                return Err(format!(
+                    "FMU state section laws.hold.age: {} s is before the hold's start",
+                    self.age
+                ));
+            }
             let [xp, a, da, c0, c1] = r.reals("estimate")?;
             if c0.abs() > 1.0 || c1.abs() > 1.0 {
                 return Err(format!(
