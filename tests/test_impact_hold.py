@@ -26,6 +26,7 @@ from crane.impact_grid import CASES
 
 H = 1e-3
 DECAY, W_HOLD = 10.0, 25.0  # sigma_h (1/s) and w_h (rad/s), docs/model.md §9
+W_HOLD_REST = 12.0  # w_h of the second stage, from 0.5 s after detection (docs/model.md §9)
 # The controller's given model (its defaults) and the plant's true one
 # (docs/model.md §2.2: Kx, w0).
 MODELS = {"given": (0.15, 20.0), "true": (0.1556, 20.55)}
@@ -56,7 +57,7 @@ def position_gain(sigma_xp):
     return gain
 
 
-def closed_loop_eigenvalues(model, k, d, m2_factor=1.0, noise="none", damper=1.0):
+def closed_loop_eigenvalues(model, k, d, m2_factor=1.0, noise="none", damper=1.0, w_hold=W_HOLD):
     """Eigenvalues of the sampled closed loop: plant (8 states) with the
     obstacle (k, d) on the load, xi, the commands of the last two steps
     (one step of computation delay: u_k acts over the step after it), and
@@ -64,7 +65,10 @@ def closed_loop_eigenvalues(model, k, d, m2_factor=1.0, noise="none", damper=1.0
     the step that ends, corrected by the gain g) and aL low-passed
     (critically damped at W_ACCELERATION; the sample itself without aL
     noise). The damper's dead zone on the low-passed aL makes its gain
-    DAMPER_INSIDE within it and 1 beyond: `damper` is that gain."""
+    DAMPER_INSIDE within it and 1 beyond: `damper` is that gain. `w_hold`:
+    the position loop's bandwidth (W_HOLD, W_HOLD_REST in the second stage,
+    whose easing of the contact force acts only beyond the rest force and
+    at a bounded rate, so it is not in this linear analysis)."""
     kx, w0 = model
     sigma_xp, sigma_al = NOISE[noise]
     p = lm.Parameters(M2=m2_factor * lm.Parameters().M2)
@@ -90,7 +94,7 @@ def closed_loop_eigenvalues(model, k, d, m2_factor=1.0, noise="none", damper=1.0
         da, a = np.zeros(N), al_k
     rate = -beta * a * damper
     xi = e[XI] + H * rate
-    u = (rate + W_HOLD * (xi - x_hat)) / kx
+    u = (rate + w_hold * (xi - x_hat)) / kx
     Z = np.zeros((N, N))
     Z[:n, :n] = Ad
     Z[:n, U1] = Bd[:, 0]
@@ -106,33 +110,36 @@ def decaying(ev):
 CONTACTS = sorted({(k, z) for k, z, _ in CASES}) + [(0.0, 0.0)]
 
 
+@pytest.mark.parametrize("w_hold", [W_HOLD, W_HOLD_REST])
 @pytest.mark.parametrize("noise, damper", [("none", 1.0), ("default", 1.0), ("default", DAMPER_INSIDE)])
 @pytest.mark.parametrize("model", list(MODELS))
 @pytest.mark.parametrize("m2_factor", [0.5, 1.0, 1.5, 2.5])
-def test_hold_is_stable_on_every_contact(model, m2_factor, noise, damper):
+def test_hold_is_stable_on_every_contact(model, m2_factor, noise, damper, w_hold):
     radii = {}
     for k, zeta in CONTACTS:
         d = 2 * zeta * np.sqrt(k * m2_factor * lm.Parameters().M2)
-        ev = closed_loop_eigenvalues(MODELS[model], k, d, m2_factor, noise, damper)
+        ev = closed_loop_eigenvalues(MODELS[model], k, d, m2_factor, noise, damper, w_hold)
         radii[(k, zeta)] = np.abs(decaying(ev)).max()
-    print(f"\n{model} model, M2 x {m2_factor}, {noise} noise, damper gain {damper}: largest |eigenvalue| per (k, zeta): "
+    print(f"\n{model} model, M2 x {m2_factor}, {noise} noise, damper gain {damper}, w_h {w_hold}: "
+          "largest |eigenvalue| per (k, zeta): "
           + ", ".join(f"({k:.0e}, {z}) {r:.6f}" for (k, z), r in radii.items()))
     assert max(radii.values()) < 1.0
 
 
+@pytest.mark.parametrize("w_hold", [W_HOLD, W_HOLD_REST])
 @pytest.mark.parametrize("noise", list(NOISE))
-def test_hold_damps_the_free_resonance(noise):
+def test_hold_damps_the_free_resonance(noise, w_hold):
     """After a bounce (no contact) the load rings at the free resonance:
     the hold decays it at near sigma_h (the ideal of a piston on xi: the
     force -2 sigma_h M2 vL through the stiffness M2 w0^2; the position
     loop's finite bandwidth and the valve's lag take some of it: asserted
     at least half), where a closed valve leaves the plant's own
     zeta_0 w0 = 1.4 1/s."""
-    ev = closed_loop_eigenvalues(MODELS["true"], 0.0, 0.0, noise=noise)
+    ev = closed_loop_eigenvalues(MODELS["true"], 0.0, 0.0, noise=noise, w_hold=w_hold)
     s = np.log(decaying(ev)[np.abs(decaying(ev)) > 1e-9].astype(complex)) / H
     pair = [e for e in s if e.imag > 0 and 10 < abs(e) < 40]
     decay = min(-e.real for e in pair)
-    print(f"free resonance with the hold, {noise} noise: decay rate {decay:.2f} 1/s (design {DECAY})")
+    print(f"free resonance with the hold, {noise} noise, w_h {w_hold}: decay rate {decay:.2f} 1/s (design {DECAY})")
     assert decay > 0.5 * DECAY
 
 

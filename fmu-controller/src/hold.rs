@@ -40,6 +40,14 @@
 //! above, the obstacle. It holds until `impact_reset`, with or without
 //! the plant's load-holding valves.
 //!
+//! The damper's stroke β |vL(0)| leaves a load that has come to rest
+//! pressed on the obstacle with up to F_lim. A second stage, from
+//! REST_AFTER after detection, eases it back: ξ rises at
+//! min(v_s, ω_s (f̂_c − F_rest)/(M2 ω0²)) while f̂_c > F_rest =
+//! 1.25 |f_static|, v_s well below the hold's 1 mm/s, and the position
+//! loop's bandwidth drops to ω_h,rest (ξ moved so that its command does
+//! not jump), which passes half the xP noise on to the valve.
+//!
 //! Under sensor noise the hold reads estimates instead of the samples
 //! (docs/model.md §9, "The hold under noise"): the piston position
 //! predicted from the command (23), x̂P' = Kx u, corrected towards xP by a
@@ -427,6 +435,58 @@ mod tests {
         assert!(!hold.bounced, "a new hold starts without the history");
     }
 
+    /// From REST_AFTER on, a contact beyond REST_FORCE |f_static| moves ξ
+    /// up at W_REST times the excess over M2 ω0², at most REST_SPEED; at or
+    /// below it, and before REST_AFTER, not at all.
+    #[test]
+    fn the_second_stage_eases_a_pressing_contact() {
+        let stiffness = M2 * MODEL.w0 * MODEL.w0;
+        let over = 2e3; // N beyond REST_FORCE |f_static|: within REST_SPEED
+        assert!(W_REST * over / stiffness < REST_SPEED);
+        for (contact, speed) in [
+            (REST_FORCE * 5e4, 0.0),
+            (REST_FORCE * 5e4 + over, W_REST * over / stiffness),
+            (2.0 * 5e4, REST_SPEED),
+        ] {
+            let mut hold = Hold::default();
+            let x = Sample {
+                contact,
+                ..at(0.3, 0.0)
+            };
+            let steps = (REST_AFTER / H).round() as usize;
+            for _ in 0..steps {
+                hold.step(true, &x, &MODEL, M2, 1.0, H);
+            }
+            assert_eq!(hold.xi, Some(0.3), "nothing before REST_AFTER");
+            hold.step(true, &x, &MODEL, M2, 1.0, H);
+            let xi = hold.xi.unwrap();
+            hold.step(true, &x, &MODEL, M2, 1.0, H);
+            let moved = hold.xi.unwrap() - xi;
+            assert!((moved - speed * H).abs() < 1e-15, "{contact}: {moved}");
+        }
+    }
+
+    /// At REST_AFTER the position loop's gain drops to W_HOLD_REST, and ξ
+    /// is moved so that the loop's command does not jump.
+    #[test]
+    fn the_second_stage_starts_bumpless() {
+        let mut hold = Hold::default();
+        hold.step(true, &at(0.3, 0.0), &MODEL, M2, 1.0, H);
+        let steps = (REST_AFTER / H).round() as usize;
+        let mut before = 0.0;
+        for k in 1..=steps + 1 {
+            let u = hold.step(true, &at(0.299, 0.0), &MODEL, M2, 1.0, H).limited;
+            if k == steps - 1 {
+                before = u;
+            }
+            if k == steps + 1 {
+                assert!((u - before).abs() < 1e-12 * before, "{u} {before}");
+            }
+        }
+        let expect = 0.299 + W_HOLD / W_HOLD_REST * 1e-3;
+        assert!((hold.xi.unwrap() - expect).abs() < 1e-12);
+    }
+
     /// The closed-form gain is the fixed point of the scalar Riccati
     /// recursion P⁻ = P + q, g = P⁻/(P⁻ + r), P = (1 − g) P⁻.
     #[test]
@@ -509,6 +569,11 @@ mod tests {
         let bytes = fmu_core::snapshot::to_bytes(|w| hold.save(w));
         fmu_core::snapshot::from_bytes(&bytes, |r| other.load(r)).unwrap();
         assert_eq!(hold, other);
+        assert!(other.age > 0.0);
+        let mut young = hold;
+        young.age = -1.0;
+        let bytes = fmu_core::snapshot::to_bytes(|w| young.save(w));
+        assert!(fmu_core::snapshot::from_bytes(&bytes, |r| other.load(r)).is_err());
         let short = fmu_core::snapshot::to_bytes(|w| w.reals("xi", &[0.0; 3]));
         assert!(fmu_core::snapshot::from_bytes(&short, |r| other.load(r)).is_err());
     }
