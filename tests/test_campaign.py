@@ -32,12 +32,12 @@ N = 48
 # The CHECK_SEED draw of N as measured (the present hold): passes per
 # requirement (of N), and the worst figures over the detected runs.
 MEASURED = {
-    "passes": {"latency": 46, "no_false_alarm": 48, "hold": 22, "hold_late": 45, "rest": 33, "force": 45},
+    "passes": {"latency": 46, "no_false_alarm": 48, "hold": 23, "hold_late": 45, "rest": 33, "force": 45},
     "worst": {
         "from_f_min": 0.037,  # s, detection from F_min: soft contacts (3.4e6, 3.8e6 N/m) on a ramp
         "v_hold": 27.5e-3,  # m/s, max |vp| from +0.3 s
-        "v_hold_late": 1.65e-3,  # m/s, from +1 s
-        "rest_ratio": 2.91,  # the resting contact force over the static load: the hold's 3 |f_static| limit
+        "v_hold_late": 1.30e-3,  # m/s, from +1 s
+        "rest_ratio": 2.79,  # the resting contact force over the static load: the hold's second stage part way
         "force_ratio": 2.13,  # the force bound's ratio (fixed and lqg modes on ramps)
     },
 }
