@@ -648,7 +648,8 @@ modeldesc::variables! {
     f_impact_min = 561 => V::output(
         "N",
         "Detectability floor F_min: a contact force the force criterion sees even at the contact's \
-         onset, floor (M2_hat + 3 M2_hat_std)/M2_min",
+         onset, floor (M2_hat + 3 M2_hat_std)/M2_min, for a load met in steady motion (while it \
+         accelerates, the floor is higher by (M2_hat - M2_min) |aL| (M2_hat + 3 M2_hat_std)/M2_min)",
     )
     .display("kN");
     impact_cause = 562 => V::integer(
