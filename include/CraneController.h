@@ -800,7 +800,7 @@
 #define CraneController_vr_f_impact_threshold 560
 
 /**
- * Detectability floor F_min: a contact force the force criterion sees even at the contact's onset, floor (M2_hat + 3 M2_hat_std)/M2_min
+ * Detectability floor F_min: a contact force the force criterion sees even at the contact's onset, floor (M2_hat + 3 M2_hat_std)/M2_min, for a load met in steady motion (while it accelerates, the floor is higher by (M2_hat - M2_min) |aL| (M2_hat + 3 M2_hat_std)/M2_min)
  */
 #define CraneController_vr_f_impact_min 561
 
