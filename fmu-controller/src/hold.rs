@@ -40,6 +40,14 @@
 //! above, the obstacle. It holds until `impact_reset`, with or without
 //! the plant's load-holding valves.
 //!
+//! The damper's stroke β |vL(0)| leaves a load that has come to rest
+//! pressed on the obstacle with up to F_lim. A second stage, from
+//! REST_AFTER after detection, eases it back: ξ rises at
+//! min(v_s, ω_s (f̂_c − F_rest)/(M2 ω0²)) while f̂_c > F_rest =
+//! 1.25 |f_static|, v_s well below the hold's 1 mm/s, and the position
+//! loop's bandwidth drops to ω_h,rest (ξ moved so that its command does
+//! not jump), which passes half the xP noise on to the valve.
+//!
 //! Under sensor noise the hold reads estimates instead of the samples
 //! (docs/model.md §9, "The hold under noise"): the piston position
 //! predicted from the command (23), x̂P' = Kx u, corrected towards xP by a
@@ -72,6 +80,26 @@ pub const BOUNCE_FLOOR: f64 = 0.2;
 
 /// The force limit after a bounce, in units of |f_static|.
 pub const BOUNCE_LIMIT: f64 = 0.6;
+
+/// The second stage: from this long (s) after detection, once the
+/// damper's transient (a few 1/σ_h) has decayed, ξ eases the load's
+/// contact force towards REST_FORCE |f_static|.
+pub const REST_AFTER: f64 = 0.5;
+
+/// The contact force (units of |f_static|) the second stage eases towards:
+/// the load resting with its weight, the cylinder carrying nothing more.
+pub const REST_FORCE: f64 = 1.25;
+
+/// ω_s (rad/s): the second stage's bandwidth on a rigid obstacle.
+pub const W_REST: f64 = 2.0;
+
+/// The second stage's largest rate of ξ (m/s), well below the hold's
+/// 1 mm/s bound on the piston speed.
+pub const REST_SPEED: f64 = 0.5e-3;
+
+/// ω_h in the second stage (rad/s): the load at rest, the position loop
+/// passes less of the xP noise.
+pub const W_HOLD_REST: f64 = 12.0;
 
 /// The error rate (m/s) of the piston velocity predicted from the command,
 /// Kx u (23), against the true one: the oil's compression and the valve's
@@ -175,6 +203,8 @@ pub struct Hold {
     pub rested: bool,
     /// The load has left the obstacle after resting on it.
     pub bounced: bool,
+    /// Time since the hold's first step (s).
+    pub age: f64,
 }
 
 impl Hold {
@@ -213,15 +243,34 @@ impl Hold {
         let excess = x.contact - x.contact.clamp(-limit, limit);
         match self.xi {
             None => self.estimate = Estimate::start(x),
-            Some(_) => self.estimate.update(x, m.kx, h),
+            Some(_) => {
+                self.estimate.update(x, m.kx, h);
+                self.age += h;
+            }
         }
+        // The second stage: a pressing contact eased towards the rest force.
+        let rest = if self.age >= REST_AFTER {
+            let over = x.contact - REST_FORCE * weight;
+            (W_REST * over.max(0.0) / stiffness).min(REST_SPEED)
+        } else {
+            0.0
+        };
         let e = &mut self.estimate;
         let dead = DAMPER_DEAD_ZONE * x.noise.al * (W_ACCELERATION * h / 4.0).sqrt();
         let al = e.al[0] - (1.0 - DAMPER_INSIDE) * e.al[0].clamp(-dead, dead);
-        let rate = -2.0 * DECAY_HOLD / (m.w0 * m.w0) * al + W_RELIEF * excess / stiffness;
+        let rate = -2.0 * DECAY_HOLD / (m.w0 * m.w0) * al + W_RELIEF * excess / stiffness + rest;
         let xi = self.xi.get_or_insert(e.xp);
         *xi += rate * h;
-        let command = Command::limit((rate + W_HOLD * (*xi - e.xp)) / m.kx, u_max);
+        let w_hold = if self.age >= REST_AFTER {
+            if self.age - h < REST_AFTER {
+                // Bumpless: the loop's command W_HOLD (ξ − x̂P) carries over.
+                *xi = e.xp + W_HOLD / W_HOLD_REST * (*xi - e.xp);
+            }
+            W_HOLD_REST
+        } else {
+            W_HOLD
+        };
+        let command = Command::limit((rate + w_hold * (*xi - e.xp)) / m.kx, u_max);
         e.commands = [command.limited, e.commands[0]];
         command
     }
@@ -232,6 +281,7 @@ impl Hold {
             w.real("xi", x);
             w.flag("rested", self.rested);
             w.flag("bounced", self.bounced);
+            w.real("age", self.age);
             let e = &self.estimate;
             w.reals(
                 "estimate",
@@ -246,6 +296,13 @@ impl Hold {
             self.xi = Some(r.real("xi")?);
             self.rested = r.flag("rested")?;
             self.bounced = r.flag("bounced")?;
+            self.age = r.real("age")?;
+            if self.age < 0.0 {
+                return Err(format!(
+                    "FMU state section laws.hold.age: {} s is before the hold's start",
+                    self.age
+                ));
+            }
             let [xp, a, da, c0, c1] = r.reals("estimate")?;
             if c0.abs() > 1.0 || c1.abs() > 1.0 {
                 return Err(format!(
@@ -378,6 +435,58 @@ mod tests {
         assert!(!hold.bounced, "a new hold starts without the history");
     }
 
+    /// From REST_AFTER on, a contact beyond REST_FORCE |f_static| moves ξ
+    /// up at W_REST times the excess over M2 ω0², at most REST_SPEED; at or
+    /// below it, and before REST_AFTER, not at all.
+    #[test]
+    fn the_second_stage_eases_a_pressing_contact() {
+        let stiffness = M2 * MODEL.w0 * MODEL.w0;
+        let over = 2e3; // N beyond REST_FORCE |f_static|: within REST_SPEED
+        assert!(W_REST * over / stiffness < REST_SPEED);
+        for (contact, speed) in [
+            (REST_FORCE * 5e4, 0.0),
+            (REST_FORCE * 5e4 + over, W_REST * over / stiffness),
+            (2.0 * 5e4, REST_SPEED),
+        ] {
+            let mut hold = Hold::default();
+            let x = Sample {
+                contact,
+                ..at(0.3, 0.0)
+            };
+            let steps = (REST_AFTER / H).round() as usize;
+            for _ in 0..steps {
+                hold.step(true, &x, &MODEL, M2, 1.0, H);
+            }
+            assert_eq!(hold.xi, Some(0.3), "nothing before REST_AFTER");
+            hold.step(true, &x, &MODEL, M2, 1.0, H);
+            let xi = hold.xi.unwrap();
+            hold.step(true, &x, &MODEL, M2, 1.0, H);
+            let moved = hold.xi.unwrap() - xi;
+            assert!((moved - speed * H).abs() < 1e-15, "{contact}: {moved}");
+        }
+    }
+
+    /// At REST_AFTER the position loop's gain drops to W_HOLD_REST, and ξ
+    /// is moved so that the loop's command does not jump.
+    #[test]
+    fn the_second_stage_starts_bumpless() {
+        let mut hold = Hold::default();
+        hold.step(true, &at(0.3, 0.0), &MODEL, M2, 1.0, H);
+        let steps = (REST_AFTER / H).round() as usize;
+        let mut before = 0.0;
+        for k in 1..=steps + 1 {
+            let u = hold.step(true, &at(0.299, 0.0), &MODEL, M2, 1.0, H).limited;
+            if k == steps - 1 {
+                before = u;
+            }
+            if k == steps + 1 {
+                assert!((u - before).abs() < 1e-12 * before, "{u} {before}");
+            }
+        }
+        let expect = 0.299 + W_HOLD / W_HOLD_REST * 1e-3;
+        assert!((hold.xi.unwrap() - expect).abs() < 1e-12);
+    }
+
     /// The closed-form gain is the fixed point of the scalar Riccati
     /// recursion P⁻ = P + q, g = P⁻/(P⁻ + r), P = (1 − g) P⁻.
     #[test]
@@ -460,6 +569,11 @@ mod tests {
         let bytes = fmu_core::snapshot::to_bytes(|w| hold.save(w));
         fmu_core::snapshot::from_bytes(&bytes, |r| other.load(r)).unwrap();
         assert_eq!(hold, other);
+        assert!(other.age > 0.0);
+        let mut young = hold;
+        young.age = -1.0;
+        let bytes = fmu_core::snapshot::to_bytes(|w| young.save(w));
+        assert!(fmu_core::snapshot::from_bytes(&bytes, |r| other.load(r)).is_err());
         let short = fmu_core::snapshot::to_bytes(|w| w.reals("xi", &[0.0; 3]));
         assert!(fmu_core::snapshot::from_bytes(&short, |r| other.load(r)).is_err());
     }
