@@ -13,6 +13,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python"))
+# The research code the tests use (research/README.md), by bare module names.
+sys.path.insert(0, str(ROOT / "research"))
 
 from crane.paths import CONTROLLER_FMU, CONTROLLER_FMU3, PLANT_FMU, PLANT_FMU3  # noqa: E402
 

@@ -1,4 +1,4 @@
-"""The hold validation campaign (python/crane/campaign.py): impact detection
+"""The hold validation campaign (python/crane/cosim/campaign.py): impact detection
 and the hold after it on seeded random scenarios over the whole envelope
 (stiffness, damping, approach by ramp or step and its height, controller
 mode, the plant's load unknown to the controller, sensor noise, the
@@ -23,9 +23,9 @@ import json
 import numpy as np
 import pytest
 
-from crane import campaign, sweep
-from crane.campaign import CHECK_SEED, REQUIREMENTS, TUNING_SEED  # noqa: F401 - TUNING_SEED named, never run here
-from crane.impact_grid import FORCE_ERROR, H, SIGMAS
+from crane.cosim import campaign, sweep
+from crane.cosim.campaign import CHECK_SEED, REQUIREMENTS, TUNING_SEED  # noqa: F401 - TUNING_SEED named, never run here
+from crane.cosim.impact_grid import FORCE_ERROR, H, SIGMAS
 
 N = 48
 
@@ -181,7 +181,7 @@ def test_runner_equals_the_sweeps():
     xr = campaign.reference(s, t)
     starts = campaign.start_values(s)
     ours, _ = campaign.simulate(starts, xr, lambda rows: False)
-    theirs = sweep.simulate(campaign.CLOSED_LOOP_FMU.read_bytes(), starts, xr, H, campaign.OUTPUTS)
+    theirs = sweep.simulate(sweep.closed_loop_path().read_bytes(), starts, xr, H, campaign.OUTPUTS)
     np.testing.assert_array_equal(ours[:, :-1], theirs)
 
 

@@ -1,5 +1,5 @@
 """The closed loop CranePlant + CraneController through the one master
-(python/crane/master.py): settling, overshoot, resonance damping, load
+(python/crane/cosim/master.py): settling, overshoot, resonance damping, load
 change, saturation, fmpy vs libcosimpy, and FMI 3.0 vs FMI 2.0. Runs on the linear plant and,
 when the plant has the `model` parameter, on the nonlinear one."""
 import control
@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 from fmpy import read_model_description
 
-from crane import linear_model as lm
-from crane import master
-from crane.closed_loop_metrics import design_overshoot, resonance_decay_time, step_metrics, step_times
-from crane.demo_closed_loop import true_values
+from crane.oracles import linear_model as lm
+from crane.cosim import master
+from crane.cosim.closed_loop_metrics import design_overshoot, resonance_decay_time, step_metrics, step_times
+from crane.oracles.truth import plant_values as true_values
 from crane.paths import CONTROLLER_FMU, PLANT_FMU
 
 H = 1e-3
@@ -96,7 +96,7 @@ def _with_force_pulse(plant, controller, t_pulse=45.0):
 
 @pytest.mark.parametrize("plant", PLANTS)
 def test_resonance_decays_faster_than_under_p_control(plant, request):
-    from crane.closed_loop_metrics import resonance_decay_rate
+    from crane.cosim.closed_loop_metrics import resonance_decay_rate
 
     cs = CONTROLLER_FOR[request.node.callspec.id]
     w0 = lm.resonance()[0]
@@ -119,7 +119,7 @@ def test_resonance_decays_faster_after_reference_steps():
     fit (free_resonance_decay_rate); the P figure is checked against the P
     loop's resonant eigenvalue (numpy), the adaptive one against the
     python-control loop with the estimates at the step."""
-    from crane.closed_loop_metrics import free_resonance_decay_rate
+    from crane.cosim.closed_loop_metrics import free_resonance_decay_rate
 
     w0 = lm.resonance()[0]
     A, B, C, _ = lm.state_space()
@@ -236,24 +236,23 @@ def test_position_loop_is_58_when_slow_against_the_resonance():
 
 
 def _nonlinear_estimates(controller):
-    """The report's experiment (crane.demo_closed_loop: steps 0.5/0.3 m
+    """The report's experiment (crane.scenario, as the demo runs it: steps 0.5/0.3 m
     every 10 s, adaptive from 10 s, u_db = 0.05) on the noise-free
     nonlinear plant: the final estimates' relative errors against the plant
-    linearized at rest at the final position (crane.truth). Deterministic
+    linearized at rest at the final position (crane.oracles.truth). Deterministic
     (no noise, fixed steps): between machines the figures move at rounding
     level (the C test's linux64/win64 comparison of an adaptive nonlinear
     run: < 1e-9 of scale)."""
-    from crane import demo_closed_loop as demo
-    from crane import truth
-
+    from crane import scenario
+    from crane.oracles import truth
     from crane.scenario import SENSOR_NOISE
 
     # Noise-free here; with the demo's sensor noise: tests/test_identification_noise.py.
-    plant = {k: v for k, v in demo.NONLINEAR.items() if k not in SENSOR_NOISE}
-    r = run(plant, controller, stop=demo.STOP)
+    plant = {k: v for k, v in scenario.PLANT.items() if k not in SENSOR_NOISE}
+    r = run(plant, controller, stop=scenario.STOP)
     tv = truth.true_values(r["plant.xp"][-1])
     errs = {n: r[f"controller.{n}_hat"][-1] / tv[n] - 1 for n in ("w0", "z0", "Kx", "Kp1")}
-    print("final estimates vs crane.truth: " + ", ".join(f"{n} {100 * e:+.1f} %" for n, e in errs.items()))
+    print("final estimates vs crane.oracles.truth: " + ", ".join(f"{n} {100 * e:+.1f} %" for n, e in errs.items()))
     return errs
 
 

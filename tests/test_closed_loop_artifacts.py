@@ -4,7 +4,7 @@ target/fmu/container/CraneClosedLoop.fmu (fmu-manipulation-toolbox's FMU contain
 of both FMUs, kept as a check of that importer; the closed loop built from
 the two model crates is tests/test_closed_loop_fmu.py's) in fmpy's
 simulate_fmu. Each must reproduce the project's own Jacobi master
-(crane.master.run_fmpy) on the report's experiment.
+(crane.cosim.master.run_fmpy) on the report's experiment.
 
 Bound: 1e-9 of each signal's largest magnitude. All runs step the same FMU
 binaries in the same (Jacobi) order at 1 ms, so the arithmetic is the same;
@@ -24,8 +24,9 @@ import xmlschema
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
-from crane import master, scenario, ssp
-from crane.sweep import closed_loop_inputs
+from crane import scenario
+from crane.cosim import master, ssp
+from crane.cosim.sweep import closed_loop_inputs
 from crane.paths import CONTAINER_FMU, CONTROLLER_FMU, FMU_DIR, PLANT_FMU
 
 SSP = FMU_DIR / "CraneClosedLoop.ssp"

@@ -2,7 +2,7 @@
 (crane-closed-loop), FMI 2.0 and 3.0: valid, the interface of the two
 FMUs' loop (every parameter of each as plant.<name> / controller.<name>,
 the report's experiment as start values), and the same numbers as the two
-FMUs stepped in Jacobi order by crane.master, bit for bit: both run the
+FMUs stepped in Jacobi order by crane.cosim.master, bit for bit: both run the
 same models' code in the same order at the same points, so any difference
 (a connection, an order, a start value, a time) shows in the last bits at
 once and in xp within a step."""
@@ -11,7 +11,8 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from crane import master, scenario, sweep
+from crane import scenario
+from crane.cosim import master, sweep
 from crane.paths import (CLOSED_LOOP_FMU, CLOSED_LOOP_FMU3, CONTROLLER_FMU, CONTROLLER_FMU3, PLANT_FMU,
                          PLANT_FMU3)
 

@@ -1,11 +1,11 @@
 """CraneController's identification against the truth of the numpy oracle
-(python/crane/linear_model.py), the RLS invariants seen through the FMU, and
+(python/crane/oracles/linear_model.py), the RLS invariants seen through the FMU, and
 the gain outputs against the formulas of docs/model.md §5."""
 import numpy as np
 import pytest
 
-from crane import linear_model as lm
-from crane import master
+from crane.oracles import linear_model as lm
+from crane.cosim import master
 
 H = 1e-3
 T, TAU_ID0, X_MIN = 0.02, 1.0, 0.03
@@ -104,14 +104,14 @@ def test_freeze_input_and_parameter_stop_the_identification():
 
 
 def test_linearized_nonlinear_oracle_is_the_linear_model_at_its_assumptions():
-    """crane.truth linearizes the nonlinear oracle; with no dead volumes at
+    """crane.oracles.truth linearizes the nonlinear oracle; with no dead volumes at
     mid-stroke (V = A l/2, as C1, C2 of (6)) and F0 putting p1 = p2 = ps/2
     (where the orifice's gain is Kq by construction) its Jacobian is the
     linear model's A, and its values the linear model's."""
     from dataclasses import replace
 
-    from crane import nonlinear_model as nl
-    from crane import truth
+    from crane.oracles import nonlinear_model as nl
+    from crane.oracles import truth
 
     p = replace(nl.Parameters(), V01=0.0, V02=0.0)
     A, b, _ = truth.linearize(0.4, p)
@@ -135,7 +135,7 @@ def test_identification_finds_the_nonlinear_plant(centre):
     """The nonlinear plant (dead band compensated, u_db = overlap) under P
     control with small pseudo-random steps around `centre`: ω0_hat and
     Kx_hat are within 5 % of the nonlinear oracle linearized at rest there
-    (crane.truth; ω0 20.98 rad/s at 0.3, 20.45 at 0.5: the chamber volumes).
+    (crane.oracles.truth; ω0 20.98 rad/s at 0.3, 20.45 at 0.5: the chamber volumes).
     x_min is set to this small excitation (±1 cm steps under P control):
     0.005 instead of the report's 0.03, and since Γmax (89) scales with
     1/x_min² the default adapts ~36 times slower here (Kx_hat is still
@@ -152,7 +152,7 @@ def test_identification_finds_the_nonlinear_plant(centre):
     margin is 1.4, the bias being the plant in motion against the plant at
     rest, see docs/findings.md, Known limitations). ω0_hat is within 5 % over the whole
     window for every seed (at most +1.3 %)."""
-    from crane import truth
+    from crane.oracles import truth
 
     tv = truth.true_values(centre)
     start = dict(OFF_START, mode=1, u_db=0.05, x_min=0.005)

@@ -11,7 +11,7 @@ deviations from the operating point pLe0 of its first sample, f̂ = A1 pLe0
 import numpy as np
 import pytest
 
-from crane import master
+from crane.cosim import master
 
 H = 1e-3
 F = 5e4

@@ -1,10 +1,10 @@
-"""The lower bound on the hold after an impact (python/crane/hold_bound.py):
+"""The lower bound on the hold after an impact (research/hold_bound.py):
 a linear program over every valve command |u| <= u_max on the linear plant
 in contact with the obstacle. docs/findings.md gives what it says about the
 grid of tests/test_impact_grid.py.
 
 Oracle: the same continuous affine system (the linear model of
-crane.linear_model with the obstacle's spring and damper on the load)
+crane.oracles.linear_model with the obstacle's spring and damper on the load)
 integrated by scipy's solve_ivp (Radau, rtol 1e-10) with the program's
 command held piecewise constant: the program's zero-order-hold matrices
 and its block-shifted responses are checked against an integrator that
@@ -18,9 +18,9 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from crane import hold_bound as hb
-from crane import linear_model as lm
-from crane import nonlinear_model as nm
+import hold_bound as hb
+from crane.oracles import linear_model as lm
+from crane.oracles import nonlinear_model as nm
 
 P, Q = lm.Parameters(), nm.Parameters()
 X_OBSTACLE = 0.3
@@ -114,8 +114,8 @@ def test_the_nonlinear_plant_admits_the_hold_at_the_fastest_approach(case):
 
     Timber (3e7 N/m) is not asserted: the search is local and its path
     depends on rounding (docs/findings.md)."""
-    from crane import hold_plan
-    from crane import impact_grid as ig
+    import hold_plan
+    from crane.cosim import impact_grid as ig
 
     t_detect, run, r, _ = hold_plan.compare(case)
     kd = ig.figures(run)["k_detect"]

@@ -7,7 +7,7 @@ sensor at 0.2 % FS — and 0.05 m/s²) and at half of them, over seeds. The
 linear plant gives the exact truth (the numpy oracle: eigenvalues of A for
 ω0, Kx of docs/model.md §1.5, Kp1 from the low-frequency response); the
 nonlinear plant is judged against its linearization at the operating point
-(crane.truth). The identification runs in the default `iv` estimator
+(crane.oracles.truth). The identification runs in the default `iv` estimator
 (docs/model.md §4.3); the report's RLS (`identification = report`) is run
 beside it and printed, so the comparison the docs quote is re-measured here.
 
@@ -42,9 +42,10 @@ Where the bounds come from (the design the estimates feed, docs/model.md §5):
 import numpy as np
 import pytest
 
-from crane import master, scenario
-from crane.closed_loop_metrics import step_metrics, step_times
-from crane.demo_closed_loop import true_values
+from crane import scenario
+from crane.cosim import master
+from crane.cosim.closed_loop_metrics import step_metrics, step_times
+from crane.oracles.truth import plant_values as true_values
 
 H = 1e-3
 STOP = 40.0  # t_adapt = 10 s, then 30 s of adaptive operation
@@ -157,7 +158,7 @@ def test_nonlinear_plant_estimates_under_noise_over_seeds(level):
     """The report's experiment (crane.scenario: nonlinear plant, dead band
     compensated, identification frozen for large commands) with noise, 30 s
     after t_adapt: the worst of 5 seeds within 7 % of the nonlinear plant
-    linearized at the piston's position (crane.truth), Kp1 too (module
+    linearized at the piston's position (crane.oracles.truth), Kp1 too (module
     notes)."""
     errors = nonlinear_errors(6e4, scenario.CONTROLLER, level)
     print(f"\nnonlinear plant, noise {level}, iv: {distribution(errors)}", end="")

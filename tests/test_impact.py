@@ -10,7 +10,7 @@ nonlinear oracle's prediction for a closed valve from the same state."""
 import numpy as np
 import pytest
 
-from crane import master
+from crane.cosim import master
 
 H = 1e-3
 OBSTACLE = {"model": 2, "obstacle": True, "x_obstacle": 0.33, "k_obstacle": 1e8, "d_obstacle": 2e6}
@@ -21,14 +21,14 @@ RECORD = ["controller.impact", "controller.u", "controller.aL_hp", "controller.f
 
 def closed_valve_prediction(r, k, t_end, t_from=None):
     """Max |vP| over [t_from (default t_k), t_end] predicted by the nonlinear oracle
-    (python/crane/nonlinear_model.py, written from docs/model.md 3) from the
+    (python/crane/oracles/nonlinear_model.py, written from docs/model.md 3) from the
     plant's state at sample k with the valve command 0: the spool settled
     (vV from the recorded xV), only the leakage Kc/2 per land flows, and the
     pressures drift back toward carrying the whole load while the contact
     force decays (slow poles of the oracle linearized at the contact: see
     creep_poles)."""
     from scipy.integrate import solve_ivp
-    from crane import nonlinear_model as nl
+    from crane.oracles import nonlinear_model as nl
 
     q = nl.Parameters(**{n: v for n, v in OBSTACLE.items() if n != "model"})
     cv = nl.orifice_coefficient(q)
@@ -44,7 +44,7 @@ def creep_poles(xp, f_contact):
     """The two slowest poles of the oracle linearized at rest at xp with the
     load partly on the obstacle (external force -f_contact, the obstacle's
     stiffness and damping on the load), valve closed."""
-    from crane import nonlinear_model as nl, truth
+    from crane.oracles import nonlinear_model as nl, truth
 
     p = nl.Parameters()
     A, _, _ = truth.linearize(xp, p, f=-f_contact)

@@ -38,15 +38,15 @@ sensor noise, with saturating steps, with the load M2 changed by +50 %
 and by -50 % (the plant's tunable M2), and under noise with the plant's M2
 at 0.5 and 2.5 times the controller's prior — recording only what is
 asserted; and per mode (proportional, fixed, adaptive, LQG) under noise
-with the plant's M2 at 0.5 and 2.5 times the prior, on the closed-loop FMU. All the runs go to a Dask LocalCluster at once (crane.cluster).
+with the plant's M2 at 0.5 and 2.5 times the prior, on the closed-loop FMU. All the runs go to a Dask LocalCluster at once (crane.cosim.cluster).
 """
 import numpy as np
 import pytest
 
-from crane import cluster, impact_grid, master
-from crane.impact_grid import (CASES, FORCE_ERROR, H, HOLD_SPEED, LATENCY, M2, RECORD, SENSOR_NOISE, SIGMAS,
+from crane.cosim import cluster, impact_grid, master
+from crane.cosim.impact_grid import (CASES, FORCE_ERROR, H, HOLD_SPEED, LATENCY, M2, RECORD, SENSOR_NOISE, SIGMAS,
                                figures, table)
-from crane.impact_grid import lower_onto as run_case
+from crane.cosim.impact_grid import lower_onto as run_case
 
 # FORCE_ERROR: relative, from 0.5 s after detection; the hold: below HOLD_SPEED from 0.3 s;
 # SIGMAS: the detection floor's standard deviations (docs/model.md §9)
@@ -75,7 +75,7 @@ def lower_onto(k, zeta, v, m2_factor=1.0, noise_seed=None):
     """The run of one case (the latency, hold and force tests share it)."""
     if not _runs:
         keys = [(*c, f, s) for c, f, s in dict.fromkeys(KEYS)]
-        # crane.impact_grid.lower_onto's positional arguments: k, zeta, v, after, record, m2_factor, noise_seed
+        # crane.cosim.impact_grid.lower_onto's positional arguments: k, zeta, v, after, record, m2_factor, noise_seed
         runs = cluster.map_cases(run_case, [(k, z, v, 3.0, RECORD, f, s) for k, z, v, f, s in keys])
         _runs.update(zip(keys, runs))
     key = (k, zeta, v, m2_factor, noise_seed)
@@ -326,7 +326,7 @@ def test_no_false_alarm_in_ten_minutes(name):
 
 # Per mode: the closed-loop FMU (one library, ~1 s per 10 minutes), the
 # controller at its defaults in each of the campaign's four modes
-# (crane.campaign: proportional, fixed PID type on the given model, adaptive
+# (crane.cosim.campaign: proportional, fixed PID type on the given model, adaptive
 # from t_adapt on, LQG), under the default sensor noise, the plant's load
 # 0.5 and 2.5 times the controller's prior, the controller not told.
 MODES = ("proportional", "fixed", "adaptive", "lqg")
@@ -339,7 +339,7 @@ def test_no_false_alarm_in_ten_minutes_per_mode(mode, factor):
     obstacle: no impact latched. Printed: the force criterion's margin, max
     |f_impact_hat| / f_impact_threshold (the threshold of each step), and
     the peak |aL_hp| against the report's 2 m/s²."""
-    from crane import sweep
+    from crane.cosim import sweep
     from crane.paths import CLOSED_LOOP_FMU
     from crane.scenario import CONTROLLER
 

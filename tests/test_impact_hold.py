@@ -7,7 +7,7 @@ contact), for the controller's given model and for the plant's true
 low-frequency model, and with the load M2 +-50 % unknown to it; and it
 damps the free resonance.
 
-Oracle: the linear plant of python/crane/linear_model.py (written from
+Oracle: the linear plant of python/crane/oracles/linear_model.py (written from
 docs/model.md §1.4) with the obstacle's spring and damper on the load
 (linearized while in contact), discretized exactly (zero-order hold) at
 the communication step h, with the controller's one step of computation
@@ -21,8 +21,8 @@ hold keeps any position: xi is where the load came to rest).
 import numpy as np
 import pytest
 
-from crane import linear_model as lm
-from crane.impact_grid import CASES
+from crane.oracles import linear_model as lm
+from crane.cosim.impact_grid import CASES
 
 H = 1e-3
 DECAY, W_HOLD = 10.0, 25.0  # sigma_h (1/s) and w_h (rad/s), docs/model.md §9

@@ -11,7 +11,7 @@ from libcosimpy.CosimObserver import CosimObserver
 from libcosimpy.CosimSlave import CosimLocalSlave
 
 from conftest import initialize, rel_err
-from crane import linear_model as lm
+from crane.oracles import linear_model as lm
 
 STEP_NS = 1_000_000  # 1 ms
 N = 1000

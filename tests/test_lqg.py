@@ -5,7 +5,7 @@ command saturates."""
 import numpy as np
 import pytest
 
-from crane import master
+from crane.cosim import master
 
 H = 1e-3
 

@@ -1,9 +1,9 @@
-"""crane.master as a user calls it: what it records by default, and
+"""crane.cosim.master as a user calls it: what it records by default, and
 Enumeration values by name."""
 import numpy as np
 import pytest
 
-from crane import master
+from crane.cosim import master
 
 
 def test_records_the_loop_by_default_and_more_on_request():
@@ -29,26 +29,6 @@ def test_enumerations_by_name_are_their_index():
         master.run_fmpy(master.closed_loop({"model": "quadratic"}, {}), 0.01)
 
 
-def test_the_package_installs_with_master_oracles_sweep_and_demos(tmp_path):
-    """`pip install ./python`: the wheel it builds holds the crane package."""
-    import subprocess
-    import sys
-    import zipfile
-
-    from crane.paths import ROOT
-
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps",
-                    "-w", str(tmp_path), str(ROOT / "python")], check=True, capture_output=True)
-    (wheel,) = tmp_path.glob("crane_fmu-*.whl")
-    names = set(zipfile.ZipFile(wheel).namelist())
-    for module in ("master", "scenario", "linear_model", "nonlinear_model", "truth", "sweep", "ssp",
-                   "closed_loop_fmu", "demo", "demo_closed_loop", "paths", "jacobi"):
-        assert f"crane/{module}.py" in names, module
-    assert "crane/jacobi.c" in names
-    entry_points = next(n for n in names if n.endswith("entry_points.txt"))
-    assert "crane-sweep = crane.sweep:main" in zipfile.ZipFile(wheel).read(entry_points).decode()
-
-
 def test_the_direct_loop_gives_the_rows_of_fmpys_calls():
     """The loop's signals by the direct C calls (the default record) and by
     fmpy's calls (taken when a Boolean is recorded too), with a parameter
@@ -69,9 +49,10 @@ def test_the_direct_loop_gives_the_rows_of_fmpys_calls():
 
 
 def test_the_rows_from_python_equal_the_rows_in_c(monkeypatch):
-    """crane.jacobi without a C compiler makes the same calls from Python:
+    """crane.cosim.jacobi without a C compiler makes the same calls from Python:
     the same rows, bit for bit."""
-    from crane import jacobi, scenario
+    from crane import scenario
+    from crane.cosim import jacobi
 
     system = master.closed_loop(scenario.PLANT, scenario.CONTROLLER, xr=master.reference_steps((0.5, 0.3), 0.3))
     in_c = master.run_fmpy(system, 0.6)

@@ -1,5 +1,5 @@
 """CranePlant through co-simulation against the independent numpy oracle of
-docs/model.md §1.4 (python/crane/linear_model.py): step and sine inputs, our own
+docs/model.md §1.4 (python/crane/oracles/linear_model.py): step and sine inputs, our own
 stepping loop and fmpy's simulate_fmu."""
 import dataclasses
 
@@ -8,7 +8,7 @@ import pytest
 from fmpy import simulate_fmu
 
 from conftest import plant_cosimulate, rel_err
-from crane import linear_model as lm
+from crane.oracles import linear_model as lm
 
 OUTPUTS = ("xp", "pLe", "aL")
 TOL = 1e-9

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from conftest import plant_cosimulate, rel_err
-from crane import linear_model as lm
+from crane.oracles import linear_model as lm
 
 # docs/model.md §2.3, "Bode values of the linear model": omega -> (|G|, phase deg)
 # for u->xP, u->pLe (Pa), u->aL (m/s2). The spec, as written there.

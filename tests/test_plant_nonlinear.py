@@ -13,8 +13,8 @@ from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
-from crane import linear_model as lm
-from crane import nonlinear_model as nm
+from crane.oracles import linear_model as lm
+from crane.oracles import nonlinear_model as nm
 
 NONLINEAR = 2
 A1, A2 = 1.2272e-2, 8.4234e-3
@@ -168,7 +168,7 @@ def test_small_signal_frequency_response_matches_linear(plant, w):
     (0.1 l each, +2 %/+3 % capacitance against (6)) the resonance sits 0.4 %
     lower, which near 20.55 rad/s shows as 4.9 degrees of phase. The
     nonlinear/linear ratio is judged against the same ratio of the
-    nonlinear oracle linearized at rest (crane.truth, overlap removed) and
+    nonlinear oracle linearized at rest (crane.oracles.truth, overlap removed) and
     the linear model: within 0.5 degrees and 1 % (measured: 0.025 degrees;
     0.47 % in gain at the resonance, the one figure above the fit's noise:
     the small signal's own nonlinearity, the pressures swinging by ~2 % of
@@ -180,7 +180,7 @@ def test_small_signal_frequency_response_matches_linear(plant, w):
     Gains also within 5 % of the linear variant outright. With the dead
     volumes -> 0 (V1 = A1 xP, V2 = A2 (l - xP), exactly (6) at xp0 = l/2)
     the complex responses agree within 5 %."""
-    from crane import truth
+    from crane.oracles import truth
 
     g_lin = sine_response(plant, 1, w)
     g_nl = sine_response(plant, NONLINEAR, w)

@@ -1,7 +1,7 @@
 """rust-fmi's importer (the `fmi` crate from crates.io, a dev-dependency of
 crane-closed-loop: crane-closed-loop/examples/rust_fmi.rs) loads the two
 FMI 2.0 FMUs and CraneClosedLoop.fmu and runs them: the two in Jacobi order
-at 1 ms, the closed loop at 10 ms. Both runs must equal fmpy's (crane.master
+at 1 ms, the closed loop at 10 ms. Both runs must equal fmpy's (crane.cosim.master
 on the two FMUs; the closed-loop FMU stepped through fmpy's instance) bit
 for bit: another importer making the same calls must get the same numbers.
 Its FMI 3.0 parser refuses the FMI 3.0 FMUs: a strict expected failure."""
@@ -10,7 +10,8 @@ import subprocess
 import numpy as np
 import pytest
 
-from crane import master, scenario, sweep
+from crane import scenario
+from crane.cosim import master, sweep
 from crane.paths import (CLOSED_LOOP_FMU, CLOSED_LOOP_FMU3, CONTROLLER_FMU, CONTROLLER_FMU3, PLANT_FMU,
                          PLANT_FMU3, ROOT)
 

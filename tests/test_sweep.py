@@ -1,4 +1,4 @@
-"""Parameter studies (scripts/sweep, crane.sweep): the grid, a row per point
+"""Parameter studies (scripts/sweep, crane.cosim.sweep): the grid, a row per point
 with figures that agree with the project's own master, failures recorded
 without stopping the study, and the same command on a Dask cluster started
 by hand on localhost."""
@@ -12,8 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from crane import master, scenario, sweep
-from crane.closed_loop_metrics import step_metrics, step_times
+from crane import scenario
+from crane.cosim import master, sweep
+from crane.cosim.closed_loop_metrics import step_metrics, step_times
 from crane.paths import CONTROLLER_FMU, PLANT_FMU, ROOT
 
 SECONDS = 20.0  # two reference steps: enough for the metrics, quick
@@ -34,7 +35,7 @@ def _rows(tmp_path):
 
 def test_a_row_agrees_with_the_master():
     """The sweep's figures for one point against the same point run by
-    crane.master (fmpy, Jacobi) and evaluated by crane.closed_loop_metrics:
+    crane.cosim.master (fmpy, Jacobi) and evaluated by crane.cosim.closed_loop_metrics:
     the runs are bit-identical (tests/test_closed_loop_artifacts.py), the
     sweep samples at 10 ms, so the settling time may round up by one sample."""
     point = {"M2": 1.2e5, "plant.K": 3e7}  # a bare name sets the plant's: the controller is told nothing

@@ -1,7 +1,7 @@
 """The load is unknown and changes (docs/model.md §9, the load estimate):
 the controller at its defaults, told nothing of the plant's load, with the
 sensor noise of crane.scenario.SENSOR_NOISE, on both plants. The grids run
-on Dask (crane.sweep for the report's experiment, crane.cluster for the
+on Dask (crane.cosim.sweep for the report's experiment, crane.cosim.cluster for the
 load changes), one worker per core.
 
 Bounds, from the requirement (docs/testing.md):
@@ -23,8 +23,8 @@ import itertools
 import numpy as np
 import pytest
 
-from crane import cluster
-from crane.load_studies import CHANGE_AT, LOADS, load_change, experiment_grid
+from crane.cosim import cluster
+from crane.cosim.load_studies import CHANGE_AT, LOADS, load_change, experiment_grid
 
 SEEDS = (1, 2, 3, 4, 5)
 ESTIMATE_BOUND = {"linear": 0.05, "nonlinear": 0.07}

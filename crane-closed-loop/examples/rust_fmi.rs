@@ -3,7 +3,7 @@
 //!
 //!     rust_fmi PLANT.fmu CONTROLLER.fmu CLOSED_LOOP.fmu SECONDS [NAME=VALUE ...]
 //!
-//! runs the report's experiment (reference steps of crane.master) twice:
+//! runs the report's experiment (reference steps of crane.cosim.master) twice:
 //! the two FMI 2.0 FMUs in Jacobi order at 1 ms, and the closed-loop FMU
 //! at 10 ms; NAME=VALUE are start values as `plant.M2=1.2e5` (Reals; an
 //! integer value is set as an Integer). Prints, per 10 ms point, xp and u
@@ -20,7 +20,7 @@ use fmi::traits::FmiImport;
 
 type Result<T> = std::result::Result<T, Box<dyn std::error::Error>>;
 
-/// The report's reference: 0.5, 0.3, ... every 10 s (crane.master.reference_steps).
+/// The report's reference: 0.5, 0.3, ... every 10 s (crane.cosim.master.reference_steps).
 fn xr(t: f64) -> f64 {
     const LEVELS: [f64; 6] = [0.5, 0.3, 0.5, 0.3, 0.5, 0.3];
     LEVELS[(((t + 1e-9) / 10.0).floor() as usize).min(LEVELS.len() - 1)]

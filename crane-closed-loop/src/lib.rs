@@ -1,7 +1,7 @@
 //! CraneClosedLoop: CranePlant and CraneController in the report's closed
 //! loop (Fig. 12) as one co-simulation model, for FMI 2.0 and 3.0 alike.
 //! Each model runs in an `fmu_core::Instance` of its own, called as an
-//! importer calls its FMU, in the order of crane.master's Jacobi loop: at
+//! importer calls its FMU, in the order of crane.cosim.master's Jacobi loop: at
 //! every inner step of 1 ms both models' outputs are read, both are set,
 //! both step. So the closed loop gives the two FMUs' results bit for bit,
 //! whatever the communication step (a whole number of inner steps).
@@ -228,7 +228,7 @@ impl Model for CraneClosedLoop {
             values.real(c::impact_reset + CONTROLLER_OFFSET),
         ];
         for _ in 0..n as u64 {
-            // The inner points as crane.master counts them: start + k h.
+            // The inner points as crane.cosim.master counts them: start + k h.
             let t = self.start_time + self.steps as f64 * STEP;
             self.inner_step(t, &external)?;
             self.steps += 1;

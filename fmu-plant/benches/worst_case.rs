@@ -7,7 +7,7 @@
 //! integrator made in that doStep. Through the `Model` API (`do_step` +
 //! `outputs`, beneath the C boundary's checks).
 //!
-//! - the impact grid of `python/crane/impact_grid.py` (stiffness k, damping
+//! - the impact grid of `python/crane/cosim/impact_grid.py` (stiffness k, damping
 //!   ratio ζ, approach speed v; load-holding valves): the load lowered from
 //!   0.4 m onto the obstacle at 0.3 m by a proportional loop tracking a
 //!   ramp at v, pressed on after contact (repeated impacts as it bounces);

@@ -1,7 +1,7 @@
 """A seeded random validation campaign of impact detection and the hold
 after it (docs/model.md §9) over the whole envelope, on Dask
-(crane.cluster.map_cases): the impact grid's requirements
-(crane.impact_grid, tests/test_impact_grid.py) judged on scenarios that no
+(crane.cosim.cluster.map_cases): the impact grid's requirements
+(crane.cosim.impact_grid, tests/test_impact_grid.py) judged on scenarios that no
 constant was tuned on.
 
 A scenario: the nonlinear plant (model 2) lowers its load from rest at
@@ -28,7 +28,7 @@ first exceeding F_min, no impact latched before the first contact, max
 true |vp| below HOLD_SPEED from 0.3 s and from 1 s after detection, the
 resting contact force at most REST_RATIO times the static load (the
 plant's F0, docs/model.md §3.3), the force estimate within 15 % from
-0.5 s after detection (under noise 15 % + 6 sigma_f, crane.impact_grid).
+0.5 s after detection (under noise 15 % + 6 sigma_f, crane.cosim.impact_grid).
 
     draw(n, seed) -> list of scenarios (plain dicts)
     run_scenario(scenario) -> row (dict; never raises)
@@ -37,12 +37,14 @@ plant's F0, docs/model.md §3.3), the force estimate within 15 % from
     summary(rows) -> markdown lines
     run(n, seed, out_dir, scheduler=None, workers=None, progress=True) -> rows
     main(argv)   # scripts/campaign --n N --seed S [--scheduler ADDR] [--workers W] [--out DIR]
+                 #                  [--fmu PATH | --fmu-dir DIR]
 
 Writes out_dir/results.csv (a row per scenario: its draw, every metric, the
 pass flags), out_dir/summary.md (the pass rate of each requirement, overall
 and per factor), out_dir/pass_rate.png (against k and the contact speed)
 and out_dir/worst.png (the worst cases' traces, run again recording them).
-The workers read the closed-loop FMU from crane.paths.CLOSED_LOOP_FMU.
+The workers read the closed-loop FMU from its path (`fmu`, else
+crane.paths.CLOSED_LOOP_FMU, resolved where the campaign starts).
 """
 from __future__ import annotations
 
@@ -57,12 +59,13 @@ from pathlib import Path
 
 import numpy as np
 
-from crane import master, scenario
-from crane import impact_grid as grid
-from crane.impact_grid import FORCE_ERROR, H, HOLD_AFTER, HOLD_SPEED, LATENCY, U_MAX, X0, X_END
-from crane.load_studies import PRIOR
-from crane.nonlinear_model import Parameters
-from crane.paths import CLOSED_LOOP_FMU, OUT_DIR
+from crane import paths, scenario
+from crane._extras import pyplot
+from crane.cosim import master, sweep
+from crane.cosim import impact_grid as grid
+from crane.cosim.impact_grid import FORCE_ERROR, H, HOLD_AFTER, HOLD_SPEED, LATENCY, U_MAX, X0, X_END
+from crane.cosim.load_studies import PRIOR
+from crane.oracles.nonlinear_model import Parameters
 
 # The seeds: the hold's constants are tuned on TUNING_SEED's draws and
 # checked on CHECK_SEED's (tests/test_campaign.py), never asserted on the
@@ -178,11 +181,8 @@ def arrival(s: dict) -> float:
     return t_approach(s) + (s["height"] / s["v_ramp"] if s["approach"] == "ramp" else 0.0)
 
 
-@functools.lru_cache(maxsize=None)
-def _variables():
-    from crane.sweep import closed_loop_variables
-
-    return closed_loop_variables()
+def _variables(fmu=None):
+    return sweep.closed_loop_variables(fmu)
 
 
 @functools.lru_cache(maxsize=4)
@@ -190,24 +190,23 @@ def _fmu_bytes(path: str, _mtime: int) -> bytes:
     return Path(path).read_bytes()
 
 
-def start_values(s: dict) -> dict:
+def start_values(s: dict, fmu=None) -> dict:
     """The closed-loop FMU's start values (enumerations by index)."""
-    from crane.sweep import start_values as indexed
-
     point = {f"plant.{k}": v for k, v in plant_start(s).items()}
     point.update({f"controller.{k}": v for k, v in controller_start(s).items()})
-    return indexed(point, _variables())
+    return sweep.start_values(point, _variables(fmu))
 
 
-def simulate(starts: dict, xr: np.ndarray, done) -> tuple[np.ndarray, int]:
-    """The closed-loop FMU from t = 0 at the steps of H, xr[k] over step k,
+def simulate(starts: dict, xr: np.ndarray, done, fmu=None) -> tuple[np.ndarray, int]:
+    """The closed-loop FMU (sweep.closed_loop_path(fmu)) from t = 0 at the
+    steps of H, xr[k] over step k,
     in chunks of CHUNK steps until done(rows so far) or the end of xr:
     (rows of OUTPUTS then `impact` as 0/1, impact_cause at the end). The FMU
-    loaded once per process (crane.sweep), the rows in C (crane.jacobi)."""
-    from crane.jacobi import Call, Instance, Loop
-    from crane.sweep import _loaded
+    loaded once per process (crane.cosim.sweep), the rows in C (crane.cosim.jacobi)."""
+    from crane.cosim.jacobi import Call, Instance, Loop
 
-    loaded = _loaded(_fmu_bytes(str(CLOSED_LOOP_FMU), CLOSED_LOOP_FMU.stat().st_mtime_ns))
+    path = sweep.closed_loop_path(fmu)
+    loaded = sweep._loaded(_fmu_bytes(str(path), path.stat().st_mtime_ns))
     fmu = loaded.start(starts)
     try:
         vr = lambda names: [fmu.vars[n].valueReference for n in names]  # noqa: E731
@@ -252,13 +251,13 @@ def run_limit(s: dict) -> float:
     return arrival(s) + NO_CONTACT + 2 * AFTER
 
 
-def record(s: dict, log: io.StringIO | None = None) -> dict:
-    """The run of a scenario as crane.impact_grid.figures takes it: time
+def record(s: dict, log: io.StringIO | None = None, fmu=None) -> dict:
+    """The run of a scenario as crane.cosim.impact_grid.figures takes it: time
     and the signals by their plant./controller. names. What the FMUs log
-    (through fmpy's default logger, crane.sweep.run_point) goes to `log`."""
+    (through fmpy's default logger, crane.cosim.sweep.run_point) goes to `log`."""
     t = np.arange(int(round(run_limit(s) / H)) + 1) * H
     with contextlib.redirect_stdout(log if log is not None else io.StringIO()):
-        rows, cause = simulate(start_values(s), reference(s, t), _stop_test(s))
+        rows, cause = simulate(start_values(s, fmu), reference(s, t), _stop_test(s), fmu)
     r = {"time": t[:len(rows)], "controller.xr": rows[:, -1]}
     for i, name in enumerate(OUTPUTS):
         side = "plant" if name in ("xp", "vp", "vL", "f_contact") else "controller"
@@ -271,10 +270,10 @@ def record(s: dict, log: io.StringIO | None = None) -> dict:
 # ----- the metrics -----------------------------------------------------------------
 
 def metrics(r: dict, t_approach: float, noisy: bool) -> dict:
-    """The figures of a run (crane.impact_grid.figures, and the hold from
+    """The figures of a run (crane.cosim.impact_grid.figures, and the hold from
     +HOLD_LATE, the resting force, the false alarm) and a pass flag per
     requirement. σ_f is measured in the second at rest before the approach
-    (crane.impact_grid.force_noise; during the approach the unknown load's
+    (crane.cosim.impact_grid.force_noise; during the approach the unknown load's
     error times aL adds to the estimate's noise). A contact whose force
     never exceeds F_min need not be detected (the latency), but then has
     no hold either."""
@@ -327,14 +326,14 @@ def _plain(v):
     return v.item() if isinstance(v, np.generic) else v
 
 
-def run_scenario(s: dict) -> dict:
+def run_scenario(s: dict, fmu=None) -> dict:
     """The row of one scenario: its draw, its metrics, `error` (empty, or
     the failure's message: a failure is a row, never a raise) and the
     wall time `seconds`."""
     t0 = time.perf_counter()
     log = io.StringIO()
     try:
-        row = {**s, **metrics(record(s, log), t_approach(s), s["noise"]), "error": ""}
+        row = {**s, **metrics(record(s, log, fmu), t_approach(s), s["noise"]), "error": ""}
     except Exception as e:  # noqa: BLE001 - a failed scenario is a result
         problems = [line.split("] ", 1)[-1] for line in log.getvalue().splitlines()
                     if line.startswith(("[WARNING]", "[ERROR]", "[FATAL]"))]
@@ -345,9 +344,9 @@ def run_scenario(s: dict) -> dict:
     return row
 
 
-def traces(s: dict) -> tuple[dict, dict]:
+def traces(s: dict, fmu=None) -> tuple[dict, dict]:
     """(row, run) of a scenario: its metrics and its recorded signals."""
-    r = record(s)
+    r = record(s, fmu=fmu)
     return {**s, **metrics(r, t_approach(s), s["noise"])}, r
 
 
@@ -462,10 +461,7 @@ def worst_cases(rows, count=4):
 
 def plot_pass_rates(rows, path: Path, bins=8):
     """Pass rate of each requirement against k and the contact speed."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.8), sharey=True)
     speeds = np.array([_finite(r.get("v_contact")) for r in rows])
@@ -494,10 +490,7 @@ def plot_worst(cases, path: Path):
     """The worst cases' traces from 0.2 s before the contact: vp (its axis
     on the hold's scale, the approach clipped), f_contact, f_impact_hat and
     the impact latch."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, axes = plt.subplots(2, max(1, len(cases)), figsize=(4 * max(1, len(cases)), 6), squeeze=False)
     for j, (row, r) in enumerate(cases):
@@ -528,18 +521,20 @@ def plot_worst(cases, path: Path):
 
 
 def run(n: int, seed: int, out_dir: Path, scheduler: str | None = None, workers: int | None = None,
-        progress: bool = True, command: str = "") -> list[dict]:
-    """The campaign: draw(n, seed) on Dask, then results.csv, summary.md,
+        progress: bool = True, command: str = "", fmu=None) -> list[dict]:
+    """The campaign: draw(n, seed) on Dask through the closed-loop FMU
+    sweep.closed_loop_path(fmu), then results.csv, summary.md,
     pass_rate.png and worst.png in out_dir; the rows in draw order."""
-    from crane.cluster import map_cases
+    from crane.cosim.cluster import map_cases
 
+    fmu = str(sweep.closed_loop_path(fmu))  # a missing FMU said before the cluster starts
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     scenarios = draw(n, seed)
     say = (lambda text: print(text, file=sys.stderr)) if progress else (lambda text: None)
     say(f"campaign: {n} scenarios of seed {seed} on {scheduler or 'a LocalCluster'}")
     t0 = time.perf_counter()
-    rows = map_cases(run_scenario, [(s,) for s in scenarios], workers=workers, scheduler=scheduler,
+    rows = map_cases(run_scenario, [(s, fmu) for s in scenarios], workers=workers, scheduler=scheduler,
                      progress=progress, label="scenarios")
     say(f"campaign: {n} scenarios in {time.perf_counter() - t0:.1f} s "
         f"({np.mean([r['seconds'] for r in rows]):.2f} s each on a worker)")
@@ -547,24 +542,28 @@ def run(n: int, seed: int, out_dir: Path, scheduler: str | None = None, workers:
     (out_dir / "summary.md").write_text("\n".join(summary(rows, command)) + "\n")
     plot_pass_rates(rows, out_dir / "pass_rate.png")
     worst = worst_cases(rows)
-    plot_worst([traces({k: r[k] for k in scenarios[0]}) for r in worst], out_dir / "worst.png")
+    plot_worst([traces({k: r[k] for k in scenarios[0]}, fmu) for r in worst], out_dir / "worst.png")
     say(f"campaign: wrote {out_dir}/results.csv, summary.md, pass_rate.png, worst.png")
     return rows
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="scripts/campaign", description=__doc__.split("\n\n")[0],
+    ap = argparse.ArgumentParser(prog="crane-campaign", description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--n", type=int, required=True, help="number of scenarios")
     ap.add_argument("--seed", type=int, required=True, help="the draw's seed")
     ap.add_argument("--scheduler", help="address of a running Dask scheduler (tcp://host:port)")
     ap.add_argument("--workers", type=int, help="LocalCluster workers (default: one per core)")
-    ap.add_argument("--out", default=str(OUT_DIR / "campaign"), help="output folder (default out/campaign)")
+    ap.add_argument("--out", help="output folder (default: campaign/ in CRANE_OUT_DIR, else in the "
+                    "repository's out/, else in ./out)")
+    sweep.fmu_options(ap)
     a = ap.parse_args(argv)
+    fmu = sweep.chosen_fmu(ap, a)
     if a.n < 1:
         ap.error("--n must be at least 1")
     command = f"scripts/campaign --n {a.n} --seed {a.seed}"
-    rows = run(a.n, a.seed, Path(a.out), scheduler=a.scheduler, workers=a.workers, command=command)
+    out = Path(a.out) if a.out else paths.out_dir() / "campaign"
+    rows = run(a.n, a.seed, out, scheduler=a.scheduler, workers=a.workers, command=command, fmu=fmu)
     print("\n".join(summary(rows, command)))
 
 

@@ -11,10 +11,10 @@
    (k = 3e7 N/m, damping ratio 0.2) with the load-holding valves, lowered
    at 50 mm/s: positions, the §7 signals (aL and its high-pass), the force
    estimate against its threshold; and the latency table of the contact
-   grid (python/crane/impact_grid.py, the cases of tests/test_impact_grid.py);
+   grid (python/crane/cosim/impact_grid.py, the cases of tests/test_impact_grid.py);
    the hold on timber under the default sensor noise (three seeds) beside
    the clean run; and the pass rates of a small draw of the hold
-   validation campaign (python/crane/campaign.py, its check seed).
+   validation campaign (python/crane/cosim/campaign.py, its check seed).
 3. Deformation compensation (report §6): the linear plant carries a static
    load force f = 50 kN (the arm deflects 1 mm); the load position error
    with the compensation off and on, PID type and LQG.
@@ -26,7 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
-from crane import impact_grid, master
+from crane._extras import pyplot
+from crane.cosim import impact_grid, master
 
 H = 1e-3
 OBSTACLE = {"model": 2, "obstacle": True, "x_obstacle": 0.33, "k_obstacle": 1e8, "d_obstacle": 2e6}
@@ -146,7 +147,7 @@ def noisy_hold_figure(out, plt):
 
 def campaign_rates(out) -> list[str]:
     """The pass rates of a small draw of the hold validation campaign."""
-    from crane import campaign
+    from crane.cosim import campaign
 
     rows = campaign.run(CAMPAIGN_DRAW, campaign.CHECK_SEED, out / "campaign", progress=False)
     rates = campaign.overall_rates(rows)
@@ -156,10 +157,7 @@ def campaign_rates(out) -> list[str]:
 
 
 def run(out_dir) -> str:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

@@ -4,11 +4,11 @@ parameter study's throughput as a share of what the floor allows on the
 machine's cores.
 
 The floor: CranePlant and CraneController (FMI 2.0, the linux64
-libraries) stepped in Jacobi order at 1 ms by a C loop (crane/jacobi.c,
+libraries) stepped in Jacobi order at 1 ms by a C loop (crane/cosim/jacobi.c,
 built with the C compiler), nothing recorded: the models' own cost plus
 the C calls' (the instances are made by fmpy, outside the timing).
 
-    .venv/bin/python -m crane.bench_loop [--sweep-points N] [--memory-points M] [--quick]
+    .venv/bin/python -m crane.cosim.bench_loop [--sweep-points N] [--memory-points M] [--quick]
                                          [--repeat R] [--scaling]
 """
 from __future__ import annotations
@@ -21,8 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
-from crane import jacobi, master, scenario, sweep
-from crane.paths import CONTAINER_FMU, CONTROLLER_FMU, FMU_DIR, PLANT_FMU
+from crane import scenario
+from crane.cosim import jacobi, master, sweep
+from crane import paths
+from crane._extras import need
 
 
 def _timed(f, repeat=3):
@@ -60,9 +62,8 @@ def floor(seconds: float, repeat=3) -> float:
 
 
 def _ecos(T, xr):
-    from ecospy import EcosSimulation
-
-    sim = EcosSimulation(step_size=scenario.STEP, ssp_path=str(FMU_DIR / "CraneClosedLoop.ssp"))
+    ssp = paths.FMU_DIR / "CraneClosedLoop.ssp"
+    sim = need("ecospy").EcosSimulation(step_size=scenario.STEP, ssp_path=str(ssp))
     sim.init(parameter_set="demo")
     for k in range(int(T / scenario.STEP)):
         sim.set_real("controller::xr", xr(k * scenario.STEP))
@@ -75,12 +76,12 @@ def _simulate_fmu(T):
     from fmpy import simulate_fmu
 
     h = sweep.OUTPUT_INTERVAL
-    simulate_fmu(str(sweep.CLOSED_LOOP_FMU), stop_time=T, step_size=h, output_interval=h,
+    simulate_fmu(str(paths.CLOSED_LOOP_FMU), stop_time=T, step_size=h, output_interval=h,
                  input=sweep.closed_loop_inputs(master.reference_steps(), T, h), output=["xp", "u"])
 
 
 def _python_rows(f):
-    """f() with crane.jacobi's rows made from Python (no C compiler)."""
+    """f() with crane.cosim.jacobi's rows made from Python (no C compiler)."""
     native = jacobi.native
     jacobi.native = lambda: None
     try:
@@ -90,16 +91,16 @@ def _python_rows(f):
 
 
 def paths(T: float, quick: bool):
-    fmus = {"plant": (PLANT_FMU, scenario.PLANT), "controller": (CONTROLLER_FMU, scenario.CONTROLLER)}
+    fmus = {"plant": (paths.PLANT_FMU, scenario.PLANT), "controller": (paths.CONTROLLER_FMU, scenario.CONTROLLER)}
     xr = master.reference_steps()
     loop = master.System(fmus=fmus, inputs={"controller.xr": xr})
     everything = master.System(fmus=fmus, inputs={"controller.xr": xr}, record="all")
-    fmu, container = sweep.CLOSED_LOOP_FMU.read_bytes(), CONTAINER_FMU.read_bytes()
+    fmu, container = paths.CLOSED_LOOP_FMU.read_bytes(), paths.CONTAINER_FMU.read_bytes()
     for f in (fmu, container):
         sweep.run_point({}, {}, f, 1.0)  # unpack once, as a worker does
     rows = [
-        ("crane.master, the loop's signals (C rows)", lambda: master.run_fmpy(loop, T), 3),
-        ("crane.master, the loop's signals, rows from Python (ctypes)",
+        ("crane.cosim.master, the loop's signals (C rows)", lambda: master.run_fmpy(loop, T), 3),
+        ("crane.cosim.master, the loop's signals, rows from Python (ctypes)",
          lambda: _python_rows(lambda: master.run_fmpy(loop, T)), 1),
         ("CraneClosedLoop.fmu (crane-closed-loop), one sweep point (10 ms, C rows)",
          lambda: sweep.run_point({}, {}, fmu, T), 3),
@@ -108,8 +109,8 @@ def paths(T: float, quick: bool):
     ]
     if not quick:
         rows += [
-            ("crane.master through fmpy's calls, record=\"all\"", lambda: master.run_fmpy(everything, T), 1),
-            ("crane.master through libcosim, the loop's signals", lambda: master.run_libcosim(loop, T), 1),
+            ("crane.cosim.master through fmpy's calls, record=\"all\"", lambda: master.run_fmpy(everything, T), 1),
+            ("crane.cosim.master through libcosim, the loop's signals", lambda: master.run_libcosim(loop, T), 1),
             ("CraneClosedLoop.ssp in Ecos, xr set every step from Python", lambda: _ecos(T, xr), 1),
         ]
     return [(name, _timed(f, repeat)) for name, f, repeat in rows]
@@ -185,10 +186,11 @@ def _rss_mib() -> float:
 def memory(n_points: int, T: float, every: int = 50) -> dict:
     """Each worker's resident memory (MiB) after every `every` points of an
     n-point study on a LocalCluster of two workers."""
+    need("dask.distributed")
     from dask.distributed import Client, LocalCluster, as_completed
 
     variables = sweep.closed_loop_variables()
-    fmu_bytes = sweep.CLOSED_LOOP_FMU.read_bytes()
+    fmu_bytes = paths.CLOSED_LOOP_FMU.read_bytes()
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
             Client(cluster) as client:
         fmu = client.scatter(fmu_bytes, broadcast=True)
@@ -226,7 +228,7 @@ def main():
     print(f"{'path':72s} {'wall [s]':>9s} {'x floor':>8s}")
     for name, t in paths(T, a.quick):
         print(f"{name:72s} {t:9.3f} {t / t_floor:8.2f}")
-    fixed_cost(sweep.CLOSED_LOOP_FMU.read_bytes(), t_floor, T)
+    fixed_cost(paths.CLOSED_LOOP_FMU.read_bytes(), t_floor, T)
     scaling(a.sweep_points, T, a.repeat, t_floor, cores)
     grid = [("M2", list(np.linspace(3e4, 1.2e5, 20))), ("K", list(np.linspace(3e7, 8e7, 15)))]
     r = study(grid, 2, T)

@@ -1,17 +1,17 @@
-"""A parameter study of the report's experiment on Dask (crane.sweep): the
+"""A parameter study of the report's experiment on Dask (crane.cosim.sweep): the
 load M2 against the arm's stiffness K, 3 x 3 points of 60 s, through the
 closed-loop FMU. Writes out_dir/sweep/results.csv and heat maps."""
 from pathlib import Path
 
-from . import sweep
-from .paths import FMU_DIR
+from crane import paths
+from crane.cosim import sweep
 
 M2 = [3e4, 6e4, 1.2e5]  # kg: the plant's load, which the controller is not told
 K = [3e7, 5e7, 7e7]  # N/m: the default 5e7 and ±40 %
 
 
 def run(out_dir: Path) -> str:
-    if not (FMU_DIR / "CraneClosedLoop.fmu").is_file():
+    if not paths.CLOSED_LOOP_FMU.is_file():
         return "Parameter study: skipped, CraneClosedLoop.fmu is missing (scripts/build-fmus)"
     params = [("plant.M2", M2), ("plant.K", K)]  # the plant's: the controller learns the load
     rows = sweep.run(params, Path(out_dir) / "sweep", 60.0, progress=False)

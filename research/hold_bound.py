@@ -2,7 +2,7 @@
 on max |vP| from `after` s past detection, over every command sequence
 |u| <= u_max, found as a linear program (scipy's HiGHS).
 
-Model: the linear plant of docs/model.md §1.4 (crane.linear_model, eqs.
+Model: the linear plant of docs/model.md §1.4 (crane.oracles.linear_model, eqs.
 (12)-(21)) with the obstacle's spring k and damper d on the load while in
 contact (the contact force k (x_obstacle - xL) - d vL, an affine term),
 discretized exactly (zero-order hold) at h. The command is free and known
@@ -33,8 +33,8 @@ CranePlant FMU.
 import numpy as np
 from scipy.optimize import linprog
 
-from crane import linear_model as lm
-from crane import nonlinear_model as nm
+from crane.oracles import linear_model as lm
+from crane.oracles import nonlinear_model as nm
 
 H = 1e-3
 
@@ -60,7 +60,7 @@ def discretize(A, b, c, h=H):
 
 
 def plant_state(run, k):
-    """The nonlinear plant's state (crane.nonlinear_model's order) at sample
+    """The nonlinear plant's state (crane.oracles.nonlinear_model's order) at sample
     k of a run that recorded the plant's xp, vp, xL, vL, p1, p2 and xv (the
     spool's speed vV from the neighbouring samples)."""
     g = lambda name: run["plant." + name]

@@ -107,7 +107,7 @@ class Call:
 
 
 class Loop:
-    """Rows of a Jacobi loop over `instances` (crane.jacobi.Instance)."""
+    """Rows of a Jacobi loop over `instances` (crane.cosim.jacobi.Instance)."""
 
     def __init__(self, instances: list, gets: list, sets: list):
         self.instances, self.gets, self.sets = instances, gets, sets

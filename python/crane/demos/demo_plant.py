@@ -3,25 +3,26 @@ diagram of u -> xP, pLe, aL from co-simulation beside the analytic one
 (the report's Figures 3-5), written as CSV and PNG under out/."""
 from pathlib import Path
 
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 from fmpy import simulate_fmu
 
-from . import linear_model
-from .frequency import fit_sine, sine_window
-from .master import write_csv
-from .paths import PLANT_FMU
+from crane import paths
+from crane._extras import pyplot
+from crane.cosim.frequency import fit_sine, sine_window
+from crane.cosim.master import write_csv
+from crane.oracles import linear_model
+
+plt = pyplot()
 
 H = 1e-3
 OUTPUTS = ["xp", "pLe", "aL"]
 
 
-def simulate(u_of_t, stop, start_values=None, fmu=PLANT_FMU):
+def simulate(u_of_t, stop, start_values=None, fmu=None):
     """Co-simulate the plant with u(t) sampled at each communication point."""
     t = np.arange(0.0, stop + H / 2, H)
     inputs = np.array(list(zip(t, u_of_t(t), np.zeros_like(t))), dtype=[("time", float), ("u", float), ("f", float)])
+    fmu = fmu if fmu is not None else paths.PLANT_FMU
     return simulate_fmu(str(fmu), stop_time=t[-1], step_size=H, output_interval=H, input=inputs,
                         output=OUTPUTS, start_values=start_values or {})
 

@@ -3,6 +3,8 @@ step the settling time to within 1 mm, the overshoot, the final error, and
 the decay time of the resonance in pLe."""
 import numpy as np
 
+from crane._extras import need
+
 
 def step_times(r, xr="controller.xr"):
     """Indices where the reference steps."""
@@ -24,7 +26,7 @@ def step_metrics(r, k0, k1, band=1e-3, xr="controller.xr", xp="plant.xp"):
 def resonance_decay_time(r, k0, k1, w0, ple="plant.pLe", fraction=0.1):
     """Time after the step at k0 until the resonant part of pLe (band-passed
     around w0, zero phase) stays below `fraction` of its peak."""
-    from scipy import signal
+    signal = need("scipy.signal")
 
     h = r["time"][1] - r["time"][0]
     sos = signal.butter(2, [w0 / 2, w0 * 2], btype="bandpass", fs=2 * np.pi / h, output="sos")
@@ -36,7 +38,7 @@ def resonance_decay_time(r, k0, k1, w0, ple="plant.pLe", fraction=0.1):
 
 def design_overshoot(wa, za):
     """Overshoot of the closed position loop (58): (s/wa + 1)/(s²/wa² + 2 za s/wa + 1)."""
-    import control
+    control = need("control")
 
     g = control.tf([1 / wa, 1], [1 / wa**2, 2 * za / wa, 1])
     t = np.linspace(0, 20 / wa, 4000)
@@ -48,7 +50,7 @@ def resonance_decay_rate(r, k0, k1, w0, ple="plant.pLe", floor=0.05):
     """Exponential decay rate σ (1/s) of the resonant part of pLe after the
     step at k0: a least-squares line through log(peak) of the band-passed
     pLe's successive peaks, from its largest peak down to `floor` of it."""
-    from scipy import signal
+    signal = need("scipy.signal")
 
     h = r["time"][1] - r["time"][0]
     sos = signal.butter(2, [w0 / 2, w0 * 2], btype="bandpass", fs=2 * np.pi / h, output="sos")

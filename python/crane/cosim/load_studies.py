@@ -1,7 +1,7 @@
 """The load the controller is not told, and load changes at run time
 (docs/model.md §9, the load estimate M2_hat): the report's experiment over
-loads and stiffnesses through the parameter study (crane.sweep), and load
-changes as cases of plain arguments for crane.cluster.map_cases, with their
+loads and stiffnesses through the parameter study (crane.cosim.sweep), and load
+changes as cases of plain arguments for crane.cosim.cluster.map_cases, with their
 figures. The controller runs at its defaults (as crane.scenario sets them
 for the nonlinear plant's dead band) and is told nothing of the load.
 
@@ -14,8 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
-from crane import master, scenario
-from crane.closed_loop_metrics import step_metrics, step_times
+from crane import scenario
+from crane.cosim import master
+from crane.cosim.closed_loop_metrics import step_metrics, step_times
 
 PRIOR = 6e4  # kg: the controller's default M2, the load estimate's prior
 LOADS = (3e4, 4.5e4, 9e4, 1.2e5, 1.5e5)  # kg: the plant's M2, 0.5 ... 2.5 times the prior
@@ -41,9 +42,9 @@ def starts(model: str, m2: float, seed: int, K: float | None = None) -> tuple[di
 def experiment_grid(model: str, seeds, out_dir: Path, workers: int | None = None) -> list[dict]:
     """The report's experiment (60 s, steps every 10 s) at every load x
     stiffness x seed, the plant's only (the controller is told nothing),
-    through crane.sweep: a row per point with its settling, overshoot,
+    through crane.cosim.sweep: a row per point with its settling, overshoot,
     impact and the estimates' errors against the plant's truth."""
-    from crane import sweep
+    from crane.cosim import sweep
 
     params = [("plant.M2", list(LOADS)), ("plant.K", list(STIFFNESSES)), ("plant.seed", list(seeds)),
               ("plant.model", [model])]
@@ -61,7 +62,7 @@ def load_change(model: str, m2_before: float, m2_after: float, when: str, seed: 
     (the last sample before the next step, and the run's end), against the
     plant's truth for the new load at the held position (the nonlinear
     plant's linearization there)."""
-    from crane.truth import plant_values
+    from crane.oracles.truth import plant_values
 
     plant, controller = starts(model, m2_before, seed)
     t_change = CHANGE_AT[when]

@@ -1,8 +1,8 @@
 """The closed loop as one FMU, `CraneClosedLoop.fmu`, for tools that take a
 single FMU: CranePlant and CraneController embedded unchanged in an FMU
 container built by fmu-manipulation-toolbox's `fmucontainer` (FMI 2.0
-co-simulation), connected by the connection list of `crane.master`,
-stepped in parallel (Jacobi) order at 1 ms inside, as `crane.master` does.
+co-simulation), connected by the connection list of `crane.cosim.master`,
+stepped in parallel (Jacobi) order at 1 ms inside, as `crane.cosim.master` does.
 
 - inputs: `xr` (the controller's reference), `f` (the plant's external
   force), and the controller's Booleans `freeze` and `impact_reset`;
@@ -12,16 +12,15 @@ stepped in parallel (Jacobi) order at 1 ms inside, as `crane.master` does.
   `controller.<name>`, with the report's experiment (`crane.scenario`) as
   start values. Enumerations appear as Integer parameters (their index).
 
-    python -m crane.closed_loop_fmu [OUT_DIR]   # writes OUT_DIR/CraneClosedLoop.fmu
+    python -m crane.cosim.closed_loop_fmu [OUT_DIR]   # writes OUT_DIR/CraneClosedLoop.fmu
 
 The tool warns about a loop of links through the plant; that is the
-feedback loop itself: like `crane.master`, the container initializes each
+feedback loop itself: like `crane.cosim.master`, the container initializes each
 FMU with its own start values and exchanges the outputs at t = 0 before the
-first step, and the result equals `crane.master`'s bit for bit (tested).
+first step, and the result equals `crane.cosim.master`'s bit for bit (tested).
 """
 from __future__ import annotations
 
-import functools
 import json
 import shutil
 import subprocess
@@ -29,22 +28,19 @@ import sys
 import tempfile
 from pathlib import Path
 
-from fmpy import read_model_description
-
-from crane import master, scenario
-from crane.paths import CONTROLLER_FMU, FMU_DIR, PLANT_FMU
+from crane import paths, scenario
+from crane.cosim import master
 
 NAME = "CraneClosedLoop"
-ELEMENTS = {"plant": PLANT_FMU, "controller": CONTROLLER_FMU}
+ELEMENTS = ("plant", "controller")
 INPUTS = ["controller.xr", "plant.f", "controller.freeze", "controller.impact_reset"]
 # Controller outputs not exposed: the LQG gains (39 of them), read them from
 # CraneController.fmu itself.
 HIDDEN = ("Lbar_", "Kbar_", "l0")
 
 
-@functools.lru_cache(maxsize=None)
 def _variables(element):
-    return {v.name: v for v in read_model_description(str(ELEMENTS[element])).modelVariables}
+    return master._variables(paths.elements()[element])[1]
 
 
 def _outputs(element):
@@ -86,14 +82,17 @@ def description(starts: dict | None = None) -> dict:
     }
 
 
-def write(out_dir: Path = FMU_DIR, starts: dict | None = None) -> Path:
-    """Builds out_dir/CraneClosedLoop.fmu from the two FMUs."""
-    out_dir = Path(out_dir)
+def write(out_dir: Path | None = None, starts: dict | None = None) -> Path:
+    """Builds out_dir/CraneClosedLoop.fmu (default: the FMUs' folder) from the two FMUs."""
+    out_dir = Path(out_dir) if out_dir is not None else paths.FMU_DIR
     out_dir.mkdir(parents=True, exist_ok=True)
     tool = Path(sys.executable).with_name("fmucontainer")
+    if not tool.is_file():
+        raise FileNotFoundError(f"{tool} is missing: fmucontainer comes with crane-fmu's extra 'interop': "
+                                "pip install 'crane-fmu[interop]'")
     with tempfile.TemporaryDirectory(prefix="crane-container-") as tmp:
         tmp = Path(tmp)
-        for element, path in ELEMENTS.items():
+        for element, path in paths.elements().items():
             shutil.copyfile(path, tmp / f"{element}.fmu")  # the name is the parameters' prefix
         (tmp / f"{NAME}.json").write_text(json.dumps(description(starts), indent=1))
         run = subprocess.run(
@@ -114,4 +113,4 @@ def write(out_dir: Path = FMU_DIR, starts: dict | None = None) -> Path:
 
 
 if __name__ == "__main__":
-    print(f"wrote {write(Path(sys.argv[1]) if len(sys.argv) > 1 else FMU_DIR)}")
+    print(f"wrote {write(Path(sys.argv[1]) if len(sys.argv) > 1 else None)}")

@@ -1,12 +1,12 @@
 """The closed loop as an SSP 1.0 package, `CraneClosedLoop.ssp`, for tools
 that take a system rather than FMUs: the two FMUs as resources, the
-connection list of `crane.master`, a parameter set with the demo's values
+connection list of `crane.cosim.master`, a parameter set with the demo's values
 (`crane.scenario`) and the default experiment
 (60 s, 1 ms). The reference `controller.xr` is left open, as the system's
 input: an importer drives it (libcosim with a manipulator, Ecos with
 set_real, the closed-loop FMU through its input).
 
-    python -m crane.ssp [OUT_DIR]     # writes OUT_DIR/CraneClosedLoop.ssp
+    python -m crane.cosim.ssp [OUT_DIR]     # writes OUT_DIR/CraneClosedLoop.ssp
 
 Enumerations (given by name or index) go in as their Integer aliases
 (`model_code`, `mode_code`, ...), which every importer can set; libcosim
@@ -21,8 +21,8 @@ from xml.sax.saxutils import quoteattr
 
 from fmpy import read_model_description
 
-from crane import master, scenario
-from crane.paths import CONTROLLER_FMU, FMU_DIR, PLANT_FMU
+from crane import paths, scenario
+from crane.cosim import master
 
 NAME = "CraneClosedLoop"
 # The name of the components' parameter sets: one set in importers that group
@@ -33,7 +33,6 @@ SSD_NS = {
     "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
     "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
 }
-ELEMENTS = {"plant": PLANT_FMU, "controller": CONTROLLER_FMU}
 _TYPE = {"Real": "Real", "Integer": "Integer", "Enumeration": "Integer", "Boolean": "Boolean"}
 
 
@@ -71,7 +70,7 @@ def ssd(starts: dict | None = None) -> str:
         f'  <ssd:System name="{NAME}" description="The crane\'s closed loop: CranePlant and CraneController">',
         "    <ssd:Elements>",
     ]
-    for element, path in ELEMENTS.items():
+    for element, path in paths.elements().items():
         md = read_model_description(str(path))
         variables = {v.name: v for v in md.modelVariables}
         lines.append(
@@ -126,18 +125,19 @@ def ssd(starts: dict | None = None) -> str:
     return "\n".join(lines)
 
 
-def write(out_dir: Path = FMU_DIR, starts: dict | None = None) -> Path:
-    """Writes out_dir/CraneClosedLoop.ssp (reproducible: fixed entry times)."""
-    out_dir = Path(out_dir)
+def write(out_dir: Path | None = None, starts: dict | None = None) -> Path:
+    """Writes out_dir/CraneClosedLoop.ssp (default: the FMUs' folder;
+    reproducible: fixed entry times)."""
+    out_dir = Path(out_dir) if out_dir is not None else paths.FMU_DIR
     out_dir.mkdir(parents=True, exist_ok=True)
     path = out_dir / f"{NAME}.ssp"
     with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
         entries = [("SystemStructure.ssd", ssd(starts).encode())]
-        entries += [(f"resources/{p.name}", p.read_bytes()) for p in ELEMENTS.values()]
+        entries += [(f"resources/{p.name}", p.read_bytes()) for p in paths.elements().values()]
         for name, data in entries:
             z.writestr(zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0)), data, zipfile.ZIP_DEFLATED)
     return path
 
 
 if __name__ == "__main__":
-    print(f"wrote {write(Path(sys.argv[1]) if len(sys.argv) > 1 else FMU_DIR)}")
+    print(f"wrote {write(Path(sys.argv[1]) if len(sys.argv) > 1 else None)}")

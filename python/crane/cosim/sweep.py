@@ -3,12 +3,12 @@
 point of a full grid of plant and controller parameters, each run in a Dask
 worker through the closed-loop FMU (CraneClosedLoop.fmu, loaded once per
 worker, its instance reset between points, and stepped at 10 ms by
-crane.jacobi's loop: xr set where it
+crane.cosim.jacobi's loop: xr set where it
 changes, the outputs read into one preallocated array; about 1.1 x the
 models' own cost, docs/benchmarks.md).
 
     scripts/sweep [--scheduler ADDRESS] [--out DIR] [--seconds T] [--workers N]
-                  --param NAME=V1,V2,... [--param ...]
+                  [--fmu PATH | --fmu-dir DIR] --param NAME=V1,V2,... [--param ...]
 
 NAME is a parameter of the plant or the controller, as in their FMUs (M2,
 K, seed, sigma_pLe, mode, ...). A name both have (the plant's physical
@@ -21,8 +21,9 @@ take their names (mode=adaptive,lqg).
 
 Without --scheduler a dask.distributed LocalCluster with one worker per core
 runs the points; with --scheduler tcp://host:port they go to that cluster,
-so the same study scales out unchanged. The FMU travels to the workers with
-the tasks, so they need nothing but the Python environment; each worker is
+so the same study scales out unchanged. The closed-loop FMU is --fmu, else
+CraneClosedLoop.fmu in --fmu-dir, CRANE_FMU_DIR or the repository's
+target/fmu (crane.paths); it travels to the workers with the tasks, so they need nothing but the Python environment; each worker is
 prepared (the FMU unpacked and loaded) before the points start, and the
 points go to the workers in batches (`batches`).
 
@@ -37,7 +38,6 @@ from __future__ import annotations
 import argparse
 import contextlib
 import csv
-import functools
 import hashlib
 import io
 import itertools
@@ -50,8 +50,9 @@ from pathlib import Path
 
 import numpy as np
 
-from crane import master, scenario
-from crane.paths import CLOSED_LOOP_FMU
+from crane import paths, scenario
+from crane._extras import need, pyplot
+from crane.cosim import master
 
 ESTIMATES = [("Kx_hat", "Kx"), ("w0_hat", "w0"), ("z0_hat", "z0"), ("Kp1_hat", "Kp1")]
 METRICS = ["settling_time", "overshoot", "final_error", "max_u"] + [f"{e}_error" for e, _ in ESTIMATES]
@@ -82,7 +83,7 @@ def parse_param(text: str, variables: dict) -> tuple[str, list]:
         raise ValueError(f"--param {text}: expected NAME=V1,V2,...")
     name, values = text.split("=", 1)
     full = targets(name, variables)[0]
-    items = enumeration_items(full)
+    items = enumeration_items(variables[full])
     out = []
     for v in values.split(","):
         v = v.strip()
@@ -101,19 +102,11 @@ def parse_param(text: str, variables: dict) -> tuple[str, list]:
     return name, out
 
 
-@functools.lru_cache(maxsize=None)
-def enumeration_items(full_name: str):
-    """The item names of an enumeration parameter of a component FMU, or None."""
-    from fmpy import read_model_description
-
-    from crane.closed_loop_fmu import ELEMENTS
-
-    element, name = full_name.split(".", 1)
-    md = read_model_description(str(ELEMENTS[element]))
-    v = next(x for x in md.modelVariables if x.name == name)
-    if v.type != "Enumeration":
+def enumeration_items(variable):
+    """The item names of an enumeration parameter of the closed-loop FMU, or None."""
+    if variable.type != "Enumeration":
         return None
-    return [item.name for item in v.declaredType.items]
+    return [item.name for item in variable.declaredType.items]
 
 
 def start_values(point: dict, variables: dict) -> dict:
@@ -122,7 +115,7 @@ def start_values(point: dict, variables: dict) -> dict:
     out = {}
     for name, v in point.items():
         for full in targets(name, variables):
-            out[full] = enumeration_items(full).index(v) + 1 if isinstance(v, str) else v
+            out[full] = enumeration_items(variables[full]).index(v) + 1 if isinstance(v, str) else v
     return out
 
 
@@ -174,7 +167,7 @@ class _Loaded:
         Real `outputs` into columns 0.., `impact` after them, xr from the
         last column."""
         if outputs not in self.loops:
-            from crane.jacobi import Call, Instance, Loop
+            from crane.cosim.jacobi import Call, Instance, Loop
 
             fmu = self.instance
             vr = lambda names: [fmu.vars[n].valueReference for n in names]  # noqa: E731
@@ -217,7 +210,7 @@ def simulate(fmu_bytes: bytes, starts: dict, xr: np.ndarray, h: float, outputs: 
     """The closed-loop FMU from t = 0 in len(xr) - 1 steps of h, xr[k] the
     reference over step k: a row per point of the Real outputs `outputs`,
     then the Boolean `impact` as 0/1 (one get of each per step, into one
-    preallocated array, crane.jacobi); an error status raises."""
+    preallocated array, crane.cosim.jacobi); an error status raises."""
     loaded = _loaded(fmu_bytes)
     fmu = loaded.start(starts)
     try:
@@ -240,8 +233,8 @@ def run_point(point: dict, starts: dict, fmu_bytes: bytes, seconds: float) -> di
     """One closed-loop run of a point (its row's parameters) with the
     closed-loop FMU's start values `starts`; never raises: a failure is a
     row with its message."""
-    from crane.closed_loop_metrics import step_metrics, step_times
-    from crane.truth import plant_values
+    from crane.cosim.closed_loop_metrics import step_metrics, step_times
+    from crane.oracles.truth import plant_values
 
     row = dict(point)
     row.update({m: np.nan for m in METRICS}, impact=False, t_impact=np.nan, error="", worker=_worker())
@@ -300,7 +293,7 @@ def _plant_start(starts: dict) -> dict:
 def true_values(starts: dict, xp: float) -> dict:
     """The plant's true values for the closed-loop FMU's start values (the
     linear model's, or the nonlinear plant's linearization at xp)."""
-    from crane.truth import plant_values
+    from crane.oracles.truth import plant_values
 
     return plant_values(_plant_start(starts), xp)
 
@@ -319,11 +312,8 @@ def heat_maps(rows: list[dict], params: list[tuple[str, list]], out_dir: Path):
     """DIR/<metric>.png over the first two swept parameters (the others
     averaged over, as the title says). The means come from numpy over all
     rows at once; one figure is drawn and each metric saved from it."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from PIL import Image
+    plt = pyplot()
+    Image = need("PIL.Image")
 
     (xn, xv), (yn, yv) = params[0], params[1] if len(params) > 1 else ("", [None])
     ix = np.array([xv.index(r[xn]) for r in rows])
@@ -392,10 +382,18 @@ def write_csv(rows: list[dict], path: Path):
         w.writerows(rows)
 
 
-def closed_loop_variables() -> dict:
-    from fmpy import read_model_description
+def closed_loop_path(fmu=None) -> Path:
+    """The closed-loop FMU: `fmu`, else the one in crane.paths' folder; a
+    FileNotFoundError saying where to point if it is not there."""
+    path = Path(fmu) if fmu is not None else paths.CLOSED_LOOP_FMU
+    if not path.is_file():
+        raise FileNotFoundError(paths.missing(path))
+    return path
 
-    return {v.name: v for v in read_model_description(str(CLOSED_LOOP_FMU)).modelVariables}
+
+def closed_loop_variables(fmu=None) -> dict:
+    """The closed-loop FMU's variables by name (`closed_loop_path(fmu)`'s)."""
+    return master._variables(closed_loop_path(fmu))[1]
 
 
 def run_points(points: list[dict], starts: list[dict], fmu_bytes: bytes, seconds: float) -> list[dict]:
@@ -419,8 +417,8 @@ def batches(n_points: int, n_workers: int) -> list[range]:
 def prepare(fmu_bytes: bytes) -> None:
     """Makes a worker ready for points: the modules a point imports, and the
     FMU unpacked and its library loaded (otherwise its first point's work)."""
-    import crane.closed_loop_metrics  # noqa: F401
-    import crane.truth  # noqa: F401
+    import crane.cosim.closed_loop_metrics  # noqa: F401
+    import crane.oracles.truth  # noqa: F401
 
     _loaded(fmu_bytes)
 
@@ -445,12 +443,15 @@ QUIET_CLUSTER = {
 
 
 def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, workers: int | None = None,
-        progress=True, timing: dict | None = None) -> list[dict]:
-    """Runs the study; returns the rows in grid order. `timing`, if given,
+        progress=True, timing: dict | None = None, fmu=None) -> list[dict]:
+    """Runs the study on the closed-loop FMU `closed_loop_path(fmu)`;
+    returns the rows in grid order. `timing`, if given,
     receives the wall times [s] of the workers' preparation (`prepare`), of
     the points (from submission to the last row) and of the heat maps, and
     the CPU time [s] this process (client, and a LocalCluster's scheduler)
     spent during the points."""
+    need("dask.distributed")
+    need("tqdm")
     import dask
     from dask.distributed import Client, LocalCluster, as_completed
     from tqdm import tqdm
@@ -458,14 +459,14 @@ def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, wor
     # The tasks' functions from the module as imported, also when this file
     # runs as __main__ (scripts/sweep): __main__'s would travel by value with
     # their globals, so a worker's loaded FMU would not outlive a task.
-    from crane.sweep import _prepare_workers, run_points
+    from crane.cosim.sweep import _prepare_workers, run_points
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     points = grid(params)
-    variables = closed_loop_variables()
+    variables = closed_loop_variables(fmu)
     starts = [start_values(p, variables) for p in points]
-    fmu_bytes = CLOSED_LOOP_FMU.read_bytes()
+    fmu_bytes = closed_loop_path(fmu).read_bytes()
     cluster = None
     if scheduler:
         client = Client(scheduler)
@@ -509,20 +510,38 @@ def run(params, out_dir: Path, seconds: float, scheduler: str | None = None, wor
     return rows
 
 
+def fmu_options(ap: argparse.ArgumentParser) -> None:
+    """--fmu PATH and --fmu-dir DIR: where the closed-loop FMU is."""
+    where = ap.add_mutually_exclusive_group()
+    where.add_argument("--fmu", metavar="PATH", help="the closed-loop FMU (default: CraneClosedLoop.fmu of "
+                       "--fmu-dir, of CRANE_FMU_DIR, or of the repository's target/fmu)")
+    where.add_argument("--fmu-dir", metavar="DIR", help="the folder of the built FMUs (as CRANE_FMU_DIR)")
+
+
+def chosen_fmu(ap: argparse.ArgumentParser, a) -> Path:
+    """The closed-loop FMU the options name (`fmu_options`), checked: a
+    missing one ends the command with the message of where to point."""
+    try:
+        return closed_loop_path(a.fmu if a.fmu else paths.fmu_dir(a.fmu_dir) / paths.FMUS["CLOSED_LOOP_FMU"])
+    except FileNotFoundError as e:
+        ap.error(str(e))
+
+
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="scripts/sweep", description=__doc__.split("\n\n")[0],
+    ap = argparse.ArgumentParser(prog="crane-sweep", description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scheduler", help="address of a running Dask scheduler (tcp://host:port)")
-    ap.add_argument("--out", default="out/sweep", help="output folder (default out/sweep)")
+    ap.add_argument("--out", help="output folder (default: sweep/ in CRANE_OUT_DIR, else in the repository's "
+                    "out/, else in ./out)")
     ap.add_argument("--seconds", type=float, default=scenario.STOP, help="simulated time per point (default 60)")
     ap.add_argument("--workers", type=int, help="LocalCluster workers (default: one per core)")
     ap.add_argument("--param", action="append", required=True, metavar="NAME=V1,V2,...")
+    fmu_options(ap)
     a = ap.parse_args(argv)
-    if not CLOSED_LOOP_FMU.is_file():
-        ap.error(f"{CLOSED_LOOP_FMU} is missing: run scripts/build-fmus")
+    fmu = chosen_fmu(ap, a)
     if a.seconds <= 0:
         ap.error("--seconds must be positive")
-    variables = closed_loop_variables()
+    variables = closed_loop_variables(fmu)
     try:
         params = [parse_param(p, variables) for p in a.param]
     except ValueError as e:
@@ -530,8 +549,7 @@ def main(argv=None):
     names = [n for n, _ in params]
     if len(set(names)) != len(names):
         ap.error("a parameter is given twice")
-    run(params, Path(a.out), a.seconds, a.scheduler, a.workers)
-
+    run(params, Path(a.out) if a.out else paths.out_dir() / "sweep", a.seconds, a.scheduler, a.workers, fmu=fmu)
 
 if __name__ == "__main__":
     main()

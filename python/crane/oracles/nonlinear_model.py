@@ -10,7 +10,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from crane.linear_model import Parameters as LinearParameters
+from crane._extras import need
+from crane.oracles.linear_model import Parameters as LinearParameters
 
 
 @dataclass(frozen=True)
@@ -178,7 +179,7 @@ def trajectory(u, f, h, p: Parameters = Parameters(), rtol=1e-10, x0=None):
     held over [k h, (k+1) h), from the state x0 (default: at rest carrying
     F0 + f[0]). Integrates each run of constant input with Radau;
     trajectory.stats counts the right-hand sides and the runs."""
-    from scipy.integrate import solve_ivp  # imported here: a sweep point's truth needs no scipy
+    solve_ivp = need("scipy.integrate").solve_ivp  # imported here: a sweep point's truth needs no scipy
 
     u, f = np.asarray(u, float), np.asarray(f, float)
     n = len(u)

@@ -3,16 +3,17 @@ summary under out/. Run through scripts/demo."""
 import sys
 import time
 
-from . import demo_closed_loop, demo_impact, demo_nonlinear, demo_plant, demo_sweep, regulator_plots
-from .paths import CONTROLLER_FMU, OUT_DIR, PLANT_FMU
+from crane.demos import demo_closed_loop, demo_impact, demo_nonlinear, demo_plant, demo_sweep, regulator_plots
+from crane import paths
 
 
 def main() -> int:
-    for fmu in (PLANT_FMU, CONTROLLER_FMU):
+    for fmu in paths.elements().values():
         if not fmu.exists():
             print(f"{fmu} is missing: run scripts/build-fmus", file=sys.stderr)
             return 1
-    OUT_DIR.mkdir(parents=True, exist_ok=True)
+    out = paths.out_dir()
+    out.mkdir(parents=True, exist_ok=True)
     parts = [
         ("open-loop plant, linear model: step, sweep, Bode diagram (Figures 3-5)", demo_plant.run),
         ("open-loop plant, nonlinear model: dead band and end stop", demo_nonlinear.run),
@@ -27,12 +28,12 @@ def main() -> int:
     for title, run in parts:
         print(f"== {title}", flush=True)
         start = time.perf_counter()
-        summary.append(run(OUT_DIR))
+        summary.append(run(out))
         print(f"   done in {time.perf_counter() - start:.1f} s", flush=True)
     text = "\n".join(summary) + "\n"
-    (OUT_DIR / "summary.txt").write_text(text)
+    (out / "summary.txt").write_text(text)
     print("\n== summary (out/summary.txt)\n" + text)
-    print("results:", ", ".join(sorted(p.name for p in OUT_DIR.iterdir())))
+    print("results:", ", ".join(sorted(p.name for p in out.iterdir())))
     return 0
 
 

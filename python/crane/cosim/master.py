@@ -20,7 +20,7 @@ signal, named "<fmu>.<variable>"; `write_csv` writes it with that header.
 By default the signals of the loop are recorded (the connections and the
 external inputs); `record=[...]` names others, `record="all"` takes every
 input and output of both FMUs. Where all recorded signals and the loop's
-are scalar Reals, the steps run in C (crane.jacobi, about the models' own
+are scalar Reals, the steps run in C (crane.cosim.jacobi, about the models' own
 cost); otherwise (record="all": Booleans and Integers) through fmpy's
 calls, tens of times slower.
 """
@@ -36,7 +36,8 @@ from typing import Callable
 
 import numpy as np
 
-from crane.paths import CONTROLLER_FMU, CONTROLLER_FMU3, PLANT_FMU, PLANT_FMU3
+from crane import paths
+from crane._extras import need
 
 # The closed loop of the report (Fig. 12): measurements to the controller,
 # the valve command back to the plant.
@@ -85,10 +86,12 @@ class System:
 
 
 def closed_loop(plant_start=None, controller_start=None, xr: Callable | None = None, events=(), record=None,
-                fmi_version=2):
+                fmi_version=2, fmu_dir=None):
     """The crane's closed loop: plant and controller with the given start
-    values, as FMI 2.0 or (fmi_version=3) FMI 3.0 FMUs."""
-    plant, controller = {2: (PLANT_FMU, CONTROLLER_FMU), 3: (PLANT_FMU3, CONTROLLER_FMU3)}[fmi_version]
+    values, as FMI 2.0 or (fmi_version=3) FMI 3.0 FMUs from `fmu_dir`
+    (crane.paths.fmu_dir)."""
+    suffix, d = {2: "", 3: "3"}[fmi_version], paths.fmu_dir(fmu_dir)
+    plant, controller = (d / paths.FMUS[f"{n}_FMU{suffix}"] for n in ("PLANT", "CONTROLLER"))
     return System(
         fmus={
             "plant": (plant, dict(plant_start or {})),
@@ -119,7 +122,9 @@ def _variables(path):
     """(model description, variables by name) of an FMU, read once per
     version of the file."""
     p = Path(path)
-    return _read_variables(str(p), p.stat().st_mtime_ns if p.exists() else 0)
+    if not p.is_file():
+        raise FileNotFoundError(paths.missing(p))
+    return _read_variables(str(p), p.stat().st_mtime_ns)
 
 
 @functools.lru_cache(maxsize=32)
@@ -381,7 +386,7 @@ def run_fmpy(system: System, stop_time: float, step: float = 1e-3, start_time: f
 
 
 class _Direct:
-    """The Jacobi loop as rows of one preallocated array (crane.jacobi: in
+    """The Jacobi loop as rows of one preallocated array (crane.cosim.jacobi: in
     C where a compiler is at hand): a row per communication point holds each
     FMU's inputs as one block (the external inputs, sampled beforehand,
     then the connections' values, grouped by source FMU) and the other
@@ -391,7 +396,7 @@ class _Direct:
     (through fmpy), sets and steps."""
 
     def __init__(self, system, fmus, record, columns, width, gets, sets):
-        from crane.jacobi import Instance, Loop
+        from crane.cosim.jacobi import Instance, Loop
 
         self.system, self.fmus, self.record, self.columns, self.width = system, fmus, record, columns, width
         instances = [Instance(f.fmu) for f in fmus.values()]
@@ -401,7 +406,7 @@ class _Direct:
     @classmethod
     def of(cls, system, fmus, record):
         """The loop for this system, or None where it cannot take it."""
-        from crane.jacobi import Call
+        from crane.cosim.jacobi import Call
 
         def real(name):
             f, v = _split(name)
@@ -544,6 +549,7 @@ def run_libcosim(system: System, stop_time: float, step: float = 1e-3, start_tim
     External inputs and events go through an override manipulator, set
     before each step from the master's time functions. Rows as in run_fmpy;
     the inputs recorded are the values set for the step starting at t."""
+    need("libcosimpy")
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimManipulator import CosimManipulator

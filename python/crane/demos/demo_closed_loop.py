@@ -8,19 +8,17 @@ figure identification_noise.png. Writes CSV, PNG plots and a text
 summary under out_dir."""
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from crane._extras import pyplot
+from crane.cosim import master
+from crane.cosim.closed_loop_metrics import step_metrics, step_times
+from crane.oracles.truth import plant_values as true_values
+from crane.scenario import CONTROLLER, SENSOR_NOISE, STOP, is_nonlinear
+from crane.scenario import PLANT as NONLINEAR
+from crane.scenario import STEP as H
 
-from . import master  # noqa: E402
-from .closed_loop_metrics import step_metrics, step_times  # noqa: E402
-from .truth import plant_values as true_values  # noqa: E402
-
-from .scenario import CONTROLLER, SENSOR_NOISE, STOP, is_nonlinear  # noqa: E402
-from .scenario import PLANT as NONLINEAR  # noqa: E402
-from .scenario import STEP as H  # noqa: E402
+plt = pyplot()
 
 
 def noise_levels(plant_start, short=False):
@@ -150,6 +148,6 @@ def run(out_dir: Path, plant_start: dict = NONLINEAR, controller_start: dict = C
 
 
 if __name__ == "__main__":
-    from .paths import OUT_DIR
+    from crane.paths import OUT_DIR
 
     print(run(OUT_DIR / "closed_loop"))

@@ -4,7 +4,7 @@ F_y(s) = L (sI - A + B L + K C)^-1 K = (F_Xp, F_p, F_A), rearranged as in
 Fig. 7: F1 = F_Xr, F2 = F_Xp/F_Xr, F3 = F_p/F_Xr. The gains L, l0, K are
 read from CraneController's outputs after initialization (mode = lqg, the
 report's example weights by default); the model is the numpy oracle
-(crane.linear_model) of the same plant parameters. Evaluated in the
+(crane.oracles.linear_model) of the same plant parameters. Evaluated in the
 design units (cm, MPa) and reported in SI.
 
     run(out_dir) -> str   writes out_dir/lqg_regulator.png and .csv
@@ -13,8 +13,9 @@ from pathlib import Path
 
 import numpy as np
 
-from crane import linear_model as lm
-from crane import master
+from crane._extras import pyplot
+from crane.cosim import master
+from crane.oracles import linear_model as lm
 
 T_STATE = np.array([100, 100, 100, 100, 1e-6, 1e-6, 1, 1.0])
 T_OUT = np.array([100, 1e-6, 100.0])
@@ -62,10 +63,7 @@ def transfer_functions(w, p=lm.Parameters(), controller_start=None):
 
 
 def run(out_dir) -> str:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

@@ -10,6 +10,8 @@ from dataclasses import dataclass, asdict
 
 import numpy as np
 
+from crane._extras import need
+
 @dataclass(frozen=True)
 class Parameters:
     """docs/model.md §2, SI units."""
@@ -78,8 +80,7 @@ def zoh(A, B, h, scale):
     expm([[A, B], [0, 0]] h), computed in the states' units divided by
     `scale` (a diagonal similarity: in SI units the matrix spans
     ~1e-2..1e10, which costs expm digits)."""
-    from scipy.linalg import expm  # imported here: a sweep point's truth needs no scipy (~0.2 s to import)
-
+    expm = need("scipy.linalg").expm  # imported here: a sweep point's truth needs no scipy (~0.2 s to import)
     n, m = B.shape
     s = np.r_[scale, np.ones(m)]
     M = np.zeros((n + m, n + m))

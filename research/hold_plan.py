@@ -1,11 +1,11 @@
 """The controller's hold after an impact against a command planned on the
-nonlinear oracle (crane.hold_bound.nonlinear_plan), both on the CranePlant
+nonlinear oracle (hold_bound.nonlinear_plan, beside it), both on the CranePlant
 FMU: `compare` for one contact of the grid (used by
 tests/test_hold_bound.py), and docs/img/hold_plan.png for the grid's
 fastest approaches (150 mm/s) onto soil and timber with light contact
 damping. A few minutes:
 
-    python -m crane.hold_plan [out.png]
+    python research/hold_plan.py [out.png]
 """
 import sys
 from pathlib import Path
@@ -17,9 +17,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from fmpy import simulate_fmu  # noqa: E402
 
-from crane import hold_bound as hb  # noqa: E402
-from crane import impact_grid as ig  # noqa: E402
-from crane import nonlinear_model as nm  # noqa: E402
+import hold_bound as hb  # noqa: E402
+from crane.cosim import impact_grid as ig  # noqa: E402
+from crane.oracles import nonlinear_model as nm  # noqa: E402
 from crane.paths import PLANT_FMU  # noqa: E402
 
 CASES = [(3e6, 0.05, 0.15), (3e7, 0.05, 0.15)]
@@ -52,7 +52,7 @@ def compare(case, log=print):
     return run["time"][kd], run, replay(case, command), command
 
 
-def main(out=Path(__file__).resolve().parents[2] / "docs" / "img" / "hold_plan.png"):
+def main(out=Path(__file__).resolve().parents[1] / "docs" / "img" / "hold_plan.png"):
     fig, ax = plt.subplots(3, len(CASES), figsize=(11, 8), sharex=True, squeeze=False)
     for c, case in enumerate(CASES):
         print(f"planning {case}", flush=True)
@@ -83,7 +83,7 @@ def main(out=Path(__file__).resolve().parents[2] / "docs" / "img" / "hold_plan.p
         a.grid(True)
         a.set_xlim(-0.1, PLAN + CLOSED)
     fig.suptitle("After the impact: the controller's hold and a command planned on the nonlinear model "
-                 "(crane.hold_bound), on the plant FMU", fontsize=10)
+                 "(research/hold_bound.py), on the plant FMU", fontsize=10)
     fig.tight_layout()
     fig.savefig(out, dpi=80)
     print(f"wrote {out}")

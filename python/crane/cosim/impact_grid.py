@@ -4,7 +4,7 @@ controller at its defaults, u_max = 1 so the valve reaches 150 mm/s, the
 reference a ramp at the approach speed from t = 1 s) onto an obstacle at
 x_obstacle = 0.3 m of stiffness k and contact damping ratio zeta
 (d = 2 zeta sqrt(k M2)); the latency, hold and force figures of a run.
-Used by tests/test_impact_grid.py and the demo (python/crane/demo_impact.py).
+Used by tests/test_impact_grid.py and the demo (python/crane/demos/demo_impact.py).
 
     lower_onto(k, zeta, v, after=3.0, record=RECORD, m2_factor=1.0, noise_seed=None) -> run
     figures(run) -> dict
@@ -14,7 +14,7 @@ Used by tests/test_impact_grid.py and the demo (python/crane/demo_impact.py).
 """
 import numpy as np
 
-from crane import master
+from crane.cosim import master
 
 H = 1e-3
 M2 = 6e4  # the plant's default load

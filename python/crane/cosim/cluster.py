@@ -17,6 +17,9 @@ import time
 
 def map_cases(fn, cases, workers: int | None = None, scheduler: str | None = None, progress: bool = False,
               label: str = "cases") -> list:
+    from crane._extras import need
+
+    need("dask.distributed")
     from dask.distributed import Client, LocalCluster, as_completed
 
     cases = [tuple(c) for c in cases]

@@ -7,8 +7,9 @@ from pathlib import Path
 import numpy as np
 from fmpy import read_model_description
 
-from crane import master
-from crane.paths import PLANT_FMU
+from crane import paths
+from crane._extras import pyplot
+from crane.cosim import master
 
 H = 1e-3
 T_END = 8.0
@@ -30,7 +31,7 @@ def command(t):
 def simulate():
     """The scenario through the project's co-simulation master (fmpy)."""
     system = master.System(
-        fmus={"plant": (PLANT_FMU, {"model": "nonlinear"})},
+        fmus={"plant": (paths.PLANT_FMU, {"model": "nonlinear"})},
         connections=[],
         inputs={"plant.u": command},
         record=["plant." + o for o in ("u",) + OUTPUTS],
@@ -43,16 +44,13 @@ def run(out_dir: Path) -> str:
     out_dir.mkdir(parents=True, exist_ok=True)
     r = simulate()
     master.write_csv(r, out_dir / "nonlinear.csv")
-    start = {v.name: v.start for v in read_model_description(str(PLANT_FMU)).modelVariables}
+    start = {v.name: v.start for v in read_model_description(str(paths.PLANT_FMU)).modelVariables}
     col = {name.removeprefix("plant."): r[name] for name in r.dtype.names}
     col["t"] = r["time"]
     t = col["t"]
     overlap, stroke = float(start["overlap"]), float(start["l"])
 
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, ax = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
     ax[0].plot(t, col["xp"], label="xp")

@@ -1,6 +1,6 @@
 """The true small-signal values of the nonlinear plant (docs/model.md §3) that
 the identifiers (report §4.6) estimate: the nonlinear oracle
-(python/crane/nonlinear_model.py) linearized at rest at a piston position,
+(python/crane/oracles/nonlinear_model.py) linearized at rest at a piston position,
 by a numerical Jacobian of its right-hand side.
 
 The chamber volumes V1 = V01 + A1 xP, V2 = V02 + A2 (l - xP), the dead
@@ -18,8 +18,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from crane import linear_model as lm
-from crane import nonlinear_model as nl
+from crane.oracles import linear_model as lm
+from crane.oracles import nonlinear_model as nl
 from crane.scenario import is_nonlinear
 
 
