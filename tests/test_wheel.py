@@ -2,7 +2,8 @@
 layers and no research code; installed with the extra `studies` alone
 into a fresh virtual environment outside the repository (the dependencies
 at requirements.txt's versions), its crane-sweep runs a 2-point study on
-the FMUs given by path from a folder outside the repository, and without
+the FMUs given by path from a folder outside the repository (rows equal,
+bit for bit, to the repository's package's), and without
 an FMU location it fails saying where to point, not with a traceback."""
 import csv
 import os
@@ -13,6 +14,7 @@ import zipfile
 
 import pytest
 
+from crane.cosim import sweep
 from crane.paths import CLOSED_LOOP_FMU, ROOT
 
 
@@ -77,6 +79,31 @@ def test_an_installed_crane_sweep_runs_a_study_outside_the_repository(wheel, tmp
     with open(work / "out" / "sweep" / "results.csv") as f:  # outside the repository: ./out
         rows = list(csv.DictReader(f))
     assert [float(r["plant.M2"]) for r in rows] == [3e4, 1.2e5]
-    assert all(r["error"] == "" for r in rows), rows
-    assert all(0 < float(r["settling_time"]) < 2 and abs(float(r["final_error"])) < 1e-3 for r in rows), rows
     assert (work / "out" / "sweep" / "settling_time.png").is_file()
+    # The same points run here, by the repository's package: the same rows.
+    variables = sweep.closed_loop_variables()
+    for row in rows:
+        point = {"plant.M2": float(row["plant.M2"])}
+        ours = sweep.run_point(point, sweep.start_values(point, variables), CLOSED_LOOP_FMU.read_bytes(), 12.0)
+        assert row["error"] == ours["error"] == "", (row, ours)
+        for metric in sweep.METRICS:
+            assert float(row[metric]) == ours[metric], (metric, row, ours)
+
+
+def test_requirements_pin_every_dependency_and_extra():
+    """scripts/venv installs requirements.txt, then the package with all
+    its extras under it as constraints: requirements.txt names each."""
+    import re
+    import tomllib
+
+    project = tomllib.loads((ROOT / "python" / "pyproject.toml").read_text())["project"]
+    name = lambda req: re.split(r"[\[<>=!~ ;]", req, maxsplit=1)[0].lower().replace("_", "-")  # noqa: E731
+    wanted = {name(r) for r in project["dependencies"]}
+    extras = project["optional-dependencies"]
+    for extra, reqs in extras.items():
+        wanted |= {name(r) for r in reqs}
+        if extra != "all":
+            assert {name(r) for r in reqs} <= {name(r) for r in extras["all"]}, extra
+    pinned = {name(line) for line in (ROOT / "requirements.txt").read_text().splitlines()
+              if line.strip() and not line.startswith("#")}
+    assert wanted <= pinned, wanted - pinned
