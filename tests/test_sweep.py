@@ -15,7 +15,7 @@ import pytest
 from crane import scenario
 from crane.cosim import master, sweep
 from crane.cosim.closed_loop_metrics import step_metrics, step_times
-from crane.paths import CONTROLLER_FMU, PLANT_FMU, ROOT
+from crane.paths import CLOSED_LOOP_FMU, CONTROLLER_FMU, PLANT_FMU, ROOT
 
 SECONDS = 20.0  # two reference steps: enough for the metrics, quick
 
@@ -41,7 +41,7 @@ def test_a_row_agrees_with_the_master():
     point = {"M2": 1.2e5, "plant.K": 3e7}  # a bare name sets the plant's: the controller is told nothing
     starts = sweep.start_values(point, sweep.closed_loop_variables())
     assert starts == {"plant.M2": 1.2e5, "plant.K": 3e7}
-    row = sweep.run_point(point, starts, sweep.CLOSED_LOOP_FMU.read_bytes(), SECONDS)
+    row = sweep.run_point(point, starts, CLOSED_LOOP_FMU.read_bytes(), SECONDS)
     assert row["error"] == ""
     plant = dict(scenario.PLANT, M2=1.2e5, K=3e7)
     controller = dict(scenario.CONTROLLER)
@@ -150,13 +150,14 @@ def test_a_point_leaves_the_process_fit_for_the_next_simulation():
     the next simulate_fmu in the same process). Run apart, in a subprocess."""
     code = (
         "from fmpy import simulate_fmu\n"
-        "from crane import master, sweep\n"
+        "from crane.cosim import master, sweep\n"
+        "from crane.paths import CLOSED_LOOP_FMU\n"
         "v = sweep.closed_loop_variables()\n"
         "row = sweep.run_point({'plant.M2': -1.0}, sweep.start_values({'plant.M2': -1.0}, v),\n"
-        "                      sweep.CLOSED_LOOP_FMU.read_bytes(), 1.0)\n"
+        "                      CLOSED_LOOP_FMU.read_bytes(), 1.0)\n"
         "assert 'M2 = -1 is out of range' in row['error'], row['error']\n"
-        "sweep.run_point({}, {}, sweep.CLOSED_LOOP_FMU.read_bytes(), 1.0)\n"
-        "r = simulate_fmu(str(sweep.CLOSED_LOOP_FMU), stop_time=1.0, output_interval=0.01,\n"
+        "sweep.run_point({}, {}, CLOSED_LOOP_FMU.read_bytes(), 1.0)\n"
+        "r = simulate_fmu(str(CLOSED_LOOP_FMU), stop_time=1.0, output_interval=0.01,\n"
         "                 input=sweep.closed_loop_inputs(master.reference_steps(), 1.0, 0.01), output=['xp'])\n"
         "print('fine', r['xp'][-1])\n"
     )
@@ -168,7 +169,7 @@ def test_an_instance_reset_between_points_gives_what_a_new_one_gives():
     """A worker keeps one instance and resets it (fmi2Reset) between points:
     a point after others, a refused start value among them, gives the
     same outputs, bit for bit, as on a new instance."""
-    fmu = sweep.CLOSED_LOOP_FMU.read_bytes()
+    fmu = CLOSED_LOOP_FMU.read_bytes()
     h = sweep.OUTPUT_INTERVAL
     xr = np.where(np.arange(501) * h < 2.0, 0.5, 0.3)  # a step at 2 s
     outputs = ["xp", "u", "w0_hat", "Kx_hat"]
@@ -200,7 +201,7 @@ def test_points_in_threads_of_one_worker_each_have_their_own_instance():
     own instance, so points run side by side give what they give alone."""
     from concurrent.futures import ThreadPoolExecutor
 
-    fmu = sweep.CLOSED_LOOP_FMU.read_bytes()
+    fmu = CLOSED_LOOP_FMU.read_bytes()
     h = sweep.OUTPUT_INTERVAL
     xr = np.where(np.arange(301) * h < 1.0, 0.5, 0.3)
     v = sweep.closed_loop_variables()

@@ -1,4 +1,4 @@
-/* The rows of a fixed-step Jacobi co-simulation loop (crane.jacobi): per
+/* The rows of a fixed-step Jacobi co-simulation loop (crane.cosim.jacobi): per
  * communication point k, every get (outputs into columns of row k), every
  * set (inputs from columns of row k), then, except at the last point, every
  * FMU's doStep from t0 + k h by h. Rows lie `stride` doubles apart (0: one
