@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from fmpy import read_model_description
 
-from crane.oracles import linear_model as lm
 from crane.cosim import master
 from crane.cosim.closed_loop_metrics import design_overshoot, resonance_decay_time, step_metrics, step_times
+from crane.oracles import linear_model as lm
 from crane.oracles.truth import plant_values as true_values
 from crane.paths import CONTROLLER_FMU, PLANT_FMU
 

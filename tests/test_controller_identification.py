@@ -4,8 +4,8 @@ the gain outputs against the formulas of docs/model.md §5."""
 import numpy as np
 import pytest
 
-from crane.oracles import linear_model as lm
 from crane.cosim import master
+from crane.oracles import linear_model as lm
 
 H = 1e-3
 T, TAU_ID0, X_MIN = 0.02, 1.0, 0.03

@@ -22,8 +22,8 @@ import numpy as np
 import pytest
 import scipy.linalg as sl
 
-from crane.oracles import linear_model as lm
 from crane.cosim import master
+from crane.oracles import linear_model as lm
 
 T_STATE = np.array([100, 100, 100, 100, 1e-6, 1e-6, 1, 1.0])  # cm, MPa
 T_OUT = np.array([100, 1e-6, 100.0])

@@ -21,10 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
-from crane import scenario
-from crane.cosim import jacobi, master, sweep
-from crane import paths
+from crane import paths, scenario
 from crane._extras import need
+from crane.cosim import jacobi, master, sweep
 
 
 def _timed(f, repeat=3):

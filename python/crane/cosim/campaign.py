@@ -558,9 +558,9 @@ def main(argv=None):
                     "repository's out/, else in ./out)")
     sweep.fmu_options(ap)
     a = ap.parse_args(argv)
-    fmu = sweep.chosen_fmu(ap, a)
     if a.n < 1:
         ap.error("--n must be at least 1")
+    fmu = sweep.chosen_fmu(ap, a)
     command = f"scripts/campaign --n {a.n} --seed {a.seed}"
     out = Path(a.out) if a.out else paths.out_dir() / "campaign"
     rows = run(a.n, a.seed, out, scheduler=a.scheduler, workers=a.workers, command=command, fmu=fmu)

@@ -3,14 +3,19 @@ summary under out/. Run through scripts/demo."""
 import sys
 import time
 
-from crane.demos import demo_closed_loop, demo_impact, demo_nonlinear, demo_plant, demo_sweep, regulator_plots
 from crane import paths
+from crane.demos import demo_closed_loop, demo_impact, demo_nonlinear, demo_plant, demo_sweep, regulator_plots
 
 
 def main() -> int:
-    for fmu in paths.elements().values():
+    try:
+        fmus = paths.elements()
+    except FileNotFoundError as e:  # no folder of FMUs is known
+        print(e, file=sys.stderr)
+        return 1
+    for fmu in fmus.values():
         if not fmu.exists():
-            print(f"{fmu} is missing: run scripts/build-fmus", file=sys.stderr)
+            print(paths.missing(fmu), file=sys.stderr)
             return 1
     out = paths.out_dir()
     out.mkdir(parents=True, exist_ok=True)
