@@ -89,7 +89,7 @@ def _python_rows(f):
         jacobi.native = native
 
 
-def paths(T: float, quick: bool):
+def each_path(T: float, quick: bool):
     fmus = {"plant": (paths.PLANT_FMU, scenario.PLANT), "controller": (paths.CONTROLLER_FMU, scenario.CONTROLLER)}
     xr = master.reference_steps()
     loop = master.System(fmus=fmus, inputs={"controller.xr": xr})
@@ -225,7 +225,7 @@ def main():
         print(f"(floor re-measured at the end: {floor(T):.3f} s)")
         return
     print(f"{'path':72s} {'wall [s]':>9s} {'x floor':>8s}")
-    for name, t in paths(T, a.quick):
+    for name, t in each_path(T, a.quick):
         print(f"{name:72s} {t:9.3f} {t / t_floor:8.2f}")
     fixed_cost(paths.CLOSED_LOOP_FMU.read_bytes(), t_floor, T)
     scaling(a.sweep_points, T, a.repeat, t_floor, cores)
