@@ -327,34 +327,39 @@ def test_no_false_alarm_in_ten_minutes(name):
 # Per mode: the closed-loop FMU (one library, ~1 s per 10 minutes), the
 # controller at its defaults in each of the campaign's four modes
 # (crane.cosim.campaign: proportional, fixed PID type on the given model, adaptive
-# from t_adapt on, LQG), under the default sensor noise, the plant's load
-# 0.5 and 2.5 times the controller's prior, the controller not told.
+# from t_adapt on, LQG), under the default sensor noise of each seed, the
+# plant's load at the ends of the range the controller takes for no contact
+# (its defaults M2_min, M2_max) and 0.5 and 2.5 times its prior, not told.
 MODES = ("proportional", "fixed", "adaptive", "lqg")
+LOAD_RANGE = (2e4, 2.4e5)  # the controller's default M2_min, M2_max (kg)
 
 
-@pytest.mark.parametrize("factor", UNKNOWN_LOADS)
+@pytest.mark.parametrize("m2", [LOAD_RANGE[0], *(f * M2 for f in UNKNOWN_LOADS), LOAD_RANGE[1]])
 @pytest.mark.parametrize("mode", MODES)
-def test_no_false_alarm_in_ten_minutes_per_mode(mode, factor):
+def test_no_false_alarm_in_ten_minutes_per_mode(mode, m2):
     """Ten minutes of the report's reference steps (0.5/0.3 m, 10 s), no
-    obstacle: no impact latched. Printed: the force criterion's margin, max
-    |f_impact_hat| / f_impact_threshold (the threshold of each step), and
-    the peak |aL_hp| against the report's 2 m/s²."""
+    obstacle, for each noise seed: no impact latched. Printed: the worst
+    seed's force criterion margin, max |f_impact_hat| / f_impact_threshold
+    (the threshold of each step), and peak |aL_hp| against the report's
+    2 m/s²."""
     from crane.cosim import sweep
     from crane.paths import CLOSED_LOOP_FMU
     from crane.scenario import CONTROLLER
 
-    point = {"plant.model": 2, "plant.M2": factor * M2, "plant.seed": 7,
-             **{f"plant.{k}": v for k, v in SENSOR_NOISE.items()},
-             **{f"controller.{k}": v for k, v in CONTROLLER.items()}, "controller.mode": mode}
-    starts = sweep.start_values(point, sweep.closed_loop_variables())
+    fmu, variables = CLOSED_LOOP_FMU.read_bytes(), sweep.closed_loop_variables()
     t = np.arange(int(round(TEN_MINUTES / H)) + 1) * H
     xr = master.reference_steps((0.5, 0.3) * 30).sample(t)
     outputs = ["f_impact_hat", "f_impact_threshold", "aL_hp"]
-    rows = sweep.simulate(CLOSED_LOOP_FMU.read_bytes(), starts, xr, H, outputs)
     armed = t >= 1.0  # the force criterion arms at 0.5 s (impact.rs ARM_TIME)
-    ratio = np.abs(rows[armed, 0]) / rows[armed, 1]
-    peak = np.abs(rows[1:, 2]).max()
-    print(f"{mode}, M2 x{factor} under noise: max |f_impact_hat| / threshold {ratio.max():.3f}, "
-          f"max |aL_hp| {peak:.2f} m/s2 (threshold 2.0)")
-    assert not rows[:, 3].any()
-    assert ratio.max() < 1.0
+    ratios, peaks = [], []
+    for seed in SEEDS:
+        point = {"plant.model": 2, "plant.M2": m2, "plant.seed": seed,
+                 **{f"plant.{k}": v for k, v in SENSOR_NOISE.items()},
+                 **{f"controller.{k}": v for k, v in CONTROLLER.items()}, "controller.mode": mode}
+        rows = sweep.simulate(fmu, sweep.start_values(point, variables), xr, H, outputs)
+        assert not rows[:, 3].any(), f"seed {seed}"
+        ratios.append((np.abs(rows[armed, 0]) / rows[armed, 1]).max())
+        peaks.append(np.abs(rows[1:, 2]).max())
+    print(f"{mode}, M2 {m2:.3g} kg under noise, worst of seeds {SEEDS}: max |f_impact_hat| / threshold "
+          f"{max(ratios):.3f}, max |aL_hp| {max(peaks):.2f} m/s2 (threshold 2.0)")
+    assert max(ratios) < 1.0
